@@ -1,0 +1,172 @@
+//! The input: an indexed triangle mesh, and its validation.
+
+use crate::ids::{FaceId, VertexId};
+use glam::DVec3;
+
+/// An indexed triangle mesh: positions and triangles as vertex-index triples.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriMesh {
+    /// Vertex positions.
+    pub positions: Vec<DVec3>,
+    /// Triangles, three vertex indices each.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriMesh {
+    /// A mesh from `f64` coordinate triples.
+    pub fn from_f64(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Self {
+        TriMesh {
+            positions: positions.iter().map(|p| DVec3::from_array(*p)).collect(),
+            triangles: triangles.to_vec(),
+        }
+    }
+
+    /// A mesh from `f32` coordinate triples (widened to `f64`).
+    pub fn from_f32(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> Self {
+        TriMesh {
+            positions: positions
+                .iter()
+                .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+                .collect(),
+            triangles: triangles.to_vec(),
+        }
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The three corners of triangle `f`.
+    #[inline]
+    pub fn tri(&self, f: FaceId) -> [VertexId; 3] {
+        let t = self.triangles[f.idx()];
+        [VertexId(t[0]), VertexId(t[1]), VertexId(t[2])]
+    }
+
+    /// Position of vertex `v`.
+    #[inline]
+    pub fn pos(&self, v: VertexId) -> DVec3 {
+        self.positions[v.idx()]
+    }
+
+    /// Appends `other`, shifting its indices (several components in one mesh).
+    pub fn append(&mut self, other: &TriMesh) {
+        let off = self.positions.len() as u32;
+        self.positions.extend_from_slice(&other.positions);
+        self.triangles.extend(
+            other
+                .triangles
+                .iter()
+                .map(|t| [t[0] + off, t[1] + off, t[2] + off]),
+        );
+    }
+}
+
+/// Why a mesh is refused. Each variant names the first offending element and
+/// counts all offenders of that kind.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum MeshError {
+    /// The mesh has no vertices or no triangles.
+    Empty {
+        /// Number of vertices given.
+        vertices: usize,
+        /// Number of triangles given.
+        triangles: usize,
+    },
+    /// A triangle refers to a vertex that does not exist.
+    IndexOutOfRange {
+        /// First offending triangle.
+        triangle: FaceId,
+        /// The index it holds.
+        index: u32,
+        /// Number of vertices.
+        vertex_count: usize,
+        /// Number of offending triangles.
+        count: usize,
+    },
+    /// A vertex has a NaN or infinite coordinate.
+    NonFiniteCoordinate {
+        /// First offending vertex.
+        vertex: VertexId,
+        /// Number of offending vertices.
+        count: usize,
+    },
+    /// A triangle uses the same vertex twice.
+    RepeatedIndex {
+        /// First offending triangle.
+        triangle: FaceId,
+        /// Number of offending triangles.
+        count: usize,
+    },
+    /// Two triangles have the same three vertices.
+    DuplicateTriangle {
+        /// The later triangle of the first offending pair.
+        triangle: FaceId,
+        /// The earlier one it repeats.
+        first: FaceId,
+        /// Number of triangles that repeat an earlier one.
+        count: usize,
+    },
+    /// An edge lies in more than two triangles.
+    NonManifoldEdge {
+        /// First offending edge, as its two vertices.
+        edge: (VertexId, VertexId),
+        /// Number of triangles on that edge.
+        triangles: usize,
+        /// Number of offending edges.
+        count: usize,
+    },
+    /// The triangles around a vertex form more than one fan (a bow tie).
+    NonManifoldVertex {
+        /// First offending vertex.
+        vertex: VertexId,
+        /// Number of fans at it.
+        fans: usize,
+        /// Number of offending vertices.
+        count: usize,
+    },
+}
+
+impl std::fmt::Display for MeshError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MeshError::Empty { vertices, triangles } => write!(
+                f,
+                "empty mesh: {vertices} vertices and {triangles} triangles (need at least one triangle)"
+            ),
+            MeshError::IndexOutOfRange { triangle, index, vertex_count, count } => write!(
+                f,
+                "triangle {triangle} refers to vertex {index}, but the mesh has {vertex_count} vertices ({count} triangles with an index out of range)"
+            ),
+            MeshError::NonFiniteCoordinate { vertex, count } => write!(
+                f,
+                "vertex {vertex} has a non-finite coordinate ({count} such vertices)"
+            ),
+            MeshError::RepeatedIndex { triangle, count } => write!(
+                f,
+                "triangle {triangle} uses the same vertex twice ({count} such triangles)"
+            ),
+            MeshError::DuplicateTriangle { triangle, first, count } => write!(
+                f,
+                "triangle {triangle} has the same three vertices as triangle {first} ({count} duplicate triangles)"
+            ),
+            MeshError::NonManifoldEdge { edge, triangles, count } => write!(
+                f,
+                "non-manifold edge ({}, {}) lies in {triangles} triangles ({count} non-manifold edges)",
+                edge.0, edge.1
+            ),
+            MeshError::NonManifoldVertex { vertex, fans, count } => write!(
+                f,
+                "non-manifold vertex {vertex}: its triangles form {fans} separate fans ({count} non-manifold vertices)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for MeshError {}

@@ -1,0 +1,393 @@
+//! Tile growth: the multi-source Dijkstra of the paper's §3, kept incrementally.
+//!
+//! A growth pass of the paper, with seed set `S`, pops vertices in order of
+//! their distance to the nearest seed and adds each to the tile it is nearest
+//! to; it stops at the first vertex that would break condition (1) (criterion
+//! (*)) or (2). Until that vertex, the pass is exactly the plain multi-source
+//! Dijkstra labelling of `S`. So instead of regrowing from scratch after each
+//! new seed, this module keeps that labelling up to date and, for every vertex,
+//! whether it would violate (*) or (2) at the moment it is popped. The pass's
+//! first violation is then the violating vertex that is popped first. Adding a
+//! seed only touches the vertices whose distance, parent or tile it changes and
+//! their neighbours, so a restart costs the size of the new seed's cell, not
+//! the mesh.
+//!
+//! Determinism: the pop order is the order of keys `(distance, vertex index)`;
+//! distances are strictly increasing along a shortest path (see [`relax`]), so
+//! a vertex's parent always precedes it. Among neighbours giving the same
+//! distance the earliest popped is the parent, as in a full Dijkstra with a
+//! strict-less relaxation. The result depends on the seed set only.
+
+use crate::connectivity::Connectivity;
+use crate::ids::{TileId, VertexId};
+use std::cmp::Reverse;
+use std::collections::{BTreeSet, BinaryHeap};
+
+/// `d + w`, but always strictly greater than `d`, so that zero-length edges
+/// and rounding never give a child the same key as its parent. Monotone in `d`.
+#[inline]
+pub fn relax(d: f64, w: f64) -> f64 {
+    let s = d + w;
+    if s > d {
+        s
+    } else {
+        d.next_up()
+    }
+}
+
+/// Pop-order key of a vertex: distance bits (distances are non-negative, so
+/// their bit patterns order like the values), then the vertex index.
+#[inline]
+fn key(dist: f64, v: u32) -> (u64, u32) {
+    (dist.to_bits(), v)
+}
+
+/// Why a vertex cannot join its nearest tile.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Violation {
+    /// Condition (1), criterion (*): its one-ring meets the tile in more than
+    /// one arc, or in the whole closed ring.
+    Ring,
+    /// Condition (2): a boundary vertex nearest to a tile whose seed is interior.
+    Boundary,
+}
+
+/// One plain multi-source Dijkstra pass over the vertices (the benchmark
+/// yardstick): distances to the nearest of `sources`.
+pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId]) -> Vec<f64> {
+    let offs = conn.ring_offsets();
+    let ring = conn.ring_vertices_flat();
+    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s.idx()] = 0.0;
+        heap.push(Reverse(key(0.0, s.0)));
+    }
+    while let Some(Reverse((db, u))) = heap.pop() {
+        let d = f64::from_bits(db);
+        if d > dist[u as usize] {
+            continue;
+        }
+        for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+            let x = ring[k].idx();
+            let nd = relax(d, weights[k]);
+            if nd < dist[x] {
+                dist[x] = nd;
+                heap.push(Reverse(key(nd, x as u32)));
+            }
+        }
+    }
+    dist
+}
+
+/// The incrementally maintained growth state.
+pub struct Growth<'a> {
+    conn: &'a Connectivity,
+    /// Edge length per flat ring entry.
+    weights: &'a [f64],
+    dist: Vec<f64>,
+    parent: Vec<VertexId>,
+    label: Vec<TileId>,
+    seeds: Vec<VertexId>,
+    is_seed: Vec<bool>,
+    /// Per tile: whether its seed lies on the mesh boundary.
+    tile_on_boundary: Vec<bool>,
+    violation: Vec<Option<Violation>>,
+    violators: BTreeSet<(u64, u32)>,
+    /// Distance bits under which each violator is filed.
+    violation_key: Vec<u64>,
+    /// Vertices whose tile changed in the last update (for the caller).
+    relabelled: Vec<VertexId>,
+    // Scratch, reused across updates (no allocation per vertex).
+    heap: BinaryHeap<Reverse<(u64, u32)>>,
+    stamp: Vec<u32>,
+    epoch: u32,
+    touched: Vec<u32>,
+    /// Lazy max-heap of (distance, vertex) for farthest-point seeding.
+    farthest: Option<BinaryHeap<(u64, u32)>>,
+}
+
+impl<'a> Growth<'a> {
+    /// A state with no seeds: every vertex unreached.
+    pub fn new(conn: &'a Connectivity, weights: &'a [f64]) -> Self {
+        let n = conn.vertex_count();
+        Growth {
+            conn,
+            weights,
+            dist: vec![f64::INFINITY; n],
+            parent: vec![VertexId::INVALID; n],
+            label: vec![TileId::INVALID; n],
+            seeds: Vec::new(),
+            is_seed: vec![false; n],
+            tile_on_boundary: Vec::new(),
+            violation: vec![None; n],
+            violators: BTreeSet::new(),
+            violation_key: vec![0; n],
+            relabelled: Vec::new(),
+            heap: BinaryHeap::new(),
+            stamp: vec![0; n],
+            epoch: 0,
+            touched: Vec::new(),
+            farthest: None,
+        }
+    }
+
+    /// Tile of every vertex (`INVALID` where unreached).
+    pub fn labels(&self) -> &[TileId] {
+        &self.label
+    }
+    /// Seed vertex of every tile, by tile id.
+    pub fn seeds(&self) -> &[VertexId] {
+        &self.seeds
+    }
+    /// Whether `v` is a seed.
+    pub fn is_seed(&self, v: VertexId) -> bool {
+        self.is_seed[v.idx()]
+    }
+    /// Distance of `v` to its tile's seed along mesh edges.
+    pub fn dist(&self, v: VertexId) -> f64 {
+        self.dist[v.idx()]
+    }
+    /// The vertices whose tile changed in the last [`Self::add_seeds`].
+    pub fn relabelled(&self) -> &[VertexId] {
+        &self.relabelled
+    }
+
+    /// The first vertex, in pop order, that violates (1) or (2): where the
+    /// paper's growth pass stops.
+    pub fn first_violation(&self) -> Option<(VertexId, Violation)> {
+        self.violators.first().map(|&(_, v)| {
+            let v = VertexId(v);
+            (
+                v,
+                self.violation[v.idx()].expect("violator without violation"),
+            )
+        })
+    }
+
+    /// Starts tracking the farthest vertex (for farthest-point seeding).
+    pub fn track_farthest(&mut self, on: bool) {
+        if on {
+            let h = (0..self.dist.len())
+                .filter(|&v| self.dist[v].is_finite())
+                .map(|v| (self.dist[v].to_bits(), v as u32))
+                .collect();
+            self.farthest = Some(h);
+        } else {
+            self.farthest = None;
+        }
+    }
+
+    /// The reached non-seed vertex farthest from every seed, if any.
+    pub fn farthest_non_seed(&mut self) -> Option<VertexId> {
+        let h = self.farthest.as_mut()?;
+        while let Some(&(db, v)) = h.peek() {
+            if self.dist[v as usize].to_bits() == db && !self.is_seed[v as usize] {
+                return Some(VertexId(v));
+            }
+            h.pop();
+        }
+        None
+    }
+
+    fn next_epoch(&mut self) -> u32 {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.epoch = 1;
+        }
+        self.epoch
+    }
+
+    /// Adds `new_seeds` (each becomes a tile, ids in order) and brings the
+    /// labelling and the violation set up to date.
+    pub fn add_seeds(&mut self, new_seeds: &[VertexId]) {
+        let conn = self.conn;
+        let offs = conn.ring_offsets();
+        let ring = conn.ring_vertices_flat();
+        self.relabelled.clear();
+
+        // 1. Distances: Dijkstra from the new seeds over what they improve.
+        let ep = self.next_epoch();
+        self.touched.clear();
+        for &s in new_seeds {
+            debug_assert!(!self.is_seed[s.idx()]);
+            let t = TileId::from(self.seeds.len());
+            self.seeds.push(s);
+            self.tile_on_boundary.push(conn.is_boundary_vertex(s));
+            self.is_seed[s.idx()] = true;
+            self.dist[s.idx()] = 0.0;
+            self.parent[s.idx()] = VertexId::INVALID;
+            if self.label[s.idx()] != t {
+                self.label[s.idx()] = t;
+                self.relabelled.push(s);
+            }
+            self.heap.push(Reverse(key(0.0, s.0)));
+        }
+        while let Some(Reverse((db, u))) = self.heap.pop() {
+            let d = f64::from_bits(db);
+            if d > self.dist[u as usize] {
+                continue;
+            }
+            if self.stamp[u as usize] != ep {
+                self.stamp[u as usize] = ep;
+                self.touched.push(u);
+            }
+            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+                let x = ring[k].idx();
+                let nd = relax(d, self.weights[k]);
+                if nd < self.dist[x] {
+                    self.dist[x] = nd;
+                    self.heap.push(Reverse(key(nd, x as u32)));
+                    if let Some(h) = self.farthest.as_mut() {
+                        h.push((nd.to_bits(), x as u32));
+                    }
+                }
+            }
+        }
+        let changed_dist = self.touched.len();
+
+        // 2. Parents of the changed vertices and of their neighbours.
+        for i in 0..changed_dist {
+            let u = self.touched[i] as usize;
+            for k in offs[u] as usize..offs[u + 1] as usize {
+                let x = ring[k].0;
+                if self.stamp[x as usize] != ep {
+                    self.stamp[x as usize] = ep;
+                    self.touched.push(x);
+                }
+            }
+        }
+        // Candidates for a new tile, processed in pop order.
+        let ep2 = self.next_epoch();
+        for i in 0..self.touched.len() {
+            let v = self.touched[i] as usize;
+            if !self.is_seed[v] && self.dist[v].is_finite() {
+                self.parent[v] = self.best_parent(v);
+            }
+            self.stamp[v] = ep2;
+            self.heap.push(Reverse(key(self.dist[v], v as u32)));
+        }
+        // 3. Tiles follow parents, in pop order; a change passes to children.
+        while let Some(Reverse((_, v))) = self.heap.pop() {
+            let v = v as usize;
+            if self.is_seed[v] || !self.dist[v].is_finite() {
+                continue;
+            }
+            let p = self.parent[v];
+            let t = self.label[p.idx()];
+            if t != self.label[v] {
+                self.label[v] = t;
+                self.relabelled.push(VertexId(v as u32));
+                for k in offs[v] as usize..offs[v + 1] as usize {
+                    let x = ring[k].idx();
+                    if self.parent[x].idx() == v && self.stamp[x] != ep2 {
+                        self.stamp[x] = ep2;
+                        self.heap.push(Reverse(key(self.dist[x], x as u32)));
+                    }
+                }
+            }
+        }
+        // 4. Violations wherever a vertex's or a neighbour's key or tile moved.
+        let ep3 = self.next_epoch();
+        let mut recheck = std::mem::take(&mut self.touched);
+        let base_len = changed_dist;
+        recheck.truncate(base_len);
+        for i in 0..self.relabelled.len() {
+            recheck.push(self.relabelled[i].0);
+        }
+        let core = recheck.len();
+        for i in 0..core {
+            let u = recheck[i] as usize;
+            for k in offs[u] as usize..offs[u + 1] as usize {
+                recheck.push(ring[k].0);
+            }
+        }
+        for &v in &recheck {
+            if self.stamp[v as usize] == ep3 {
+                continue;
+            }
+            self.stamp[v as usize] = ep3;
+            self.update_violation(v as usize);
+        }
+        recheck.clear();
+        self.touched = recheck;
+    }
+
+    /// The neighbour giving `v` its distance; among equals the earliest popped.
+    fn best_parent(&self, v: usize) -> VertexId {
+        let r = self.conn.ring_range(VertexId(v as u32));
+        let ring = self.conn.ring_vertices_flat();
+        let mut best = (f64::INFINITY, (u64::MAX, u32::MAX));
+        let mut arg = VertexId::INVALID;
+        for k in r {
+            let u = ring[k];
+            let du = self.dist[u.idx()];
+            if !du.is_finite() {
+                continue;
+            }
+            let cand = (relax(du, self.weights[k]), key(du, u.0));
+            if cand.0 < best.0 || (cand.0 == best.0 && cand.1 < best.1) {
+                best = cand;
+                arg = u;
+            }
+        }
+        debug_assert!(
+            arg.is_valid() && best.0 == self.dist[v],
+            "parent must give the distance"
+        );
+        arg
+    }
+
+    /// Recomputes whether `v` violates (1) or (2) when popped, and files it
+    /// under its current key (its distance may have just changed).
+    fn update_violation(&mut self, v: usize) {
+        if self.violation[v].is_some() {
+            self.violators.remove(&(self.violation_key[v], v as u32));
+        }
+        let new = self.compute_violation(v);
+        self.violation[v] = new;
+        if new.is_some() {
+            let k = self.dist[v].to_bits();
+            self.violation_key[v] = k;
+            self.violators.insert((k, v as u32));
+        }
+    }
+
+    fn compute_violation(&self, v: usize) -> Option<Violation> {
+        if self.is_seed[v] || !self.dist[v].is_finite() {
+            return None;
+        }
+        let vid = VertexId(v as u32);
+        let t = self.label[v];
+        if self.conn.is_boundary_vertex(vid) && !self.tile_on_boundary[t.idx()] {
+            return Some(Violation::Boundary);
+        }
+        let kv = key(self.dist[v], v as u32);
+        let ring = self.conn.ring(vid);
+        let n = ring.len();
+        let inside = |u: VertexId| self.label[u.idx()] == t && key(self.dist[u.idx()], u.0) < kv;
+        // Count runs of "inside" neighbours.
+        let mut runs = 0usize;
+        let mut all = true;
+        let mut prev = if self.conn.is_boundary_vertex(vid) {
+            false
+        } else {
+            inside(ring[n - 1])
+        };
+        for &u in ring {
+            let i = inside(u);
+            all &= i;
+            if i && !prev {
+                runs += 1;
+            }
+            prev = i;
+        }
+        let closed = !self.conn.is_boundary_vertex(vid);
+        if runs > 1 || (closed && all) || runs == 0 && !all {
+            Some(Violation::Ring)
+        } else {
+            None
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! The options and the result of [`crate::tile`].
+
+use crate::ids::{FaceId, TileId, VertexId};
+use crate::mesh::{MeshError, TriMesh};
+
+/// Which tiling algorithm to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    /// The paper's vertex-based tiling: tiles are unions of derived
+    /// neighbourhoods of vertices. Default.
+    #[default]
+    VertexBased,
+    /// The face-based tiling of Eck et al. (the paper's baseline; not yet
+    /// implemented: returns [`Error::Unsupported`]).
+    FaceBased,
+}
+
+/// Options of [`crate::tile`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Add farthest-point seeds until at least this many tiles exist; 0 gives
+    /// as few tiles as the conditions allow. Default: 0.
+    pub target_tiles: u32,
+    /// Seed of the random generator that places the first seed of each closed
+    /// component and the start of each boundary loop's seeds. The same seed
+    /// gives the same result on every run and machine. Default: 0.
+    pub seed: u64,
+    /// Condition (5): two adjacent cuts of a tile must together be longer than
+    /// this fraction of the tile's perimeter. 0 disables it. Default: 0.1.
+    pub cut_ratio: f64,
+    /// The tiling algorithm. Default: [`Method::VertexBased`].
+    pub method: Method,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            target_tiles: 0,
+            seed: 0,
+            cut_ratio: 0.1,
+            method: Method::VertexBased,
+        }
+    }
+}
+
+/// Where a vertex of the retriangulated mesh that is not an input vertex comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NewVertex {
+    /// Midpoint of the input edge joining these two vertices (smaller first).
+    EdgeMidpoint(VertexId, VertexId),
+    /// Centroid of this input triangle.
+    FaceCentroid(FaceId),
+}
+
+/// Statistics of one tile.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct TileStats {
+    /// Input vertices in the tile.
+    pub vertices: u32,
+    /// Triangles of the retriangulated mesh in the tile.
+    pub triangles: u32,
+    /// Length of the tile's border (cuts and mesh boundary).
+    pub perimeter: f64,
+    /// Number of cuts (borders shared with one other tile).
+    pub cuts: u32,
+    /// Number of distinct neighbouring tiles.
+    pub neighbours: u32,
+}
+
+/// Statistics of a run.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct RunStats {
+    /// Number of tiles.
+    pub tiles: u32,
+    /// Number of restarts of the growth (one per seed added after the first ones).
+    pub restarts: u32,
+    /// Connected components of the input (each is tiled on its own).
+    pub components: u32,
+    /// Boundary loops of the input.
+    pub boundary_loops: u32,
+    /// Input vertices in no triangle; they get no tile.
+    pub unreferenced_vertices: u32,
+    /// Seeds placed at the start: three per boundary loop, one per closed component.
+    pub seeds_initial: u32,
+    /// Farthest-point seeds added for `target_tiles`.
+    pub seeds_target: u32,
+    /// Seeds added because a vertex broke condition (1) (criterion (*)).
+    pub seeds_disk: u32,
+    /// Seeds added because a boundary vertex was nearest to an interior-seeded tile (2).
+    pub seeds_boundary_seed: u32,
+    /// Seeds added for condition (4): two tiles sharing several cuts, a cut
+    /// closing into a loop, or a tile meeting the boundary along several arcs.
+    pub seeds_cuts: u32,
+    /// Seeds added so that the base mesh is a simplicial surface (duplicate base
+    /// triangles, a cut from boundary to boundary, a base vertex with a bad link).
+    pub seeds_simplicial: u32,
+    /// Seeds added to repair condition (5).
+    pub seeds_cut_ratio: u32,
+    /// Pairs (tile, triple point) still failing condition (5) at the end.
+    pub cut_ratio_violations: u32,
+    /// Milliseconds spent validating and building connectivity.
+    pub ms_connectivity: f64,
+    /// Milliseconds spent growing tiles and repairing (all restarts).
+    pub ms_tiling: f64,
+    /// Milliseconds spent building the base mesh.
+    pub ms_base_mesh: f64,
+    /// Milliseconds spent retriangulating.
+    pub ms_retriangulate: f64,
+}
+
+/// The result of [`crate::tile`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tiling {
+    /// Tile of every input vertex; `INVALID` for vertices in no triangle.
+    pub vertex_tile: Vec<TileId>,
+    /// Seed vertex of every tile, by tile id.
+    pub tile_seed: Vec<VertexId>,
+    /// The Delaunay base mesh: vertex `i` stands for tile `i`, at its seed's
+    /// position; one triangle per triple point, oriented like the input triangle.
+    pub base: TriMesh,
+    /// For each base triangle, the input triangle holding its triple point.
+    pub base_face_source: Vec<FaceId>,
+    /// The retriangulated mesh: the input vertices first (same order, unmoved),
+    /// then edge midpoints, then face centroids; every triangle in one tile.
+    pub retriangulated: TriMesh,
+    /// Tile of every retriangulated triangle.
+    pub retriangulated_face_tile: Vec<TileId>,
+    /// Input triangle every retriangulated triangle lies in.
+    pub retriangulated_face_source: Vec<FaceId>,
+    /// Origin of every retriangulated vertex after the input ones.
+    pub new_vertex_source: Vec<NewVertex>,
+    /// Per-tile statistics, by tile id.
+    pub tile_stats: Vec<TileStats>,
+    /// Run statistics.
+    pub stats: RunStats,
+}
+
+/// Why [`crate::tile`] failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// The input is not a manifold triangle mesh.
+    InvalidMesh(MeshError),
+    /// An option has a value out of its range.
+    InvalidOption(String),
+    /// The requested feature is not available.
+    Unsupported(String),
+    /// A broken invariant: a bug in vtile. Please report it with the mesh.
+    Internal(String),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::InvalidMesh(e) => write!(f, "invalid mesh: {e}"),
+            Error::InvalidOption(m) => write!(f, "invalid option: {m}"),
+            Error::Unsupported(m) => write!(f, "unsupported: {m}"),
+            Error::Internal(m) => write!(f, "internal error (a bug in vtile): {m}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<MeshError> for Error {
+    fn from(e: MeshError) -> Self {
+        Error::InvalidMesh(e)
+    }
+}
