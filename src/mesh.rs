@@ -170,3 +170,34 @@ impl std::fmt::Display for MeshError {
 }
 
 impl std::error::Error for MeshError {}
+
+/// Validates `mesh` and builds its connectivity. Checks, in this order: empty
+/// mesh, index out of range, non-finite coordinate, repeated index, duplicate
+/// triangle, non-manifold edge, non-manifold vertex. Unreferenced vertices,
+/// several components, boundaries, any genus, inconsistent orientation and
+/// non-orientable surfaces are all valid.
+pub fn validate(mesh: &TriMesh) -> Result<crate::connectivity::Connectivity, MeshError> {
+    let nv = mesh.positions.len();
+    if nv == 0 || mesh.triangles.is_empty() {
+        return Err(MeshError::Empty { vertices: nv, triangles: mesh.triangles.len() });
+    }
+    let mut bad = mesh.triangles.iter().enumerate().filter_map(|(f, t)| {
+        t.iter().find(|&&i| i as usize >= nv).map(|&i| (f, i))
+    });
+    if let Some((f, index)) = bad.next() {
+        return Err(MeshError::IndexOutOfRange {
+            triangle: FaceId::from(f),
+            index,
+            vertex_count: nv,
+            count: 1 + bad.count(),
+        });
+    }
+    let mut nonfinite = mesh.positions.iter().enumerate().filter(|(_, p)| !p.is_finite());
+    if let Some((v, _)) = nonfinite.next() {
+        return Err(MeshError::NonFiniteCoordinate {
+            vertex: VertexId::from(v),
+            count: 1 + nonfinite.count(),
+        });
+    }
+    crate::connectivity::Connectivity::build(nv, &mesh.triangles)
+}

@@ -1,23 +1,453 @@
-//! Independent verifier (in progress).
-use crate::{mesh::TriMesh, tiling::Tiling};
-/// Result of [`verify`].
+//! The independent verifier: checks a [`Tiling`] from its outputs alone (the
+//! tile of each vertex, the seeds, the retriangulated mesh with its face tiles,
+//! the base mesh), never from the tiler's bookkeeping. Every test of the tiler
+//! and every CLI run calls it.
+//!
+//! Checked:
+//! - the outputs agree in size and with each other, and the retriangulated
+//!   mesh starts with the input vertices, unmoved, with the same topology;
+//! - in the retriangulated mesh every tile is a topological disk: connected,
+//!   Euler characteristic 1, one boundary loop, no pinched vertex;
+//! - at most three tiles meet at a point inside the mesh, two on its boundary;
+//! - two tiles share at most one cut, and every cut is an arc with two ends;
+//! - a tile touching the mesh boundary does so along one arc that holds its seed;
+//! - the base mesh is a manifold simplicial surface whose components have the
+//!   same Euler characteristics, boundary loops and orientability as the input's;
+//! - condition (5), when enabled: the count of failures matches the reported one.
+
+use crate::connectivity::Connectivity;
+use crate::ids::{TileId, VertexId};
+use crate::mesh::{validate, TriMesh};
+use crate::tiling::Tiling;
+use crate::topology;
+use std::collections::HashMap;
+
+/// What [`verify`] found.
 #[derive(Debug, Default, Clone)]
 pub struct Report {
-    /// Failures found.
+    /// Every failed check, as a sentence naming the elements.
     pub failures: Vec<String>,
+    /// Number of tiles.
+    pub tiles: usize,
+    /// Number of cuts.
+    pub cuts: usize,
+    /// Condition (5) failures found (clear ones; see [`Report::cut_ratio_borderline`]).
+    pub cut_ratio_violations: usize,
+    /// Condition (5) cases within rounding of the threshold.
+    pub cut_ratio_borderline: usize,
 }
+
 impl Report {
-    /// Whether nothing failed.
+    /// Whether every check passed.
     pub fn is_ok(&self) -> bool {
         self.failures.is_empty()
     }
-}
-impl std::fmt::Display for Report {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{:?}", self.failures)
+    fn fail(&mut self, msg: String) {
+        if self.failures.len() < 50 {
+            self.failures.push(msg);
+        }
     }
 }
-/// Checks `tiling` of `mesh` from its outputs alone.
-pub fn verify(_mesh: &TriMesh, _tiling: &Tiling, _cut_ratio: f64) -> Report {
-    Report::default()
+
+impl std::fmt::Display for Report {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.is_ok() {
+            write!(f, "verified: {} tiles, {} cuts", self.tiles, self.cuts)
+        } else {
+            write!(f, "verification failed: {}", self.failures.join("; "))
+        }
+    }
+}
+
+struct UnionFind(Vec<u32>);
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind((0..n as u32).collect())
+    }
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.0[x as usize] != x {
+            let p = self.0[x as usize];
+            self.0[x as usize] = self.0[p as usize];
+            x = p;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (a, b) = (self.find(a), self.find(b));
+        if a != b {
+            self.0[a.max(b) as usize] = a.min(b);
+        }
+    }
+}
+
+/// Checks `tiling` of `mesh`. `cut_ratio` is the condition (5) threshold the
+/// tiling was made with (0: not checked).
+pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
+    let mut r = Report { tiles: tiling.tile_seed.len(), ..Default::default() };
+    let conn_in = match validate(mesh) {
+        Ok(c) => c,
+        Err(e) => {
+            r.fail(format!("the input is not valid: {e}"));
+            return r;
+        }
+    };
+    let nv = mesh.positions.len();
+    let nt = tiling.tile_seed.len();
+    // Outputs agree in size and with each other.
+    if tiling.vertex_tile.len() != nv {
+        r.fail(format!("{} vertex tiles for {} vertices", tiling.vertex_tile.len(), nv));
+        return r;
+    }
+    for v in 0..nv {
+        let t = tiling.vertex_tile[v];
+        let unref = conn_in.is_unreferenced(VertexId::from(v));
+        if unref != !t.is_valid() || (t.is_valid() && t.idx() >= nt) {
+            r.fail(format!("vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"));
+        }
+    }
+    for (t, &s) in tiling.tile_seed.iter().enumerate() {
+        if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
+            r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
+        }
+    }
+    if !r.is_ok() {
+        return r;
+    }
+
+    let retri = &tiling.retriangulated;
+    if retri.positions.len() < nv || retri.positions[..nv] != mesh.positions[..] {
+        r.fail("the retriangulated mesh does not start with the input vertices, unmoved".into());
+        return r;
+    }
+    if tiling.retriangulated_face_tile.len() != retri.triangles.len()
+        || tiling.retriangulated_face_tile.iter().any(|t| t.idx() >= nt)
+    {
+        r.fail("retriangulated face tiles are missing or out of range".into());
+        return r;
+    }
+    let conn_r = match validate(retri) {
+        Ok(c) => c,
+        Err(e) => {
+            r.fail(format!("the retriangulated mesh is not valid: {e}"));
+            return r;
+        }
+    };
+    let ftile = &tiling.retriangulated_face_tile;
+    for (f, t) in retri.triangles.iter().enumerate() {
+        for &v in t {
+            if (v as usize) < nv && tiling.vertex_tile[v as usize] != ftile[f] {
+                r.fail(format!(
+                    "retriangulated triangle {f} is in tile {} but its corner {v} is in tile {}",
+                    ftile[f], tiling.vertex_tile[v as usize]
+                ));
+            }
+        }
+    }
+    let mut topo_in = topology::components(&conn_in);
+    let mut topo_r = topology::components(&conn_r);
+    topo_in.sort_unstable();
+    topo_r.sort_unstable();
+    if topo_in != topo_r {
+        r.fail(format!("the retriangulated mesh's topology {topo_r:?} differs from the input's {topo_in:?}"));
+    }
+    check_tiles(&mut r, retri, &conn_r, ftile, tiling, nt, cut_ratio);
+    check_base(&mut r, mesh, tiling, &topo_in);
+    r
+}
+
+fn edge_len(m: &TriMesh, a: VertexId, b: VertexId) -> f64 {
+    (m.positions[a.idx()] - m.positions[b.idx()]).length()
+}
+
+/// Disks, meeting points, cuts, boundary arcs and condition (5), in the
+/// retriangulated mesh.
+fn check_tiles(
+    r: &mut Report,
+    m: &TriMesh,
+    conn: &Connectivity,
+    ftile: &[TileId],
+    tiling: &Tiling,
+    nt: usize,
+    cut_ratio: f64,
+) {
+    let nv = conn.vertex_count();
+    // Per vertex: the tiles around it and whether each forms one fan.
+    let mut inc_offset = vec![0u32; nv + 1];
+    let mut inc_tile: Vec<TileId> = Vec::new();
+    let mut vcount = vec![0i64; nt];
+    let mut local: Vec<(TileId, u32)> = Vec::new();
+    for v in 0..nv {
+        let vid = VertexId::from(v);
+        inc_offset[v] = inc_tile.len() as u32;
+        local.clear();
+        let faces = conn.ring_faces(vid);
+        let valid: Vec<TileId> = faces.iter().filter(|f| f.is_valid()).map(|f| ftile[f.idx()]).collect();
+        let n = valid.len();
+        let open = conn.is_boundary_vertex(vid);
+        for i in 0..n {
+            let starts = if open { i == 0 || valid[i - 1] != valid[i] } else { valid[(i + n - 1) % n] != valid[i] };
+            match local.iter_mut().find(|(t, _)| *t == valid[i]) {
+                Some(e) => e.1 += starts as u32,
+                None => local.push((valid[i], starts as u32)),
+            }
+        }
+        if !open && local.len() == 1 {
+            local[0].1 = 1; // the whole ring in one tile
+        }
+        for &(t, runs) in &local {
+            if runs > 1 {
+                r.fail(format!("tile {t} is pinched at retriangulated vertex {v} ({runs} fans)"));
+            }
+            vcount[t.idx()] += 1;
+            inc_tile.push(t);
+        }
+        let limit = if open { 2 } else { 3 };
+        if local.len() > limit {
+            r.fail(format!(
+                "{} tiles meet at retriangulated vertex {v} ({} vertex; at most {limit} allowed)",
+                local.len(),
+                if open { "a boundary" } else { "an interior" }
+            ));
+        }
+    }
+    inc_offset[nv] = inc_tile.len() as u32;
+    let inc = |v: VertexId, t: TileId| -> u32 {
+        let (lo, hi) = (inc_offset[v.idx()] as usize, inc_offset[v.idx() + 1] as usize);
+        (lo..hi).find(|&i| inc_tile[i] == t).map(|i| i as u32).unwrap_or(u32::MAX)
+    };
+
+    // Edges: per tile counts; tile borders; connectivity of each tile's faces.
+    let mut ecount = vec![0i64; nt];
+    let mut fcount = vec![0i64; nt];
+    for t in ftile {
+        fcount[t.idx()] += 1;
+    }
+    let mut face_uf = UnionFind::new(conn.face_count());
+    let mut loop_uf = UnionFind::new(inc_tile.len());
+    let mut on_tile_border = vec![false; inc_tile.len()];
+    let mut perimeter = vec![0.0f64; nt];
+    // Border edges between two tiles, and mesh-boundary edges per tile.
+    let mut cut_edges: Vec<([TileId; 2], VertexId, VertexId, f64)> = Vec::new();
+    let mut bnd_edges: Vec<(TileId, VertexId, VertexId)> = Vec::new();
+    for e in 0..conn.edge_count() {
+        let e = crate::ids::EdgeId::from(e);
+        let [a, b] = conn.edge(e);
+        let [f1, f2] = conn.edge_faces(e);
+        let len = edge_len(m, a, b);
+        let mut border = |t: TileId, r: &mut Report| {
+            ecount[t.idx()] += 1;
+            let (ia, ib) = (inc(a, t), inc(b, t));
+            if ia == u32::MAX || ib == u32::MAX {
+                r.fail(format!("edge ({a}, {b}) of tile {t} has a corner outside it"));
+                return;
+            }
+            on_tile_border[ia as usize] = true;
+            on_tile_border[ib as usize] = true;
+            loop_uf.union(ia, ib);
+            perimeter[t.idx()] += len;
+        };
+        if !f2.is_valid() {
+            let t = ftile[f1.idx()];
+            border(t, r);
+            bnd_edges.push((t, a, b));
+        } else if ftile[f1.idx()] == ftile[f2.idx()] {
+            ecount[ftile[f1.idx()].idx()] += 1;
+            face_uf.union(f1.0, f2.0);
+        } else {
+            let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
+            border(t1, r);
+            border(t2, r);
+            cut_edges.push(([t1.min(t2), t1.max(t2)], a, b, len));
+        }
+    }
+    // Connected, Euler characteristic 1, one boundary loop.
+    let mut face_roots: Vec<Vec<u32>> = vec![Vec::new(); nt];
+    for f in 0..conn.face_count() {
+        let root = face_uf.find(f as u32);
+        face_roots[ftile[f].idx()].push(root);
+    }
+    let mut loops = vec![Vec::new(); nt];
+    for (i, &t) in inc_tile.iter().enumerate() {
+        if on_tile_border[i] {
+            loops[t.idx()].push(loop_uf.find(i as u32));
+        }
+    }
+    for t in 0..nt {
+        let fr = &mut face_roots[t];
+        fr.sort_unstable();
+        fr.dedup();
+        let lp = &mut loops[t];
+        lp.sort_unstable();
+        lp.dedup();
+        let chi = vcount[t] - ecount[t] + fcount[t];
+        if fcount[t] == 0 {
+            r.fail(format!("tile {t} has no triangle in the retriangulated mesh"));
+        } else if fr.len() != 1 || chi != 1 || lp.len() != 1 {
+            r.fail(format!(
+                "tile {t} is not a disk: {} pieces, Euler characteristic {chi}, {} boundary loops",
+                fr.len(),
+                lp.len()
+            ));
+        }
+    }
+
+    // Cuts: per pair, connected pieces of its border edges; each an arc.
+    cut_edges.sort_unstable_by(|x, y| x.0.cmp(&y.0));
+    let mut cut_of_edge: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut cut_len: Vec<f64> = Vec::new();
+    let mut cut_tiles: Vec<[TileId; 2]> = Vec::new();
+    for group in cut_edges.chunk_by(|x, y| x.0 == y.0) {
+        let pair = group[0].0;
+        let mut ids: HashMap<u32, u32> = HashMap::new();
+        let mut deg: Vec<u32> = Vec::new();
+        let mut id = |v: VertexId, deg: &mut Vec<u32>| -> u32 {
+            let n = ids.len() as u32;
+            let i = *ids.entry(v.0).or_insert(n);
+            if i as usize == deg.len() {
+                deg.push(0);
+            }
+            i
+        };
+        let mut ends = Vec::with_capacity(group.len());
+        for &(_, a, b, _) in group {
+            let (ia, ib) = (id(a, &mut deg), id(b, &mut deg));
+            deg[ia as usize] += 1;
+            deg[ib as usize] += 1;
+            ends.push((ia, ib));
+        }
+        let mut uf = UnionFind::new(deg.len());
+        for &(ia, ib) in &ends {
+            uf.union(ia, ib);
+        }
+        let mut roots: Vec<u32> = (0..deg.len() as u32).map(|i| uf.find(i)).collect();
+        let per_vertex_root = roots.clone();
+        roots.sort_unstable();
+        roots.dedup();
+        if roots.len() > 1 {
+            r.fail(format!("tiles {} and {} share {} cuts", pair[0], pair[1], roots.len()));
+        }
+        let first_cut = cut_len.len();
+        for root in &roots {
+            let d: Vec<u32> =
+                (0..deg.len()).filter(|&i| per_vertex_root[i] == *root).map(|i| deg[i]).collect();
+            let ones = d.iter().filter(|&&x| x == 1).count();
+            if d.iter().any(|&x| x > 2) || ones != 2 {
+                r.fail(format!(
+                    "a cut between tiles {} and {} is not an arc with two ends ({} ends{})",
+                    pair[0],
+                    pair[1],
+                    ones,
+                    if ones == 0 { ": it closes into a loop" } else { "" }
+                ));
+            }
+            cut_len.push(0.0);
+            cut_tiles.push(pair);
+        }
+        for &(_, a, b, len) in group {
+            let root = per_vertex_root[ids[&a.0] as usize];
+            let k = first_cut + roots.binary_search(&root).unwrap_or(0);
+            cut_len[k] += len;
+            cut_of_edge.insert((a.0.min(b.0), a.0.max(b.0)), k);
+        }
+    }
+    r.cuts = cut_len.len();
+
+    // Boundary: one arc per tile, holding its seed.
+    bnd_edges.sort_unstable_by_key(|x| x.0);
+    for group in bnd_edges.chunk_by(|x, y| x.0 == y.0) {
+        let t = group[0].0;
+        let mut deg: HashMap<u32, u32> = HashMap::new();
+        for &(_, a, b) in group {
+            *deg.entry(a.0).or_default() += 1;
+            *deg.entry(b.0).or_default() += 1;
+        }
+        let ones = deg.values().filter(|&&d| d == 1).count();
+        let arcs = ones / 2 + usize::from(ones == 0);
+        if ones != 2 {
+            r.fail(format!(
+                "tile {t} meets the mesh boundary along {arcs} {}",
+                if ones == 0 { "closed loop(s)" } else { "arcs" }
+            ));
+        }
+        let seed = tiling.tile_seed[t.idx()];
+        if !deg.contains_key(&seed.0) {
+            r.fail(format!("tile {t} meets the mesh boundary but its seed {seed} is not on it"));
+        }
+    }
+
+    // Condition (5): at every triple point, each tile's two cuts there.
+    if cut_ratio > 0.0 {
+        let ring_tiles = |v: VertexId| &inc_tile[inc_offset[v.idx()] as usize..inc_offset[v.idx() + 1] as usize];
+        for v in 0..nv {
+            let vid = VertexId::from(v);
+            if ring_tiles(vid).len() != 3 || conn.is_boundary_vertex(vid) {
+                continue;
+            }
+            let cuts: Vec<usize> = conn
+                .ring(vid)
+                .iter()
+                .filter_map(|&w| cut_of_edge.get(&(vid.0.min(w.0), vid.0.max(w.0))).copied())
+                .collect();
+            for &t in ring_tiles(vid) {
+                let mine: Vec<usize> = cuts.iter().copied().filter(|&c| cut_tiles[c].contains(&t)).collect();
+                if mine.len() != 2 {
+                    continue;
+                }
+                let ratio = (cut_len[mine[0]] + cut_len[mine[1]]) / perimeter[t.idx()];
+                if ratio <= cut_ratio * (1.0 - 1e-9) {
+                    r.cut_ratio_violations += 1;
+                } else if ratio <= cut_ratio * (1.0 + 1e-9) {
+                    r.cut_ratio_borderline += 1;
+                }
+            }
+        }
+        let reported = tiling.stats.cut_ratio_violations as usize;
+        if reported < r.cut_ratio_violations || reported > r.cut_ratio_violations + r.cut_ratio_borderline {
+            r.fail(format!(
+                "{} condition (5) failures found, {} reported",
+                r.cut_ratio_violations, reported
+            ));
+        }
+    }
+}
+
+/// The base mesh: a manifold simplicial surface like the input.
+fn check_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, topo_in: &[topology::ComponentTopology]) {
+    let base = &tiling.base;
+    let nt = tiling.tile_seed.len();
+    if base.positions.len() != nt {
+        r.fail(format!("the base mesh has {} vertices for {} tiles", base.positions.len(), nt));
+        return;
+    }
+    for (t, &s) in tiling.tile_seed.iter().enumerate() {
+        if base.positions[t] != mesh.positions[s.idx()] {
+            r.fail(format!("base vertex {t} is not at its seed {s}"));
+        }
+    }
+    if tiling.base_face_source.len() != base.triangles.len() {
+        r.fail("the base mesh's face sources are missing".into());
+        return;
+    }
+    for (i, (bt, f)) in base.triangles.iter().zip(&tiling.base_face_source).enumerate() {
+        let t = mesh.triangles.get(f.idx()).copied().unwrap_or([u32::MAX; 3]);
+        let tiles = t.map(|v| tiling.vertex_tile.get(v as usize).map_or(u32::MAX, |t| t.0));
+        if &tiles != bt {
+            r.fail(format!("base triangle {i} is not the triple point of input triangle {f}"));
+        }
+    }
+    let conn_b = match validate(base) {
+        Ok(c) => c,
+        Err(e) => {
+            r.fail(format!("the base mesh is not a manifold simplicial surface: {e}"));
+            return;
+        }
+    };
+    if let Some(t) = (0..nt).find(|&t| conn_b.is_unreferenced(VertexId::from(t))) {
+        r.fail(format!("base vertex {t} is in no base triangle"));
+    }
+    let mut topo_b = topology::components(&conn_b);
+    topo_b.sort_unstable();
+    if topo_b != topo_in {
+        r.fail(format!("the base mesh's topology {topo_b:?} differs from the input's {topo_in:?}"));
+    }
 }

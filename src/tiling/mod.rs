@@ -1,20 +1,549 @@
-//! The tiler: seeds, growth with restarts, and the post-growth repairs.
+//! The tiler: initial seeds, growth with restarts, and the post-growth repairs.
+//!
+//! # The loop
+//!
+//! 1. Seeds: three roughly equidistant on every boundary loop, one random
+//!    vertex in every closed component, then (for `target_tiles`) the vertex
+//!    farthest from all seeds, until there are enough.
+//! 2. Growth ([`growth`]): vertices join their nearest tile in Dijkstra order;
+//!    the first vertex that would break condition (1) (criterion (*)) or (2)
+//!    becomes a seed, and growth restarts.
+//! 3. When growth completes, the borders ([`borders`]) are checked: condition
+//!    (4) (two tiles share at most one cut, a cut has two ends, a tile meets
+//!    the mesh boundary along at most one arc) and that the base mesh is a
+//!    simplicial surface (no two triple points on the same three tiles, no cut
+//!    from boundary to boundary, every base vertex's link one cycle or path).
+//!    The worst violation gets one new seed near its middle; growth restarts.
+//! 4. Condition (5), a quality criterion, is repaired the same way while a
+//!    new seed can help, within a budget, so that it never inflates the tile
+//!    count unboundedly; the violations left are reported.
+//!
+//! One seed is added per restart, as in the paper: batching seeds costs many
+//! more tiles. Restarts are cheap instead: [`growth::Growth`] updates only the
+//! region a new seed changes.
+//!
+//! # Termination
+//!
+//! Every repair makes a vertex a seed that was not one (near the violation if
+//! possible, else any non-seed vertex of the offending tiles, else any non-seed
+//! vertex of the component), so there are at most as many restarts as
+//! vertices. When every vertex of a component is a seed, each tile is the
+//! derived neighbourhood of one vertex: a disk; a boundary vertex's tile has a
+//! boundary seed; two tiles share exactly the cut around their common edge; a
+//! tile meets the boundary along the one arc through its vertex; and the base
+//! mesh is the component itself, a simplicial surface. So no check can fail
+//! then, and the loop ends. `tests/tiling.rs` checks this extreme case.
+
+pub mod borders;
 pub mod growth;
 mod types;
 pub use types::*;
 
+use crate::connectivity::Connectivity;
+use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
+use borders::{Borders, Cut};
+use glam::DVec3;
+use growth::{Growth, Violation};
+use std::time::Instant;
 
 /// Tiles `mesh` (see the crate documentation).
 pub fn tile(mesh: &TriMesh, options: &Options) -> Result<Tiling, Error> {
     tile_with_progress(mesh, options, &mut |_, _| {})
 }
 
+/// Edge length of every flat ring entry of `conn`.
+pub fn ring_weights(conn: &Connectivity, pos: &[DVec3]) -> Vec<f64> {
+    let offs = conn.ring_offsets();
+    let ring = conn.ring_vertices_flat();
+    let mut w = vec![0.0; ring.len()];
+    for v in 0..conn.vertex_count() {
+        for k in offs[v] as usize..offs[v + 1] as usize {
+            w[k] = (pos[v] - pos[ring[k].idx()]).length();
+        }
+    }
+    w
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
 /// [`tile`], reporting progress as (fraction in 0..=1, stage name).
 pub fn tile_with_progress(
-    _mesh: &TriMesh,
-    _options: &Options,
-    _progress: &mut dyn FnMut(f32, &str),
+    mesh: &TriMesh,
+    options: &Options,
+    progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
-    Err(Error::Unsupported("not yet".into()))
+    if !(options.cut_ratio.is_finite() && (0.0..1.0).contains(&options.cut_ratio)) {
+        return Err(Error::InvalidOption(format!(
+            "cut_ratio must be in [0, 1), got {}",
+            options.cut_ratio
+        )));
+    }
+    if options.method == Method::FaceBased {
+        return Err(Error::Unsupported(
+            "the face-based method of Eck et al. is not implemented yet; use the vertex-based method".into(),
+        ));
+    }
+    progress(0.0, "validating");
+    let t0 = Instant::now();
+    let conn = crate::mesh::validate(mesh)?;
+    let mut stats = RunStats {
+        components: conn.component_count() as u32,
+        boundary_loops: conn.boundary_loops().len() as u32,
+        unreferenced_vertices: (0..conn.vertex_count())
+            .filter(|&v| conn.is_unreferenced(VertexId::from(v)))
+            .count() as u32,
+        ms_connectivity: ms(t0),
+        ..Default::default()
+    };
+    progress(0.05, "growing tiles");
+    let t1 = Instant::now();
+    let weights = ring_weights(&conn, &mesh.positions);
+    let mut tiler = Tiler::new(&conn, &mesh.positions, &weights, options);
+    tiler.run(&mut stats, progress)?;
+    stats.ms_tiling = ms(t1);
+    let labels = tiler.growth.labels().to_vec();
+    let seeds = tiler.growth.seeds().to_vec();
+    let borders = tiler.final_borders.take().unwrap_or_default();
+    drop(tiler);
+
+    progress(0.9, "building the base mesh");
+    let t2 = Instant::now();
+    let (base, base_face_source) = crate::base_mesh::build(&conn, &mesh.positions, &labels, &seeds);
+    stats.ms_base_mesh = ms(t2);
+    progress(0.95, "retriangulating");
+    let t3 = Instant::now();
+    let retri = crate::retriangulate::build(&conn, &mesh.positions, &labels);
+    stats.ms_retriangulate = ms(t3);
+
+    let tile_stats = tile_statistics(&labels, seeds.len(), &borders, &retri.face_tile);
+    stats.tiles = seeds.len() as u32;
+    progress(1.0, "done");
+    Ok(Tiling {
+        vertex_tile: labels,
+        tile_seed: seeds,
+        base,
+        base_face_source,
+        retriangulated: retri.mesh,
+        retriangulated_face_tile: retri.face_tile,
+        retriangulated_face_source: retri.face_source,
+        new_vertex_source: retri.new_vertex_source,
+        tile_stats,
+        stats,
+    })
+}
+
+fn tile_statistics(labels: &[TileId], tiles: usize, b: &Borders, face_tile: &[TileId]) -> Vec<TileStats> {
+    let mut st = vec![TileStats::default(); tiles];
+    for l in labels.iter().filter(|l| l.is_valid()) {
+        st[l.idx()].vertices += 1;
+    }
+    for t in face_tile {
+        st[t.idx()].triangles += 1;
+    }
+    let mut nbrs: Vec<Vec<TileId>> = vec![Vec::new(); tiles];
+    for c in &b.cuts {
+        for (i, &t) in c.tiles.iter().enumerate() {
+            st[t.idx()].cuts += 1;
+            st[t.idx()].perimeter += c.length;
+            nbrs[t.idx()].push(c.tiles[1 - i]);
+        }
+    }
+    for (t, s) in st.iter_mut().enumerate() {
+        s.perimeter += b.boundary_length.get(t).copied().unwrap_or(0.0);
+        let n = &mut nbrs[t];
+        n.sort_unstable();
+        n.dedup();
+        s.neighbours = n.len() as u32;
+    }
+    st
+}
+
+/// SplitMix64: a tiny, portable, seeded generator (same numbers everywhere).
+struct SplitMix64(u64);
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// Why a seed is added after growth completed.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Repair {
+    Cuts,
+    Simplicial,
+}
+
+struct Tiler<'a> {
+    conn: &'a Connectivity,
+    pos: &'a [DVec3],
+    growth: Growth<'a>,
+    options: &'a Options,
+    /// Faces with corners in more than one tile, and each face's slot in it.
+    border_faces: Vec<FaceId>,
+    border_slot: Vec<u32>,
+    visited: Vec<u8>,
+    final_borders: Option<Borders>,
+}
+
+impl<'a> Tiler<'a> {
+    fn new(conn: &'a Connectivity, pos: &'a [DVec3], weights: &'a [f64], options: &'a Options) -> Self {
+        Tiler {
+            conn,
+            pos,
+            growth: Growth::new(conn, weights),
+            options,
+            border_faces: Vec::new(),
+            border_slot: vec![u32::MAX; conn.face_count()],
+            visited: vec![0; conn.face_count()],
+            final_borders: None,
+        }
+    }
+
+    fn add_seeds(&mut self, seeds: &[VertexId]) {
+        self.growth.add_seeds(seeds);
+        let conn = self.conn;
+        let labels = self.growth.labels();
+        for &v in self.growth.relabelled() {
+            for &f in conn.ring_faces(v) {
+                if !f.is_valid() {
+                    continue;
+                }
+                let is = borders::is_border_face(conn, labels, f);
+                let slot = self.border_slot[f.idx()];
+                if is && slot == u32::MAX {
+                    self.border_slot[f.idx()] = self.border_faces.len() as u32;
+                    self.border_faces.push(f);
+                } else if !is && slot != u32::MAX {
+                    let last = *self.border_faces.last().expect("non-empty");
+                    self.border_faces.swap_remove(slot as usize);
+                    if last != f {
+                        self.border_slot[last.idx()] = slot;
+                    }
+                    self.border_slot[f.idx()] = u32::MAX;
+                }
+            }
+        }
+    }
+
+    fn initial_seeds(&self) -> Vec<VertexId> {
+        let conn = self.conn;
+        let mut rng = SplitMix64(self.options.seed);
+        let nc = conn.component_count();
+        let mut has_boundary = vec![false; nc];
+        let mut seeds = Vec::new();
+        for lp in conn.boundary_loops() {
+            has_boundary[conn.vertex_component(lp[0]).idx()] = true;
+            let n = lp.len();
+            let s0 = rng.below(n);
+            let at = |k: usize| lp[(s0 + k) % n];
+            let mut cum = vec![0.0; n + 1];
+            for k in 0..n {
+                cum[k + 1] = cum[k] + (self.pos[at(k).idx()] - self.pos[at(k + 1).idx()]).length();
+            }
+            let total = cum[n];
+            let index_at = |x: f64| (0..n).find(|&k| cum[k] >= x).unwrap_or(n - 1);
+            let i1 = index_at(total / 3.0).clamp(1, n - 2);
+            let i2 = index_at(2.0 * total / 3.0).clamp(i1 + 1, n - 1);
+            seeds.extend([at(0), at(i1), at(i2)]);
+        }
+        let mut comp_size = vec![0usize; nc];
+        for v in 0..conn.vertex_count() {
+            let c = conn.vertex_component(VertexId::from(v));
+            if c.is_valid() {
+                comp_size[c.idx()] += 1;
+            }
+        }
+        let mut pick: Vec<usize> = (0..nc)
+            .map(|c| if has_boundary[c] { usize::MAX } else { rng.below(comp_size[c]) })
+            .collect();
+        for v in 0..conn.vertex_count() {
+            let c = conn.vertex_component(VertexId::from(v));
+            if !c.is_valid() || pick[c.idx()] == usize::MAX {
+                continue;
+            }
+            if pick[c.idx()] == 0 {
+                seeds.push(VertexId::from(v));
+                pick[c.idx()] = usize::MAX;
+            } else {
+                pick[c.idx()] -= 1;
+            }
+        }
+        seeds
+    }
+
+    fn run(&mut self, stats: &mut RunStats, progress: &mut dyn FnMut(f32, &str)) -> Result<(), Error> {
+        let initial = self.initial_seeds();
+        stats.seeds_initial = initial.len() as u32;
+        self.add_seeds(&initial);
+        if self.options.target_tiles as usize > self.growth.seeds().len() {
+            self.growth.track_farthest(true);
+            while self.growth.seeds().len() < self.options.target_tiles as usize {
+                let Some(v) = self.growth.farthest_non_seed() else { break };
+                self.add_seeds(&[v]);
+                stats.seeds_target += 1;
+            }
+            self.growth.track_farthest(false);
+        }
+        let mut budget_5: Option<usize> = None;
+        let mut last_report = Instant::now();
+        loop {
+            if last_report.elapsed().as_millis() > 100 {
+                last_report = Instant::now();
+                let r = stats.restarts as f32;
+                progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles");
+            }
+            if let Some((v, why)) = self.growth.first_violation() {
+                match why {
+                    Violation::Ring => stats.seeds_disk += 1,
+                    Violation::Boundary => stats.seeds_boundary_seed += 1,
+                }
+                stats.restarts += 1;
+                self.add_seeds(&[v]);
+                continue;
+            }
+            let b = Borders::compute(
+                self.conn,
+                self.pos,
+                self.growth.labels(),
+                self.growth.seeds().len(),
+                &self.border_faces,
+                &mut self.visited,
+            );
+            if let Some((v, why)) = self.check_borders(&b)? {
+                match why {
+                    Repair::Cuts => stats.seeds_cuts += 1,
+                    Repair::Simplicial => stats.seeds_simplicial += 1,
+                }
+                stats.restarts += 1;
+                self.add_seeds(&[v]);
+                continue;
+            }
+            let ratio = self.options.cut_ratio;
+            let violations = if ratio > 0.0 { self.cut_ratio_violations(&b, ratio) } else { Vec::new() };
+            let budget = budget_5.get_or_insert(self.growth.seeds().len() / 4 + 2);
+            if *budget > 0 {
+                if let Some(&(_, v)) = violations.iter().find(|(_, v)| v.is_valid()) {
+                    *budget -= 1;
+                    stats.seeds_cut_ratio += 1;
+                    stats.restarts += 1;
+                    self.add_seeds(&[v]);
+                    continue;
+                }
+            }
+            stats.cut_ratio_violations = violations.len() as u32;
+            self.final_borders = Some(b);
+            return Ok(());
+        }
+    }
+
+    /// Condition (5) failures, worst first, each with the vertex to seed for it
+    /// (`INVALID` where no new seed can help).
+    fn cut_ratio_violations(&self, b: &Borders, ratio: f64) -> Vec<(f64, VertexId)> {
+        let tiles = self.growth.seeds().len();
+        let mut perimeter = b.boundary_length.clone();
+        perimeter.resize(tiles, 0.0);
+        for c in &b.cuts {
+            perimeter[c.tiles[0].idx()] += c.length;
+            perimeter[c.tiles[1].idx()] += c.length;
+        }
+        let labels = self.growth.labels();
+        let mut out = Vec::new();
+        for (f, cuts) in &b.triples {
+            let corners = self.conn.face(*f);
+            for k in 0..3 {
+                let (c1, c2) = (cuts[(k + 1) % 3], cuts[(k + 2) % 3]);
+                if c1 == usize::MAX || c2 == usize::MAX {
+                    continue;
+                }
+                let t = labels[corners[k].idx()];
+                let sum = b.cuts[c1].length + b.cuts[c2].length;
+                let p = perimeter[t.idx()];
+                if sum <= ratio * p {
+                    let v = corners[k];
+                    let v = if self.growth.is_seed(v) { VertexId::INVALID } else { v };
+                    out.push((sum / p, v));
+                }
+            }
+        }
+        out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        out
+    }
+
+    /// The worst violation of (4) or of the base mesh being a simplicial
+    /// surface, and the vertex to seed for it.
+    fn check_borders(&self, b: &Borders) -> Result<Option<(VertexId, Repair)>, Error> {
+        let longest = |it: &mut dyn Iterator<Item = usize>| -> Option<usize> {
+            it.max_by(|&x, &y| b.cuts[x].length.total_cmp(&b.cuts[y].length).then(y.cmp(&x)))
+        };
+        // A cut that closes into a loop.
+        if let Some(c) = longest(&mut (0..b.cuts.len()).filter(|&c| b.cuts[c].ends.is_none())) {
+            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Cuts)));
+        }
+        // Two tiles sharing more than one cut.
+        let mut by_pair: Vec<usize> = (0..b.cuts.len()).collect();
+        by_pair.sort_unstable_by_key(|&c| (b.cuts[c].tiles, c));
+        let mut offending = Vec::new();
+        for w in by_pair.chunk_by(|&x, &y| b.cuts[x].tiles == b.cuts[y].tiles) {
+            if w.len() > 1 {
+                offending.extend_from_slice(w);
+            }
+        }
+        if let Some(c) = longest(&mut offending.into_iter()) {
+            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Cuts)));
+        }
+        // A tile meeting the boundary along several arcs (or a whole loop).
+        let loops = self.conn.boundary_loops();
+        let mut worst: Option<(usize, VertexId)> = None;
+        for (t, arcs) in b.boundary_arcs.iter().enumerate() {
+            let whole = arcs.len() == 1 && arcs[0].2 == loops[arcs[0].0].len();
+            if arcs.len() < 2 && !whole {
+                continue;
+            }
+            let seed = self.growth.seeds()[t];
+            for &(li, start, len) in arcs {
+                let lp = &loops[li];
+                let verts = (0..len).map(|k| lp[(start + k) % lp.len()]);
+                if verts.clone().any(|v| v == seed) && !whole {
+                    continue;
+                }
+                // The arc's middle vertex that is not a seed.
+                let mid = (0..len)
+                    .map(|k| (len / 2 + k) % len)
+                    .map(|k| lp[(start + k) % lp.len()])
+                    .find(|&v| !self.growth.is_seed(v));
+                if let Some(v) = mid {
+                    if worst.is_none_or(|(l, _)| len > l) {
+                        worst = Some((len, v));
+                    }
+                }
+            }
+        }
+        if let Some((_, v)) = worst {
+            return Ok(Some((v, Repair::Cuts)));
+        }
+        // A cut from boundary to boundary: an edge of the base mesh in no triangle.
+        let b2b = (0..b.cuts.len()).filter(|&c| {
+            matches!(b.cuts[c].ends, Some([borders::CutEnd::Boundary(_), borders::CutEnd::Boundary(_)]))
+        });
+        if let Some(c) = longest(&mut b2b.into_iter()) {
+            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Simplicial)));
+        }
+        // Two triple points on the same three tiles: a doubled base triangle.
+        let labels = self.growth.labels();
+        let mut keyed: Vec<([TileId; 3], usize)> = b
+            .triples
+            .iter()
+            .enumerate()
+            .map(|(i, (f, _))| {
+                let [x, y, z] = self.conn.face(*f);
+                let mut k = [labels[x.idx()], labels[y.idx()], labels[z.idx()]];
+                k.sort_unstable();
+                (k, i)
+            })
+            .collect();
+        keyed.sort_unstable();
+        let mut dup_cuts = Vec::new();
+        for w in keyed.chunk_by(|x, y| x.0 == y.0) {
+            if w.len() > 1 {
+                for &(_, i) in w {
+                    dup_cuts.extend(b.triples[i].1.iter().copied().filter(|&c| c != usize::MAX));
+                }
+            }
+        }
+        if let Some(c) = longest(&mut dup_cuts.into_iter()) {
+            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Simplicial)));
+        }
+        // The base mesh itself: every tile in a triangle, manifold links.
+        let tiles = self.growth.seeds().len();
+        let tris: Vec<[u32; 3]> = keyed.iter().map(|(k, _)| [k[0].0, k[1].0, k[2].0]).collect();
+        let mut used = vec![false; tiles];
+        for t in &tris {
+            for &x in t {
+                used[x as usize] = true;
+            }
+        }
+        if let Some(t) = (0..tiles).find(|&t| !used[t]) {
+            let t = TileId::from(t);
+            return self.seed_in_tiles(&[t]).map(|v| Some((v, Repair::Simplicial)));
+        }
+        let bad_tiles: Vec<TileId> = match Connectivity::build(tiles, &tris) {
+            Ok(_) => return Ok(None),
+            Err(crate::mesh::MeshError::NonManifoldVertex { vertex, .. }) => vec![TileId(vertex.0)],
+            Err(crate::mesh::MeshError::NonManifoldEdge { edge, .. }) => vec![TileId(edge.0 .0), TileId(edge.1 .0)],
+            Err(e) => return Err(Error::Internal(format!("base mesh check: {e}"))),
+        };
+        let of_bad = (0..b.cuts.len()).filter(|&c| b.cuts[c].tiles.iter().any(|t| bad_tiles.contains(t)));
+        match longest(&mut of_bad.into_iter()) {
+            Some(c) => self.seed_on_cut(b, c),
+            None => self.seed_in_tiles(&bad_tiles),
+        }
+        .map(|v| Some((v, Repair::Simplicial)))
+    }
+
+    /// A non-seed vertex near the middle of cut `c`.
+    fn seed_on_cut(&self, b: &Borders, c: usize) -> Result<VertexId, Error> {
+        let cut: &Cut = &b.cuts[c];
+        let segs = &b.segments[cut.segments.clone()];
+        let n = segs.len();
+        // The segment where half the length is reached.
+        let mut acc = 0.0;
+        let mut mid = 0;
+        for (i, &(f, e)) in segs.iter().enumerate() {
+            let [x, y] = self.conn.edge(e);
+            let m = (self.pos[x.idx()] + self.pos[y.idx()]) * 0.5;
+            let [p, q, r] = self.conn.face(f);
+            let cen = (self.pos[p.idx()] + self.pos[q.idx()] + self.pos[r.idx()]) / 3.0;
+            acc += (m - cen).length();
+            if acc >= 0.5 * cut.length {
+                mid = i;
+                break;
+            }
+        }
+        for d in 0..n {
+            for i in [mid + d, mid + n - d] {
+                let (_, e) = segs[i % n];
+                let [x, y] = self.conn.edge(e);
+                let cands = if self.growth.dist(x) >= self.growth.dist(y) { [x, y] } else { [y, x] };
+                if let Some(&v) = cands.iter().find(|&&v| !self.growth.is_seed(v)) {
+                    return Ok(v);
+                }
+            }
+        }
+        self.seed_in_tiles(&cut.tiles)
+    }
+
+    /// The non-seed vertex of `tiles` farthest from its seed; failing that,
+    /// of their components.
+    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
+        let labels = self.growth.labels();
+        let n = self.conn.vertex_count();
+        let best = |pred: &dyn Fn(usize) -> bool| {
+            (0..n)
+                .filter(|&v| pred(v) && !self.growth.is_seed(VertexId::from(v)))
+                .max_by(|&a, &b| {
+                    self.growth.dist(VertexId::from(a)).total_cmp(&self.growth.dist(VertexId::from(b))).then(b.cmp(&a))
+                })
+                .map(VertexId::from)
+        };
+        if let Some(v) = best(&|v| tiles.contains(&labels[v])) {
+            return Ok(v);
+        }
+        let comps: Vec<_> =
+            tiles.iter().map(|t| self.conn.vertex_component(self.growth.seeds()[t.idx()])).collect();
+        best(&|v| comps.contains(&self.conn.vertex_component(VertexId::from(v)))).ok_or_else(|| {
+            Error::Internal(format!(
+                "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
+            ))
+        })
+    }
 }
