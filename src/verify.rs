@@ -390,7 +390,7 @@ fn check_tiles(
                 .collect();
             for &t in ring_tiles(vid) {
                 let mine: Vec<usize> = cuts.iter().copied().filter(|&c| cut_tiles[c].contains(&t)).collect();
-                if mine.len() != 2 {
+                if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
                     continue;
                 }
                 let ratio = (cut_len[mine[0]] + cut_len[mine[1]]) / perimeter[t.idx()];

@@ -368,7 +368,8 @@ impl<'a> Tiler<'a> {
                 let t = labels[corners[k].idx()];
                 let sum = b.cuts[c1].length + b.cuts[c2].length;
                 let p = perimeter[t.idx()];
-                if sum <= ratio * p {
+                // Zero-length borders (all vertices at one point) cannot be judged.
+                if p > 0.0 && sum <= ratio * p {
                     let v = corners[k];
                     let v = if self.growth.is_seed(v) { VertexId::INVALID } else { v };
                     out.push((sum / p, v));

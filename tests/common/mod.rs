@@ -1,0 +1,111 @@
+//! Shared by the integration tests: tile, then verify from the outputs alone.
+#![allow(dead_code)]
+
+use vtile::{shapes, tile, verify, Options, Tiling, TriMesh};
+
+/// Tiles `mesh` with `options` and asserts that the verifier accepts the result.
+pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
+    let t = tile(mesh, options).unwrap_or_else(|e| panic!("{name}: tiling failed: {e}"));
+    let report = verify::verify(mesh, &t, options.cut_ratio);
+    assert!(report.is_ok(), "{name} ({options:?}): {report}");
+    assert_eq!(t.stats.tiles as usize, t.tile_seed.len());
+    t
+}
+
+/// Everything of a result but the timings.
+pub fn same_output(a: &Tiling, b: &Tiling) -> bool {
+    a.vertex_tile == b.vertex_tile
+        && a.tile_seed == b.tile_seed
+        && a.base == b.base
+        && a.retriangulated == b.retriangulated
+        && a.retriangulated_face_tile == b.retriangulated_face_tile
+        && a.new_vertex_source == b.new_vertex_source
+        && a.tile_stats == b.tile_stats
+        && a.stats.restarts == b.stats.restarts
+}
+
+/// SplitMix64, for seeded random test cases.
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    pub fn range(&mut self, lo: u32, hi: u32) -> u32 {
+        lo + self.below((hi - lo + 1) as u64) as u32
+    }
+}
+
+/// A random small mesh from every generated family, and its name.
+pub fn random_mesh(rng: &mut Rng) -> (String, TriMesh) {
+    let k = rng.below(16);
+    let (name, m) = match k {
+        0 => ("icosphere".to_string(), shapes::icosphere(rng.range(0, 3))),
+        1 => {
+            let (r, s) = (rng.range(3, 14), rng.range(3, 24));
+            (format!("uv_sphere({r},{s})"), shapes::uv_sphere(r, s))
+        }
+        2 => {
+            let (a, b) = (rng.range(6, 40), rng.range(3, 16));
+            (format!("torus({a},{b})"), shapes::torus(a, b, 1.0, 0.2 + 0.5 * rng.below(100) as f64 / 100.0))
+        }
+        3 => {
+            let (g, r) = (rng.range(2, 5), rng.range(1, 3));
+            (format!("genus({g},{r})"), shapes::genus(g, r))
+        }
+        4 => {
+            let (r, s) = (rng.range(1, 10), rng.range(3, 30));
+            (format!("disc({r},{s})"), shapes::disc(r, s))
+        }
+        5 => {
+            let (r, s) = (rng.range(1, 8), rng.range(3, 30));
+            (format!("annulus({r},{s})"), shapes::annulus(r, s, 0.3, 1.0))
+        }
+        6 => {
+            let h = rng.range(1, 9);
+            (format!("disc_with_holes({h})"), shapes::disc_with_holes(h))
+        }
+        7 => {
+            let (s, r) = (rng.range(3, 30), rng.range(1, 12));
+            (format!("cylinder({s},{r})"), shapes::cylinder(s, r))
+        }
+        8 => {
+            let (l, w) = (rng.range(1, 80), rng.range(1, 3));
+            (format!("strip({l},{w})"), shapes::strip(l, w))
+        }
+        9 => {
+            let (s, w) = (rng.range(6, 60), rng.range(1, 5));
+            (format!("moebius({s},{w})"), shapes::moebius(s, w))
+        }
+        10 => {
+            let (u, v) = (rng.range(6, 40), rng.range(6, 24));
+            (format!("klein_bottle({u},{v})"), shapes::klein_bottle(u, v))
+        }
+        11 => ("tetrahedron".to_string(), shapes::tetrahedron()),
+        12 => ("single_triangle".to_string(), shapes::single_triangle()),
+        13 => ("eck_failure".to_string(), shapes::eck_failure()),
+        14 => {
+            let mut m = shapes::torus(rng.range(6, 20), rng.range(3, 8), 1.0, 0.3);
+            m.append(&shapes::disc(rng.range(1, 5), rng.range(3, 12)));
+            m.append(&shapes::icosphere(rng.range(0, 2)));
+            ("torus+disc+icosphere".to_string(), m)
+        }
+        _ => {
+            let (nx, ny) = (rng.range(2, 20), rng.range(2, 20));
+            (format!("grid({nx},{ny})"), shapes::grid_with_holes(nx, ny, &[]))
+        }
+    };
+    if rng.below(2) == 0 {
+        let amount = rng.below(40) as f64 / 100.0;
+        let s = rng.next();
+        (format!("jitter({name}, {amount})"), shapes::jitter(&m, amount, s))
+    } else {
+        (name, m)
+    }
+}

@@ -1,0 +1,239 @@
+//! The tiler on generated meshes; every result goes through the verifier.
+mod common;
+use common::{check, random_mesh, same_output, Rng};
+use vtile::tiling::growth::Growth;
+use vtile::tiling::ring_weights;
+use vtile::{mesh::validate, shapes, tile, Error, MeshError, Options, TileId, TriMesh, VertexId};
+
+fn families() -> Vec<(&'static str, TriMesh)> {
+    let mut several = shapes::torus(24, 10, 1.0, 0.3);
+    several.append(&shapes::disc(4, 16));
+    several.append(&shapes::moebius(30, 3));
+    several.append(&shapes::tetrahedron());
+    vec![
+        ("icosphere(3)", shapes::icosphere(3)),
+        ("uv_sphere(12,40)", shapes::uv_sphere(12, 40)),
+        ("torus(48,24)", shapes::torus(48, 24, 1.0, 0.4)),
+        ("thin torus(80,6)", shapes::torus(80, 6, 1.0, 0.05)),
+        ("genus(2,3)", shapes::genus(2, 3)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("genus(4,2)", shapes::genus(4, 2)),
+        ("genus(5,2)", shapes::genus(5, 2)),
+        ("disc(10,32)", shapes::disc(10, 32)),
+        ("annulus(6,40)", shapes::annulus(6, 40, 0.3, 1.0)),
+        ("disc_with_holes(12)", shapes::disc_with_holes(12)),
+        ("cylinder(30,20)", shapes::cylinder(30, 20)),
+        ("strip(200,1)", shapes::strip(200, 1)),
+        ("strip(60,3)", shapes::strip(60, 3)),
+        ("moebius(80,4)", shapes::moebius(80, 4)),
+        ("klein_bottle(40,20)", shapes::klein_bottle(40, 20)),
+        ("several components", several),
+        ("single_triangle", shapes::single_triangle()),
+        ("tetrahedron", shapes::tetrahedron()),
+        ("eck_failure", shapes::eck_failure()),
+        ("demo", shapes::demo()),
+    ]
+}
+
+#[test]
+fn every_family_verifies_with_and_without_condition_5() {
+    for (name, m) in families() {
+        for cut_ratio in [0.0, 0.1] {
+            let t = check(name, &m, &Options { cut_ratio, ..Default::default() });
+            assert!(t.stats.tiles >= 3, "{name}: {} tiles", t.stats.tiles);
+        }
+    }
+}
+
+#[test]
+fn random_meshes_seeds_targets_and_jitter() {
+    let mut rng = Rng(20261212);
+    for case in 0..300 {
+        let (name, m) = random_mesh(&mut rng);
+        let opts = Options {
+            seed: rng.next(),
+            target_tiles: if rng.below(2) == 0 { 0 } else { rng.range(1, 40) },
+            cut_ratio: [0.0, 0.1, 0.2][rng.below(3) as usize],
+            ..Default::default()
+        };
+        let t = check(&format!("case {case}: {name}"), &m, &opts);
+        let referenced = (0..m.positions.len()).filter(|&v| t.vertex_tile[v].is_valid()).count() as u32;
+        assert!(t.stats.tiles >= opts.target_tiles.min(referenced), "case {case}: {name}: target not reached");
+    }
+}
+
+#[test]
+fn same_seed_same_output_and_other_seeds_differ() {
+    let m = shapes::genus(2, 3);
+    for seed in [0u64, 1, 77] {
+        let o = Options { seed, ..Default::default() };
+        let a = check("genus", &m, &o);
+        let b = check("genus", &m, &o);
+        assert!(same_output(&a, &b), "seed {seed}: two runs differ");
+    }
+    let a = check("genus", &m, &Options { seed: 1, ..Default::default() });
+    let b = check("genus", &m, &Options { seed: 2, ..Default::default() });
+    assert_ne!(a.vertex_tile, b.vertex_tile, "the seed should matter on a closed surface");
+}
+
+/// The incremental restarts leave exactly the labelling that one growth from
+/// scratch with the final seeds gives: the restarts are the paper's, only cheaper.
+#[test]
+fn incremental_growth_equals_growth_from_scratch() {
+    let mut rng = Rng(99);
+    for case in 0..80 {
+        let (name, m) = random_mesh(&mut rng);
+        let opts = Options { seed: rng.next(), target_tiles: rng.range(0, 20), ..Default::default() };
+        let t = check(&name, &m, &opts);
+        let conn = validate(&m).unwrap();
+        let w = ring_weights(&conn, &m.positions);
+        let mut g = Growth::new(&conn, &w);
+        g.add_seeds(&t.tile_seed);
+        assert_eq!(g.labels(), &t.vertex_tile[..], "case {case}: {name}: labels differ from scratch");
+        assert!(g.first_violation().is_none(), "case {case}: {name}: from scratch a vertex violates (1) or (2)");
+    }
+}
+
+/// When every vertex is a seed the base mesh is the input itself.
+#[test]
+fn every_vertex_a_seed_gives_the_input_as_base_mesh() {
+    let meshes = [
+        ("tetrahedron", shapes::tetrahedron()),
+        ("icosphere(1)", shapes::icosphere(1)),
+        ("torus(8,4)", shapes::torus(8, 4, 1.0, 0.4)),
+        ("moebius(12,1)", shapes::moebius(12, 1)),
+        ("disc(2,6)", shapes::disc(2, 6)),
+        ("klein(8,6)", shapes::klein_bottle(8, 6)),
+    ];
+    for (name, m) in meshes {
+        let n = m.positions.len() as u32;
+        let t = check(name, &m, &Options { target_tiles: n, cut_ratio: 0.0, ..Default::default() });
+        assert_eq!(t.stats.tiles, n, "{name}");
+        let mut base: Vec<[u32; 3]> =
+            t.base.triangles.iter().map(|tri| tri.map(|b| t.tile_seed[b as usize].0)).collect();
+        let mut input = m.triangles.clone();
+        base.sort_unstable();
+        input.sort_unstable();
+        assert_eq!(base, input, "{name}: base mesh is not the input");
+        assert_eq!(t.retriangulated.triangles.len(), 6 * m.triangles.len(), "{name}");
+    }
+}
+
+/// The paper's failure case of the face-based method: every face at a
+/// high-valence vertex would have to be a seed. Vertex-based tiling copes.
+#[test]
+fn eck_failure_case_is_tiled() {
+    let m = shapes::eck_failure();
+    for seed in 0..20 {
+        for cut_ratio in [0.0, 0.1] {
+            check("eck_failure", &m, &Options { seed, cut_ratio, ..Default::default() });
+        }
+    }
+}
+
+/// A one-vertex tile around a pole of valence 64 cannot meet (5); the run
+/// still ends and reports what is left.
+#[test]
+fn unsatisfiable_condition_5_terminates_and_is_reported() {
+    let m = shapes::uv_sphere(6, 64);
+    let t = check("uv_sphere(6,64)", &m, &Options { cut_ratio: 0.3, target_tiles: 30, ..Default::default() });
+    assert!(t.stats.seeds_cut_ratio <= t.stats.tiles);
+}
+
+#[test]
+fn unreferenced_vertices_get_no_tile() {
+    let mut m = shapes::icosphere(1);
+    let n = m.positions.len();
+    m.positions.push(glam::DVec3::new(5.0, 5.0, 5.0));
+    m.positions.insert(0, glam::DVec3::ZERO);
+    for t in &mut m.triangles {
+        for i in t.iter_mut() {
+            *i += 1;
+        }
+    }
+    let t = check("icosphere with unreferenced", &m, &Options::default());
+    assert_eq!(t.vertex_tile[0], TileId::INVALID);
+    assert_eq!(t.vertex_tile[n + 1], TileId::INVALID);
+    assert_eq!(t.stats.unreferenced_vertices, 2);
+    assert_eq!(t.retriangulated.positions[..m.positions.len()], m.positions[..]);
+}
+
+#[test]
+fn zero_area_triangles_and_coincident_vertices() {
+    // A flat grid where one row of vertices is collapsed onto the next: every
+    // triangle in between has zero area and zero-length edges.
+    let mut m = shapes::grid_with_holes(8, 8, &[]);
+    let ys: Vec<f64> = m.positions.iter().map(|p| p.y).collect();
+    let y1 = ys.iter().cloned().fold(f64::INFINITY, f64::min);
+    let y2 = ys.iter().cloned().filter(|&y| y > y1 + 1e-12).fold(f64::INFINITY, f64::min);
+    for p in &mut m.positions {
+        if (p.y - y2).abs() < 1e-12 {
+            p.y = y1;
+        }
+    }
+    check("collapsed grid", &m, &Options::default());
+    // All vertices at one point.
+    let mut z = shapes::torus(12, 6, 1.0, 0.3);
+    z.positions.iter_mut().for_each(|p| *p = glam::DVec3::ONE);
+    check("torus at a point", &z, &Options::default());
+}
+
+#[test]
+fn components_are_tiled_independently() {
+    let mut m = shapes::torus(20, 8, 1.0, 0.3);
+    m.append(&shapes::icosphere(1));
+    m.append(&shapes::annulus(2, 12, 0.3, 1.0));
+    let t = check("three components", &m, &Options::default());
+    assert_eq!(t.stats.components, 3);
+    assert_eq!(t.stats.boundary_loops, 2);
+}
+
+fn err(m: &TriMesh) -> MeshError {
+    match tile(m, &Options::default()) {
+        Err(Error::InvalidMesh(e)) => e,
+        other => panic!("expected an invalid mesh error, got {other:?}"),
+    }
+}
+
+#[test]
+fn invalid_meshes_name_the_element_and_count() {
+    let tet = shapes::tetrahedron();
+    assert_eq!(err(&TriMesh::default()), MeshError::Empty { vertices: 0, triangles: 0 });
+    let mut m = tet.clone();
+    m.triangles[1][2] = 9;
+    m.triangles[3][0] = 10;
+    assert!(matches!(err(&m), MeshError::IndexOutOfRange { triangle, index: 9, count: 2, .. } if triangle.0 == 1));
+    let mut m = tet.clone();
+    m.positions[2].x = f64::NAN;
+    m.positions[3].z = f64::INFINITY;
+    assert_eq!(err(&m), MeshError::NonFiniteCoordinate { vertex: VertexId(2), count: 2 });
+    let mut m = tet.clone();
+    m.triangles[2] = [1, 1, 2];
+    assert!(matches!(err(&m), MeshError::RepeatedIndex { triangle, count: 1 } if triangle.0 == 2));
+    let mut m = tet.clone();
+    let t0 = m.triangles[0];
+    m.triangles.push([t0[2], t0[0], t0[1]]);
+    assert!(matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 4 && first.0 == 0));
+    // Three triangles on edge (0, 1).
+    let m = TriMesh::from_f64(
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],
+        &[[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+    );
+    assert!(matches!(err(&m), MeshError::NonManifoldEdge { edge, triangles: 3, count: 1 } if edge == (VertexId(0), VertexId(1))));
+    // A bow tie at vertex 0.
+    let m = TriMesh::from_f64(
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [-1.0, -1.0, 0.0]],
+        &[[0, 1, 2], [0, 3, 4]],
+    );
+    assert_eq!(err(&m), MeshError::NonManifoldVertex { vertex: VertexId(0), fans: 2, count: 1 });
+    let msg = Error::InvalidMesh(err(&m)).to_string();
+    assert!(msg.contains("vertex 0") && msg.contains("1 non-manifold"), "{msg}");
+}
+
+#[test]
+fn options_out_of_range_are_refused() {
+    let m = shapes::tetrahedron();
+    for r in [-0.1, 1.0, f64::NAN] {
+        assert!(matches!(tile(&m, &Options { cut_ratio: r, ..Default::default() }), Err(Error::InvalidOption(_))));
+    }
+}

@@ -1,0 +1,86 @@
+//! The verifier must catch broken results: each test breaks one output.
+mod common;
+use common::check;
+use vtile::{shapes, verify::verify, Options, TileId};
+
+fn good() -> (vtile::TriMesh, vtile::Tiling) {
+    let m = shapes::torus(32, 12, 1.0, 0.4);
+    let t = check("torus", &m, &Options::default());
+    (m, t)
+}
+
+fn fails(m: &vtile::TriMesh, t: &vtile::Tiling, what: &str) {
+    let r = verify(m, t, 0.1);
+    assert!(!r.is_ok(), "the verifier accepted a result with {what}");
+}
+
+#[test]
+fn moved_vertex_tile_is_caught() {
+    let (m, mut t) = good();
+    // Move one non-seed vertex to another tile without touching the rest.
+    let v = (0..m.positions.len()).find(|&v| !t.tile_seed.contains(&vtile::VertexId(v as u32))).unwrap();
+    t.vertex_tile[v] = TileId((t.vertex_tile[v].0 + 1) % t.stats.tiles);
+    fails(&m, &t, "a vertex in another tile than its triangles");
+}
+
+#[test]
+fn merged_tiles_are_caught() {
+    let (m, mut t) = good();
+    // Relabel tile 1 as tile 0 everywhere: tile 0 is then no longer a disk or
+    // shares several cuts; tile 1 is empty.
+    for x in t.vertex_tile.iter_mut().chain(t.retriangulated_face_tile.iter_mut()) {
+        if x.0 == 1 {
+            *x = TileId(0);
+        }
+    }
+    fails(&m, &t, "two tiles merged");
+}
+
+#[test]
+fn broken_base_mesh_is_caught() {
+    let (m, mut t) = good();
+    let tri = t.base.triangles[0];
+    t.base.triangles.push([tri[1], tri[0], tri[2]]);
+    t.base_face_source.push(t.base_face_source[0]);
+    fails(&m, &t, "a doubled base triangle");
+    let (m, mut t) = good();
+    t.base.triangles.pop();
+    t.base_face_source.pop();
+    fails(&m, &t, "a missing base triangle");
+}
+
+#[test]
+fn moved_input_vertex_is_caught() {
+    let (m, mut t) = good();
+    t.retriangulated.positions[3].x += 1e-9;
+    fails(&m, &t, "a moved input vertex");
+}
+
+#[test]
+fn dropped_triangle_is_caught() {
+    let (m, mut t) = good();
+    t.retriangulated.triangles.pop();
+    t.retriangulated_face_tile.pop();
+    fails(&m, &t, "a dropped retriangulated triangle");
+}
+
+#[test]
+fn wrong_condition_5_count_is_caught() {
+    let (m, mut t) = good();
+    t.stats.cut_ratio_violations += 3;
+    fails(&m, &t, "a wrong count of condition (5) failures");
+}
+
+#[test]
+fn interior_seed_on_boundary_tile_is_caught() {
+    let m = shapes::disc(6, 24);
+    let mut t = check("disc", &m, &Options::default());
+    // Claim an interior vertex of tile 0 as its seed.
+    let conn = vtile::mesh::validate(&m).unwrap();
+    let v = (0..m.positions.len())
+        .find(|&v| t.vertex_tile[v].0 == 0 && !conn.is_boundary_vertex(vtile::VertexId(v as u32)))
+        .unwrap();
+    t.tile_seed[0] = vtile::VertexId(v as u32);
+    t.base.positions[0] = m.positions[v];
+    fails(&m, &t, "a boundary tile with an interior seed");
+}
