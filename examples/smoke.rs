@@ -3,7 +3,18 @@ fn run(name: &str, m: &TriMesh, o: &Options) {
     match tile(m, o) {
         Ok(t) => {
             let r = verify::verify(m, &t, o.cut_ratio);
-            println!("{name}: tiles {} restarts {} (disk {} bnd {} cuts {} simp {} r5 {}) rem5 {} -> {}", t.stats.tiles, t.stats.restarts, t.stats.seeds_disk, t.stats.seeds_boundary_seed, t.stats.seeds_cuts, t.stats.seeds_simplicial, t.stats.seeds_cut_ratio, t.stats.cut_ratio_violations, r);
+            println!(
+                "{name}: tiles {} restarts {} (disk {} bnd {} cuts {} simp {} r5 {}) rem5 {} -> {}",
+                t.stats.tiles,
+                t.stats.restarts,
+                t.stats.seeds_disk,
+                t.stats.seeds_boundary_seed,
+                t.stats.seeds_cuts,
+                t.stats.seeds_simplicial,
+                t.stats.seeds_cut_ratio,
+                t.stats.cut_ratio_violations,
+                r
+            );
         }
         Err(e) => println!("{name}: ERROR {e}"),
     }

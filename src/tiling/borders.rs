@@ -92,7 +92,8 @@ impl Borders {
             let [x, y] = conn.edge(e);
             lab(x) != lab(y)
         };
-        let slot_of = |f: FaceId, e: EdgeId| conn.face_edges(f).iter().position(|&x| x == e).unwrap_or(0);
+        let slot_of =
+            |f: FaceId, e: EdgeId| conn.face_edges(f).iter().position(|&x| x == e).unwrap_or(0);
         let is_triple = |f: FaceId| {
             let [x, y, z] = conn.face(f);
             lab(x) != lab(y) && lab(y) != lab(z) && lab(x) != lab(z)
@@ -111,20 +112,21 @@ impl Borders {
             let mut f = f0;
             let mut i = i0;
             // Arrives at face g through slot j: ends there or picks the exit.
-            let arrive = |b: &mut Borders, visited: &mut [u8], g: FaceId, j: usize, len: &mut f64| {
-                let e = conn.face_edges(g)[j];
-                visited[g.idx()] |= 1 << j;
-                b.segments.push((g, e));
-                *len += (midpoint(pos, conn, e) - centroid(pos, conn, g)).length();
-                if is_triple(g) {
-                    return Err(Some(CutEnd::Triple(g)));
-                }
-                let fe = conn.face_edges(g);
-                match (0..3).find(|&k| k != j && edge_is_border(fe[k])) {
-                    Some(k) if visited[g.idx()] & (1 << k) == 0 => Ok(k),
-                    _ => Err(None),
-                }
-            };
+            let arrive =
+                |b: &mut Borders, visited: &mut [u8], g: FaceId, j: usize, len: &mut f64| {
+                    let e = conn.face_edges(g)[j];
+                    visited[g.idx()] |= 1 << j;
+                    b.segments.push((g, e));
+                    *len += (midpoint(pos, conn, e) - centroid(pos, conn, g)).length();
+                    if is_triple(g) {
+                        return Err(Some(CutEnd::Triple(g)));
+                    }
+                    let fe = conn.face_edges(g);
+                    match (0..3).find(|&k| k != j && edge_is_border(fe[k])) {
+                        Some(k) if visited[g.idx()] & (1 << k) == 0 => Ok(k),
+                        _ => Err(None),
+                    }
+                };
             if from_boundary {
                 match arrive(b, visited, f, i, &mut len) {
                     Ok(k) => i = k,
@@ -208,7 +210,12 @@ impl Borders {
                     }
                 }
             }
-            b.cuts.push(Cut { tiles: pair(e), ends: Some([start_end, end]), length: len, segments: s0..b.segments.len() });
+            b.cuts.push(Cut {
+                tiles: pair(e),
+                ends: Some([start_end, end]),
+                length: len,
+                segments: s0..b.segments.len(),
+            });
         }
         for &f in border_faces {
             for i in 0..3 {
@@ -216,7 +223,12 @@ impl Borders {
                 if visited[f.idx()] & (1 << i) == 0 && edge_is_border(e) {
                     let s0 = b.segments.len();
                     let (_, len) = walk(&mut b, visited, f, i, false);
-                    b.cuts.push(Cut { tiles: pair(e), ends: None, length: len, segments: s0..b.segments.len() });
+                    b.cuts.push(Cut {
+                        tiles: pair(e),
+                        ends: None,
+                        length: len,
+                        segments: s0..b.segments.len(),
+                    });
                 }
             }
         }

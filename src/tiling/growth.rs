@@ -80,6 +80,64 @@ pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId])
     dist
 }
 
+/// Farthest-point seeding for `target_tiles`: distances only, kept up to date
+/// as seeds are added, with a lazy max-heap of (distance, vertex).
+pub fn farthest_points(
+    conn: &Connectivity,
+    weights: &[f64],
+    seeds: &[VertexId],
+    target: usize,
+) -> Vec<VertexId> {
+    let offs = conn.ring_offsets();
+    let ring = conn.ring_vertices_flat();
+    let n = conn.vertex_count();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut far: BinaryHeap<(u64, u32)> = BinaryHeap::new();
+    let mut heap = BinaryHeap::new();
+    let mut added = Vec::new();
+    let mut count = seeds.len();
+    let mut batch: Vec<VertexId> = seeds.to_vec();
+    loop {
+        for &s in &batch {
+            dist[s.idx()] = 0.0;
+            heap.push(Reverse(key(0.0, s.0)));
+        }
+        while let Some(Reverse((db, u))) = heap.pop() {
+            let d = f64::from_bits(db);
+            if d > dist[u as usize] {
+                continue;
+            }
+            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+                let x = ring[k].idx();
+                let nd = relax(d, weights[k]);
+                if nd < dist[x] {
+                    dist[x] = nd;
+                    heap.push(Reverse(key(nd, x as u32)));
+                    far.push((nd.to_bits(), x as u32));
+                }
+            }
+        }
+        if count >= target {
+            return added;
+        }
+        // The farthest vertex whose entry is current (seeds have distance 0).
+        let next = loop {
+            match far.pop() {
+                Some((db, v)) if dist[v as usize].to_bits() == db && db != 0 => {
+                    break Some(VertexId(v))
+                }
+                Some(_) => continue,
+                None => break None,
+            }
+        };
+        let Some(v) = next else { return added };
+        added.push(v);
+        count += 1;
+        batch.clear();
+        batch.push(v);
+    }
+}
+
 /// The incrementally maintained growth state.
 pub struct Growth<'a> {
     conn: &'a Connectivity,
@@ -103,8 +161,7 @@ pub struct Growth<'a> {
     stamp: Vec<u32>,
     epoch: u32,
     touched: Vec<u32>,
-    /// Lazy max-heap of (distance, vertex) for farthest-point seeding.
-    farthest: Option<BinaryHeap<(u64, u32)>>,
+    ties: Vec<u32>,
 }
 
 impl<'a> Growth<'a> {
@@ -128,10 +185,14 @@ impl<'a> Growth<'a> {
             stamp: vec![0; n],
             epoch: 0,
             touched: Vec::new(),
-            farthest: None,
+            ties: Vec::new(),
         }
     }
 
+    /// Edge length per flat ring entry.
+    pub fn weights(&self) -> &'a [f64] {
+        self.weights
+    }
     /// Tile of every vertex (`INVALID` where unreached).
     pub fn labels(&self) -> &[TileId] {
         &self.label
@@ -163,31 +224,6 @@ impl<'a> Growth<'a> {
                 self.violation[v.idx()].expect("violator without violation"),
             )
         })
-    }
-
-    /// Starts tracking the farthest vertex (for farthest-point seeding).
-    pub fn track_farthest(&mut self, on: bool) {
-        if on {
-            let h = (0..self.dist.len())
-                .filter(|&v| self.dist[v].is_finite())
-                .map(|v| (self.dist[v].to_bits(), v as u32))
-                .collect();
-            self.farthest = Some(h);
-        } else {
-            self.farthest = None;
-        }
-    }
-
-    /// The reached non-seed vertex farthest from every seed, if any.
-    pub fn farthest_non_seed(&mut self) -> Option<VertexId> {
-        let h = self.farthest.as_mut()?;
-        while let Some(&(db, v)) = h.peek() {
-            if self.dist[v as usize].to_bits() == db && !self.is_seed[v as usize] {
-                return Some(VertexId(v));
-            }
-            h.pop();
-        }
-        None
     }
 
     fn next_epoch(&mut self) -> u32 {
@@ -224,6 +260,13 @@ impl<'a> Growth<'a> {
             }
             self.heap.push(Reverse(key(0.0, s.0)));
         }
+        // The parent is tracked while relaxing: a vertex whose distance drops
+        // takes the first popped neighbour giving it (as a full Dijkstra would;
+        // an unchanged neighbour cannot tie, since the old distance was larger).
+        // A vertex whose distance stays but whose parent may now be another
+        // (a tie) or has a new tile goes to `ties`, for the slow path below.
+        let mut ties = std::mem::take(&mut self.ties);
+        ties.clear();
         while let Some(Reverse((db, u))) = self.heap.pop() {
             let d = f64::from_bits(db);
             if d > self.dist[u as usize] {
@@ -233,49 +276,51 @@ impl<'a> Growth<'a> {
                 self.stamp[u as usize] = ep;
                 self.touched.push(u);
             }
+            let ku = key(d, u);
             for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
                 let x = ring[k].idx();
+                if self.is_seed[x] {
+                    continue;
+                }
                 let nd = relax(d, self.weights[k]);
                 if nd < self.dist[x] {
                     self.dist[x] = nd;
+                    self.parent[x] = VertexId(u);
                     self.heap.push(Reverse(key(nd, x as u32)));
-                    if let Some(h) = self.farthest.as_mut() {
-                        h.push((nd.to_bits(), x as u32));
+                } else if nd == self.dist[x] && self.stamp[x] != ep {
+                    let p = self.parent[x];
+                    if p.0 == u || ku < key(self.dist[p.idx()], p.0) {
+                        self.parent[x] = VertexId(u);
+                        ties.push(x as u32);
                     }
                 }
             }
         }
         let changed_dist = self.touched.len();
 
-        // 2. Parents of the changed vertices and of their neighbours.
+        // 2. Tiles of the changed vertices, in pop order: parents come first.
         for i in 0..changed_dist {
-            let u = self.touched[i] as usize;
-            for k in offs[u] as usize..offs[u + 1] as usize {
-                let x = ring[k].0;
-                if self.stamp[x as usize] != ep {
-                    self.stamp[x as usize] = ep;
-                    self.touched.push(x);
-                }
-            }
-        }
-        // Candidates for a new tile, processed in pop order.
-        let ep2 = self.next_epoch();
-        for i in 0..self.touched.len() {
             let v = self.touched[i] as usize;
-            if !self.is_seed[v] && self.dist[v].is_finite() {
-                self.parent[v] = self.best_parent(v);
-            }
-            self.stamp[v] = ep2;
-            self.heap.push(Reverse(key(self.dist[v], v as u32)));
-        }
-        // 3. Tiles follow parents, in pop order; a change passes to children.
-        while let Some(Reverse((_, v))) = self.heap.pop() {
-            let v = v as usize;
-            if self.is_seed[v] || !self.dist[v].is_finite() {
+            if self.is_seed[v] {
                 continue;
             }
-            let p = self.parent[v];
-            let t = self.label[p.idx()];
+            let t = self.label[self.parent[v].idx()];
+            if t != self.label[v] {
+                self.label[v] = t;
+                self.relabelled.push(VertexId(v as u32));
+            }
+        }
+        // 3. Ties: the new tile passes down to children, in pop order.
+        let ep2 = self.next_epoch();
+        for &x in &ties {
+            if self.stamp[x as usize] != ep2 {
+                self.stamp[x as usize] = ep2;
+                self.heap.push(Reverse(key(self.dist[x as usize], x)));
+            }
+        }
+        while let Some(Reverse((_, v))) = self.heap.pop() {
+            let v = v as usize;
+            let t = self.label[self.parent[v].idx()];
             if t != self.label[v] {
                 self.label[v] = t;
                 self.relabelled.push(VertexId(v as u32));
@@ -288,6 +333,7 @@ impl<'a> Growth<'a> {
                 }
             }
         }
+        self.ties = ties;
         // 4. Violations wherever a vertex's or a neighbour's key or tile moved.
         let ep3 = self.next_epoch();
         let mut recheck = std::mem::take(&mut self.touched);
@@ -312,31 +358,6 @@ impl<'a> Growth<'a> {
         }
         recheck.clear();
         self.touched = recheck;
-    }
-
-    /// The neighbour giving `v` its distance; among equals the earliest popped.
-    fn best_parent(&self, v: usize) -> VertexId {
-        let r = self.conn.ring_range(VertexId(v as u32));
-        let ring = self.conn.ring_vertices_flat();
-        let mut best = (f64::INFINITY, (u64::MAX, u32::MAX));
-        let mut arg = VertexId::INVALID;
-        for k in r {
-            let u = ring[k];
-            let du = self.dist[u.idx()];
-            if !du.is_finite() {
-                continue;
-            }
-            let cand = (relax(du, self.weights[k]), key(du, u.0));
-            if cand.0 < best.0 || (cand.0 == best.0 && cand.1 < best.1) {
-                best = cand;
-                arg = u;
-            }
-        }
-        debug_assert!(
-            arg.is_valid() && best.0 == self.dist[v],
-            "parent must give the distance"
-        );
-        arg
     }
 
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it

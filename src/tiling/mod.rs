@@ -135,7 +135,12 @@ pub fn tile_with_progress(
     })
 }
 
-fn tile_statistics(labels: &[TileId], tiles: usize, b: &Borders, face_tile: &[TileId]) -> Vec<TileStats> {
+fn tile_statistics(
+    labels: &[TileId],
+    tiles: usize,
+    b: &Borders,
+    face_tile: &[TileId],
+) -> Vec<TileStats> {
     let mut st = vec![TileStats::default(); tiles];
     for l in labels.iter().filter(|l| l.is_valid()) {
         st[l.idx()].vertices += 1;
@@ -196,7 +201,12 @@ struct Tiler<'a> {
 }
 
 impl<'a> Tiler<'a> {
-    fn new(conn: &'a Connectivity, pos: &'a [DVec3], weights: &'a [f64], options: &'a Options) -> Self {
+    fn new(
+        conn: &'a Connectivity,
+        pos: &'a [DVec3],
+        weights: &'a [f64],
+        options: &'a Options,
+    ) -> Self {
         Tiler {
             conn,
             pos,
@@ -264,7 +274,13 @@ impl<'a> Tiler<'a> {
             }
         }
         let mut pick: Vec<usize> = (0..nc)
-            .map(|c| if has_boundary[c] { usize::MAX } else { rng.below(comp_size[c]) })
+            .map(|c| {
+                if has_boundary[c] {
+                    usize::MAX
+                } else {
+                    rng.below(comp_size[c])
+                }
+            })
             .collect();
         for v in 0..conn.vertex_count() {
             let c = conn.vertex_component(VertexId::from(v));
@@ -281,19 +297,20 @@ impl<'a> Tiler<'a> {
         seeds
     }
 
-    fn run(&mut self, stats: &mut RunStats, progress: &mut dyn FnMut(f32, &str)) -> Result<(), Error> {
-        let initial = self.initial_seeds();
+    fn run(
+        &mut self,
+        stats: &mut RunStats,
+        progress: &mut dyn FnMut(f32, &str),
+    ) -> Result<(), Error> {
+        let mut initial = self.initial_seeds();
         stats.seeds_initial = initial.len() as u32;
-        self.add_seeds(&initial);
-        if self.options.target_tiles as usize > self.growth.seeds().len() {
-            self.growth.track_farthest(true);
-            while self.growth.seeds().len() < self.options.target_tiles as usize {
-                let Some(v) = self.growth.farthest_non_seed() else { break };
-                self.add_seeds(&[v]);
-                stats.seeds_target += 1;
-            }
-            self.growth.track_farthest(false);
+        let target = self.options.target_tiles as usize;
+        if target > initial.len() {
+            let extra = growth::farthest_points(self.conn, self.growth.weights(), &initial, target);
+            stats.seeds_target = extra.len() as u32;
+            initial.extend(extra);
         }
+        self.add_seeds(&initial);
         let mut budget_5: Option<usize> = None;
         let mut last_report = Instant::now();
         loop {
@@ -329,7 +346,11 @@ impl<'a> Tiler<'a> {
                 continue;
             }
             let ratio = self.options.cut_ratio;
-            let violations = if ratio > 0.0 { self.cut_ratio_violations(&b, ratio) } else { Vec::new() };
+            let violations = if ratio > 0.0 {
+                self.cut_ratio_violations(&b, ratio)
+            } else {
+                Vec::new()
+            };
             let budget = budget_5.get_or_insert(self.growth.seeds().len() / 4 + 2);
             if *budget > 0 {
                 if let Some(&(_, v)) = violations.iter().find(|(_, v)| v.is_valid()) {
@@ -371,7 +392,11 @@ impl<'a> Tiler<'a> {
                 // Zero-length borders (all vertices at one point) cannot be judged.
                 if p > 0.0 && sum <= ratio * p {
                     let v = corners[k];
-                    let v = if self.growth.is_seed(v) { VertexId::INVALID } else { v };
+                    let v = if self.growth.is_seed(v) {
+                        VertexId::INVALID
+                    } else {
+                        v
+                    };
                     out.push((sum / p, v));
                 }
             }
@@ -384,7 +409,12 @@ impl<'a> Tiler<'a> {
     /// surface, and the vertex to seed for it.
     fn check_borders(&self, b: &Borders) -> Result<Option<(VertexId, Repair)>, Error> {
         let longest = |it: &mut dyn Iterator<Item = usize>| -> Option<usize> {
-            it.max_by(|&x, &y| b.cuts[x].length.total_cmp(&b.cuts[y].length).then(y.cmp(&x)))
+            it.max_by(|&x, &y| {
+                b.cuts[x]
+                    .length
+                    .total_cmp(&b.cuts[y].length)
+                    .then(y.cmp(&x))
+            })
         };
         // A cut that closes into a loop.
         if let Some(c) = longest(&mut (0..b.cuts.len()).filter(|&c| b.cuts[c].ends.is_none())) {
@@ -434,10 +464,15 @@ impl<'a> Tiler<'a> {
         }
         // A cut from boundary to boundary: an edge of the base mesh in no triangle.
         let b2b = (0..b.cuts.len()).filter(|&c| {
-            matches!(b.cuts[c].ends, Some([borders::CutEnd::Boundary(_), borders::CutEnd::Boundary(_)]))
+            matches!(
+                b.cuts[c].ends,
+                Some([borders::CutEnd::Boundary(_), borders::CutEnd::Boundary(_)])
+            )
         });
         if let Some(c) = longest(&mut b2b.into_iter()) {
-            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Simplicial)));
+            return self
+                .seed_on_cut(b, c)
+                .map(|v| Some((v, Repair::Simplicial)));
         }
         // Two triple points on the same three tiles: a doubled base triangle.
         let labels = self.growth.labels();
@@ -462,11 +497,16 @@ impl<'a> Tiler<'a> {
             }
         }
         if let Some(c) = longest(&mut dup_cuts.into_iter()) {
-            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Simplicial)));
+            return self
+                .seed_on_cut(b, c)
+                .map(|v| Some((v, Repair::Simplicial)));
         }
         // The base mesh itself: every tile in a triangle, manifold links.
         let tiles = self.growth.seeds().len();
-        let tris: Vec<[u32; 3]> = keyed.iter().map(|(k, _)| [k[0].0, k[1].0, k[2].0]).collect();
+        let tris: Vec<[u32; 3]> = keyed
+            .iter()
+            .map(|(k, _)| [k[0].0, k[1].0, k[2].0])
+            .collect();
         let mut used = vec![false; tiles];
         for t in &tris {
             for &x in t {
@@ -475,15 +515,20 @@ impl<'a> Tiler<'a> {
         }
         if let Some(t) = (0..tiles).find(|&t| !used[t]) {
             let t = TileId::from(t);
-            return self.seed_in_tiles(&[t]).map(|v| Some((v, Repair::Simplicial)));
+            return self
+                .seed_in_tiles(&[t])
+                .map(|v| Some((v, Repair::Simplicial)));
         }
         let bad_tiles: Vec<TileId> = match Connectivity::build(tiles, &tris) {
             Ok(_) => return Ok(None),
             Err(crate::mesh::MeshError::NonManifoldVertex { vertex, .. }) => vec![TileId(vertex.0)],
-            Err(crate::mesh::MeshError::NonManifoldEdge { edge, .. }) => vec![TileId(edge.0 .0), TileId(edge.1 .0)],
+            Err(crate::mesh::MeshError::NonManifoldEdge { edge, .. }) => {
+                vec![TileId(edge.0 .0), TileId(edge.1 .0)]
+            }
             Err(e) => return Err(Error::Internal(format!("base mesh check: {e}"))),
         };
-        let of_bad = (0..b.cuts.len()).filter(|&c| b.cuts[c].tiles.iter().any(|t| bad_tiles.contains(t)));
+        let of_bad =
+            (0..b.cuts.len()).filter(|&c| b.cuts[c].tiles.iter().any(|t| bad_tiles.contains(t)));
         match longest(&mut of_bad.into_iter()) {
             Some(c) => self.seed_on_cut(b, c),
             None => self.seed_in_tiles(&bad_tiles),
@@ -514,7 +559,11 @@ impl<'a> Tiler<'a> {
             for i in [mid + d, mid + n - d] {
                 let (_, e) = segs[i % n];
                 let [x, y] = self.conn.edge(e);
-                let cands = if self.growth.dist(x) >= self.growth.dist(y) { [x, y] } else { [y, x] };
+                let cands = if self.growth.dist(x) >= self.growth.dist(y) {
+                    [x, y]
+                } else {
+                    [y, x]
+                };
                 if let Some(&v) = cands.iter().find(|&&v| !self.growth.is_seed(v)) {
                     return Ok(v);
                 }
@@ -532,15 +581,20 @@ impl<'a> Tiler<'a> {
             (0..n)
                 .filter(|&v| pred(v) && !self.growth.is_seed(VertexId::from(v)))
                 .max_by(|&a, &b| {
-                    self.growth.dist(VertexId::from(a)).total_cmp(&self.growth.dist(VertexId::from(b))).then(b.cmp(&a))
+                    self.growth
+                        .dist(VertexId::from(a))
+                        .total_cmp(&self.growth.dist(VertexId::from(b)))
+                        .then(b.cmp(&a))
                 })
                 .map(VertexId::from)
         };
         if let Some(v) = best(&|v| tiles.contains(&labels[v])) {
             return Ok(v);
         }
-        let comps: Vec<_> =
-            tiles.iter().map(|t| self.conn.vertex_component(self.growth.seeds()[t.idx()])).collect();
+        let comps: Vec<_> = tiles
+            .iter()
+            .map(|t| self.conn.vertex_component(self.growth.seeds()[t.idx()]))
+            .collect();
         best(&|v| comps.contains(&self.conn.vertex_component(VertexId::from(v)))).ok_or_else(|| {
             Error::Internal(format!(
                 "a check failed at tiles {tiles:?} although every vertex of their component is a seed"

@@ -11,11 +11,13 @@
 //! Error messages name the file and a 1-based line (text formats) or a
 //! 0-based element such as `face 12` (binary formats).
 //!
-//! Crates: PLY reading uses `ply-rs-bw`. OBJ, OFF and STL are parsed here:
-//! `tobj` renumbers vertices per model in first-use order and drops
-//! unreferenced ones even with `single_index: false`, and `stl_io` detects
-//! binary files whose header starts with `solid ` as ASCII and gives no line
-//! numbers. PLY is written here, streaming, without building a `Ply` value.
+//! Crates: PLY reading uses `ply-rs-bw`; OBJ, OFF and STL are parsed here.
+//! `tobj` renumbers each model's vertices in first-use order and drops
+//! unreferenced ones even with `single_index: false` (and reads `f32`
+//! without its `use_f64` feature). `stl_io` can take a binary file whose
+//! header starts with `solid ` for ASCII, fails on an ASCII file whose first
+//! line is just `solid`, reads ASCII coordinates as `f32` and reports no
+//! line numbers. PLY is written here, streaming, without building a `Ply`.
 
 use std::borrow::Cow;
 use std::collections::HashMap;
@@ -297,7 +299,9 @@ fn parse_xyz<'a>(
             ));
         };
         let Some(v) = parse_coord(tok) else {
-            return parse_fail(format!("line {line}: invalid coordinate '{tok}' for {what}"));
+            return parse_fail(format!(
+                "line {line}: invalid coordinate '{tok}' for {what}"
+            ));
         };
         *c = v;
     }
@@ -318,10 +322,9 @@ fn parse_index(tok: &str, line: usize, face: usize) -> Result<u32, Fail> {
     }
 }
 
-fn too_few_corners<T>(line: Option<usize>, face: usize, n: usize) -> Result<T, Fail> {
-    let at = line.map(|l| format!("line {l}: ")).unwrap_or_default();
+fn too_few_corners<T>(line: usize, face: usize, n: usize) -> Result<T, Fail> {
     parse_fail(format!(
-        "{at}face {face} has {n} corner{}, a face needs at least 3",
+        "line {line}: face {face} has {n} corner{}, a face needs at least 3",
         if n == 1 { "" } else { "s" }
     ))
 }
@@ -358,7 +361,7 @@ fn parse_obj<R: BufRead>(reader: R) -> Result<Builder, Fail> {
                     corners.push(obj_corner(tok, b.positions.len(), line, face)?);
                 }
                 if corners.len() < 3 {
-                    return too_few_corners(Some(line), face, corners.len());
+                    return too_few_corners(line, face, corners.len());
                 }
                 b.add_face(&corners);
                 face += 1;
@@ -481,7 +484,7 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
                 };
                 toks.next();
                 if n < 3 {
-                    return too_few_corners(Some(line), face, n);
+                    return too_few_corners(line, face, n);
                 }
                 corners.clear();
                 for k in 0..n {
@@ -642,14 +645,15 @@ impl PlyFace {
         PropertyAccessResult::Set
     }
 
-    /// The corners, or the first negative index.
-    fn corners(&self) -> Result<Cow<'_, [u32]>, i32> {
+    /// The corners, or the first negative index. Converting an `int` list
+    /// reuses its allocation.
+    fn into_corners(self) -> Result<Vec<u32>, i32> {
         if self.signed.is_empty() {
-            return Ok(Cow::Borrowed(&self.unsigned));
+            return Ok(self.unsigned);
         }
         match self.signed.iter().find(|&&i| i < 0) {
             Some(&neg) => Err(neg),
-            None => Ok(Cow::Owned(self.signed.iter().map(|&i| i as u32).collect())),
+            None => Ok(self.signed.into_iter().map(|i| i as u32).collect()),
         }
     }
 }
@@ -732,7 +736,7 @@ fn parse_ply<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                 for i in 0..def.count {
                     let f = read_ply_element(&face_parser, r, enc, def, i, &mut line, &mut text)?;
                     let at = ply_location(enc, line, "face", i);
-                    match f.corners() {
+                    match f.into_corners() {
                         Err(neg) => {
                             return parse_fail(format!("{at}: negative vertex index {neg}"));
                         }
@@ -846,7 +850,10 @@ fn read_ply_element<E: PropertyAccess, R: BufRead>(
 /// Turns a `ply-rs-bw` error into a one-line message after `at`.
 fn ply_fail(e: PlyParseError, at: &str) -> Fail {
     use io::ErrorKind as K;
-    if !matches!(e.kind(), K::InvalidInput | K::InvalidData | K::UnexpectedEof) {
+    if !matches!(
+        e.kind(),
+        K::InvalidInput | K::InvalidData | K::UnexpectedEof
+    ) {
         return Fail::Io(io::Error::new(e.kind(), e.to_string()));
     }
     let at = match e.line() {
@@ -908,7 +915,8 @@ fn read_stl(path: &Path) -> Result<Loaded, Fail> {
     let len = file.metadata()?.len();
     let mut head = Vec::with_capacity(84);
     (&mut file).take(84).read_to_end(&mut head)?;
-    let count = (head.len() == 84).then(|| u32::from_le_bytes([head[80], head[81], head[82], head[83]]));
+    let count =
+        (head.len() == 84).then(|| u32::from_le_bytes([head[80], head[81], head[82], head[83]]));
     let ascii = head.trim_ascii_start().len() >= 5
         && head.trim_ascii_start()[..5].eq_ignore_ascii_case(b"solid");
     match count {
@@ -996,7 +1004,14 @@ fn parse_binary_stl<R: Read>(mut r: R, n: u32, len: u64) -> Result<Loaded, Fail>
     let mut rec = [0u8; 50];
     for _ in 0..n {
         r.read_exact(&mut rec)?;
-        let f = |o: usize| f64::from(f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]));
+        let f = |o: usize| {
+            f64::from(f32::from_le_bytes([
+                rec[o],
+                rec[o + 1],
+                rec[o + 2],
+                rec[o + 3],
+            ]))
+        };
         // Bytes 0..12 are the normal, 48..50 the attribute count: unused.
         let mut t = [0u32; 3];
         for (k, c) in t.iter_mut().enumerate() {
@@ -1065,7 +1080,11 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                     if parse_coord(tok).is_none() {
                         expected("a normal coordinate")?;
                     }
-                    st = if k == 2 { St::AfterNormal } else { St::Normal(k + 1) };
+                    st = if k == 2 {
+                        St::AfterNormal
+                    } else {
+                        St::Normal(k + 1)
+                    };
                 }
                 St::Outer if is("loop") => st = St::InLoop,
                 St::Outer => expected("'loop'")?,
@@ -1088,7 +1107,7 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                 }
                 St::AfterLoop if is("endfacet") => {
                     if pts.len() < 3 {
-                        return too_few_corners(Some(line), facet, pts.len());
+                        return too_few_corners(line, facet, pts.len());
                     }
                     corners.clear();
                     for &p in &pts {
@@ -1141,7 +1160,10 @@ fn check_ply_out(d: &PlyOut) {
             );
         }
         if let Some(len) = color {
-            assert_eq!(len, n, "write_ply: {len} {element} colours for {n} {element}s");
+            assert_eq!(
+                len, n,
+                "write_ply: {len} {element} colours for {n} {element}s"
+            );
         }
     };
     check("vertex", &d.vertex_int, d.vertex_color.map(|c| c.len()), nv);
@@ -1165,23 +1187,28 @@ fn ply_header(d: &PlyOut, ascii: bool) -> String {
         }
         h.push('\n');
     }
-    let mut element = |name: &str, n: usize, first: &[&str], ints: &[(&str, &[i32])], color: bool| {
-        h.push_str(&format!("element {name} {n}\n"));
-        for p in first {
-            h.push_str(p);
-            h.push('\n');
-        }
-        for (p, _) in ints {
-            h.push_str(&format!("property int {p}\n"));
-        }
-        if color {
-            h.push_str("property uchar red\nproperty uchar green\nproperty uchar blue\n");
-        }
-    };
+    let mut element =
+        |name: &str, n: usize, first: &[&str], ints: &[(&str, &[i32])], color: bool| {
+            h.push_str(&format!("element {name} {n}\n"));
+            for p in first {
+                h.push_str(p);
+                h.push('\n');
+            }
+            for (p, _) in ints {
+                h.push_str(&format!("property int {p}\n"));
+            }
+            if color {
+                h.push_str("property uchar red\nproperty uchar green\nproperty uchar blue\n");
+            }
+        };
     element(
         "vertex",
         d.positions.len(),
-        &["property double x", "property double y", "property double z"],
+        &[
+            "property double x",
+            "property double y",
+            "property double z",
+        ],
         &d.vertex_int,
         d.vertex_color.is_some(),
     );
@@ -1319,7 +1346,7 @@ mod tests {
     fn ply_round_trip_ascii_and_binary() {
         let positions = vec![
             v(0.1, -0.0, 1.0 / 3.0),
-            v(1e-300, 1e300, -123456789.123456789),
+            v(1e-300, 1e300, -123_456_789.123_456_79),
             v(f64::MIN_POSITIVE, f64::MAX, -f64::EPSILON),
             v(2.5, 7.0, 1e-7),
         ];
@@ -1342,7 +1369,11 @@ mod tests {
             let t = Temp::new("round.ply");
             write_ply(&t.0, &data, ascii).unwrap();
             let bytes = std::fs::read(&t.0).unwrap();
-            let end = bytes.windows(11).position(|w| w == b"end_header\n").unwrap() + 11;
+            let end = bytes
+                .windows(11)
+                .position(|w| w == b"end_header\n")
+                .unwrap()
+                + 11;
             let header = std::str::from_utf8(&bytes[..end]).unwrap();
             let format = if ascii {
                 "ascii"
@@ -1441,7 +1472,12 @@ mod tests {
             property list uchar uint vertex_indices\nproperty short tag\n\
             element face_extra 0\nend_header\n"
             .to_vec();
-        let pts = [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.1, 0.2, 0.3]];
+        let pts = [
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.1, 0.2, 0.3],
+        ];
         for p in pts {
             for c in p {
                 b.extend_from_slice(&c.to_be_bytes());
@@ -1518,7 +1554,10 @@ mod tests {
 
     #[test]
     fn obj_keeps_unreferenced_vertices_and_out_of_range_indices() {
-        let l = load("loose.obj", "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 2 3 4\nf 2 3 17\n");
+        let l = load(
+            "loose.obj",
+            "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 2 3 4\nf 2 3 17\n",
+        );
         assert_eq!(l.mesh.positions.len(), 4);
         assert_eq!(l.mesh.positions[0], v(9.0, 9.0, 9.0));
         assert_eq!(l.mesh.triangles, [[1, 2, 3], [1, 2, 16]]);
@@ -1539,7 +1578,10 @@ mod tests {
         assert_eq!((l.polygons_split, l.polygon_triangles_added), (1, 2));
 
         // Counts on the keyword line, a `COFF` keyword, and no keyword.
-        let l = load("c.off", "COFF 3 1 3\n0 0 0 1 0 0 1\n1 0 0\n0 1 0\n3 0 1 2\n");
+        let l = load(
+            "c.off",
+            "COFF 3 1 3\n0 0 0 1 0 0 1\n1 0 0\n0 1 0\n3 0 1 2\n",
+        );
         assert_eq!(l.mesh.triangles, [[0, 1, 2]]);
         let l = load("n.off", "3 1\n0 0 0\n1 0 0\n0 1 0\n3 2 1 0\n");
         assert_eq!(l.mesh.triangles, [[2, 1, 0]]);
@@ -1598,7 +1640,12 @@ mod tests {
             assert_eq!(l.format, "stl (binary)");
             assert_eq!(
                 l.mesh.positions,
-                [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0), v(1.0, 1.0, 0.0)]
+                [
+                    v(0.0, 0.0, 0.0),
+                    v(1.0, 0.0, 0.0),
+                    v(0.0, 1.0, 0.0),
+                    v(1.0, 1.0, 0.0)
+                ]
             );
             assert_eq!(l.mesh.triangles, [[0, 1, 2], [1, 3, 2]]);
         }
@@ -1633,7 +1680,11 @@ mod tests {
                 "line 1: expected 'OFF' or the vertex and face counts, found 'PLY'",
             ),
             ("xoff.off", b"XOFF\n", "line 1: unknown OFF keyword 'XOFF'"),
-            ("4off.off", b"4OFF\n", "line 1: '4OFF' (not 3-dimensional) is not supported"),
+            (
+                "4off.off",
+                b"4OFF\n",
+                "line 1: '4OFF' (not 3-dimensional) is not supported",
+            ),
             ("empty.off", b"# nothing\n\n", "empty file: expected 'OFF'"),
             (
                 "garbage.obj",
@@ -1812,7 +1863,9 @@ mod tests {
         stl.truncate(stl.len() - 1);
         let msg = parse_error("cut.stl", &stl);
         assert!(
-            msg.contains("binary stl header announces 2 triangles (184 bytes), but the file has 183"),
+            msg.contains(
+                "binary stl header announces 2 triangles (184 bytes), but the file has 183"
+            ),
             "{msg}"
         );
     }
