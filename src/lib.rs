@@ -15,6 +15,7 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 pub mod base_mesh;
+pub mod colors;
 pub mod connectivity;
 pub mod ffi;
 pub mod ids;

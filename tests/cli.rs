@@ -1,0 +1,121 @@
+//! The `vtile` command line: outputs, exit codes, determinism.
+use std::process::Command;
+
+fn vtile(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vtile"))
+        .args(args)
+        .output()
+        .expect("run vtile");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("vtile-cli-{}-{name}", std::process::id()))
+}
+
+#[test]
+fn demo_writes_all_outputs_and_is_deterministic() {
+    let (a, b) = (tmp("a"), tmp("b"));
+    for d in [&a, &b] {
+        let (code, out, err) = vtile(&["-o", d.to_str().unwrap(), "--seed", "5"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("verified"), "{out}");
+    }
+    for f in ["tiles.ply", "retriangulated.ply", "base.ply"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert_eq!(x, y, "{f} differs between two runs with the same seed");
+        assert!(
+            x.starts_with(b"ply\nformat binary_little_endian 1.0\n"),
+            "{f}"
+        );
+    }
+    let header =
+        String::from_utf8_lossy(&std::fs::read(a.join("tiles.ply")).unwrap()[..400]).into_owned();
+    assert!(
+        header.contains("property int tile") && header.contains("property uchar red"),
+        "{header}"
+    );
+    let base =
+        String::from_utf8_lossy(&std::fs::read(a.join("base.ply")).unwrap()[..400]).into_owned();
+    assert!(base.contains("property int seed"), "{base}");
+    let report = std::fs::read_to_string(a.join("report.json")).unwrap();
+    for key in [
+        "\"tiles\"",
+        "\"restarts\"",
+        "\"euler_characteristic\": -5",
+        "\"boundary_loops\": 1",
+        "\"ok\": true",
+    ] {
+        assert!(report.contains(key), "report.json lacks {key}: {report}");
+    }
+    let _ = (std::fs::remove_dir_all(a), std::fs::remove_dir_all(b));
+}
+
+#[test]
+fn ascii_output_and_reading_it_back() {
+    let d = tmp("ascii");
+    let (code, _, err) = vtile(&[
+        "-o",
+        d.to_str().unwrap(),
+        "--ascii",
+        "--quiet",
+        "--tiles",
+        "30",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t = std::fs::read_to_string(d.join("tiles.ply")).unwrap();
+    assert!(t.starts_with("ply\nformat ascii 1.0\n"));
+    // The written mesh is itself a valid input.
+    let e = tmp("again");
+    let (code, out, err) = vtile(&[
+        d.join("retriangulated.ply").to_str().unwrap(),
+        "-o",
+        e.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let _ = (std::fs::remove_dir_all(d), std::fs::remove_dir_all(e));
+}
+
+#[test]
+fn exit_codes() {
+    assert_eq!(vtile(&["--tiles"]).0, 2);
+    assert_eq!(vtile(&["--tiles", "many"]).0, 2);
+    assert_eq!(vtile(&["--cut-ratio", "1.5"]).0, 2);
+    assert_eq!(vtile(&["--method", "edge"]).0, 2);
+    assert_eq!(vtile(&["--bogus"]).0, 2);
+    assert_eq!(vtile(&["--help"]).0, 0);
+    let (code, _, err) = vtile(&["/nonexistent/mesh.ply"]);
+    assert_eq!(code, 4, "{err}");
+    assert!(err.contains("/nonexistent/mesh.ply"), "{err}");
+    // A bow tie: invalid mesh, exit 3, the message names the vertex.
+    let d = tmp("bad");
+    std::fs::create_dir_all(&d).unwrap();
+    let off = d.join("bowtie.off");
+    std::fs::write(
+        &off,
+        "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n",
+    )
+    .unwrap();
+    let (code, _, err) = vtile(&[off.to_str().unwrap(), "-o", d.to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("non-manifold vertex 0") && !err.contains("panicked"),
+        "{err}"
+    );
+    let garbage = d.join("garbage.ply");
+    std::fs::write(
+        &garbage,
+        "ply\nformat ascii 1.0\nelement vertex 2\nproperty floot x\nend_header\n",
+    )
+    .unwrap();
+    let (code, _, err) = vtile(&[garbage.to_str().unwrap(), "-o", d.to_str().unwrap()]);
+    assert_eq!(code, 4, "{err}");
+    let _ = std::fs::remove_dir_all(d);
+}

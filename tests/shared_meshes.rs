@@ -1,0 +1,110 @@
+//! The real meshes of `../shared/meshes`, when that folder is there, through
+//! the `vtile` command line (which verifies every result): the valid ones must
+//! tile and verify with and without condition (5); the broken ones must be
+//! refused with exit code 3 and the right error.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shared() -> Option<PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
+    if d.is_dir() {
+        Some(d)
+    } else {
+        eprintln!(
+            "skipped: {} not found (it is only present in vtile's own workspace)",
+            d.display()
+        );
+        None
+    }
+}
+
+fn vtile(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vtile"))
+        .args(args)
+        .output()
+        .expect("run vtile");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const VALID: &[&str] = &[
+    "hoppe_mechpart_coarse.ply",
+    "gc_cat_head.obj",
+    "gc_moebius_tri.off",
+    "libigl_3holes.off",
+    "hoppe_mechpart.ply",
+    "libigl_fertility.off",
+    "ajc_rocker_arm.obj",
+    "libigl_beetle.off",
+    "stanford_bun_zipper.ply",
+    "hoppe_bunny_holefilled.ply",
+    "cyberware_horse.ply",
+];
+
+#[test]
+fn valid_shared_meshes_tile_and_verify() {
+    let Some(dir) = shared() else { return };
+    let out = std::env::temp_dir().join(format!("vtile-shared-{}", std::process::id()));
+    for name in VALID {
+        for ratio in ["0", "0.1"] {
+            let path = dir.join(name);
+            let o = out.join(format!("{name}-{ratio}"));
+            let (code, _, err) = vtile(&[
+                path.to_str().unwrap(),
+                "-o",
+                o.to_str().unwrap(),
+                "--cut-ratio",
+                ratio,
+                "--quiet",
+            ]);
+            assert_eq!(code, 0, "{name} (cut ratio {ratio}): {err}");
+            let report = std::fs::read_to_string(o.join("report.json")).unwrap();
+            assert!(
+                report.contains(r#""verification": { "ok": true"#),
+                "{name}: {report}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(out);
+}
+
+#[test]
+fn broken_shared_meshes_are_refused_with_the_right_error() {
+    let Some(dir) = shared() else { return };
+    let cases = [
+        (
+            "ajc_beetle_sutherland.obj",
+            "non-manifold edge",
+            "47 non-manifold edges",
+        ),
+        (
+            "gc_triple_vierbein.obj",
+            "non-manifold edge",
+            "20 non-manifold edges",
+        ),
+        (
+            "gc_hourglass_ico.obj",
+            "non-manifold vertex",
+            "1 non-manifold vertices",
+        ),
+        (
+            "ajc_ogre.obj",
+            "non-manifold vertex",
+            "3 non-manifold vertices",
+        ),
+    ];
+    for (name, what, count) in cases {
+        let path = dir.join(name);
+        let (code, _, err) = vtile(&[
+            path.to_str().unwrap(),
+            "-o",
+            "/nonexistent/never-written",
+            "--quiet",
+        ]);
+        assert_eq!(code, 3, "{name}: {err}");
+        assert!(err.contains(what) && err.contains(count), "{name}: {err}");
+    }
+}
