@@ -8,8 +8,16 @@ use crate::mesh::TriMesh;
 use glam::DVec3;
 
 /// Builds the base mesh and, per base triangle, the input triangle it comes from.
-pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId], seeds: &[VertexId]) -> (TriMesh, Vec<FaceId>) {
-    let mut mesh = TriMesh { positions: seeds.iter().map(|s| pos[s.idx()]).collect(), triangles: Vec::new() };
+pub fn build(
+    conn: &Connectivity,
+    pos: &[DVec3],
+    labels: &[TileId],
+    seeds: &[VertexId],
+) -> (TriMesh, Vec<FaceId>) {
+    let mut mesh = TriMesh {
+        positions: seeds.iter().map(|s| pos[s.idx()]).collect(),
+        triangles: Vec::new(),
+    };
     let mut source = Vec::new();
     for f in 0..conn.face_count() {
         let f = FaceId::from(f);

@@ -179,11 +179,16 @@ impl std::error::Error for MeshError {}
 pub fn validate(mesh: &TriMesh) -> Result<crate::connectivity::Connectivity, MeshError> {
     let nv = mesh.positions.len();
     if nv == 0 || mesh.triangles.is_empty() {
-        return Err(MeshError::Empty { vertices: nv, triangles: mesh.triangles.len() });
+        return Err(MeshError::Empty {
+            vertices: nv,
+            triangles: mesh.triangles.len(),
+        });
     }
-    let mut bad = mesh.triangles.iter().enumerate().filter_map(|(f, t)| {
-        t.iter().find(|&&i| i as usize >= nv).map(|&i| (f, i))
-    });
+    let mut bad = mesh
+        .triangles
+        .iter()
+        .enumerate()
+        .filter_map(|(f, t)| t.iter().find(|&&i| i as usize >= nv).map(|&i| (f, i)));
     if let Some((f, index)) = bad.next() {
         return Err(MeshError::IndexOutOfRange {
             triangle: FaceId::from(f),
@@ -192,7 +197,11 @@ pub fn validate(mesh: &TriMesh) -> Result<crate::connectivity::Connectivity, Mes
             count: 1 + bad.count(),
         });
     }
-    let mut nonfinite = mesh.positions.iter().enumerate().filter(|(_, p)| !p.is_finite());
+    let mut nonfinite = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| !p.is_finite());
     if let Some((v, _)) = nonfinite.next() {
         return Err(MeshError::NonFiniteCoordinate {
             vertex: VertexId::from(v),

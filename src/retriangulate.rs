@@ -72,5 +72,13 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
         }
     }
     debug_assert!(positions.len() >= nv);
-    Retriangulated { mesh: TriMesh { positions, triangles }, face_tile, face_source, new_vertex_source }
+    Retriangulated {
+        mesh: TriMesh {
+            positions,
+            triangles,
+        },
+        face_tile,
+        face_source,
+        new_vertex_source,
+    }
 }

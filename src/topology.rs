@@ -39,7 +39,11 @@ pub fn components(conn: &Connectivity) -> Vec<ComponentTopology> {
     }
     let orientable = orientability(conn);
     (0..nc)
-        .map(|c| ComponentTopology { euler: euler[c], boundary_loops: loops[c], orientable: orientable[c] })
+        .map(|c| ComponentTopology {
+            euler: euler[c],
+            boundary_loops: loops[c],
+            orientable: orientable[c],
+        })
         .collect()
 }
 
@@ -108,7 +112,9 @@ pub struct Summary {
 pub fn summary(conn: &Connectivity) -> Summary {
     let comps = components(conn);
     Summary {
-        vertices: (0..conn.vertex_count()).filter(|&v| !conn.is_unreferenced(VertexId::from(v))).count(),
+        vertices: (0..conn.vertex_count())
+            .filter(|&v| !conn.is_unreferenced(VertexId::from(v)))
+            .count(),
         edges: conn.edge_count(),
         faces: conn.face_count(),
         components: comps.len(),

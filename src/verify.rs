@@ -83,7 +83,10 @@ impl UnionFind {
 /// Checks `tiling` of `mesh`. `cut_ratio` is the condition (5) threshold the
 /// tiling was made with (0: not checked).
 pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
-    let mut r = Report { tiles: tiling.tile_seed.len(), ..Default::default() };
+    let mut r = Report {
+        tiles: tiling.tile_seed.len(),
+        ..Default::default()
+    };
     let conn_in = match validate(mesh) {
         Ok(c) => c,
         Err(e) => {
@@ -95,14 +98,20 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     let nt = tiling.tile_seed.len();
     // Outputs agree in size and with each other.
     if tiling.vertex_tile.len() != nv {
-        r.fail(format!("{} vertex tiles for {} vertices", tiling.vertex_tile.len(), nv));
+        r.fail(format!(
+            "{} vertex tiles for {} vertices",
+            tiling.vertex_tile.len(),
+            nv
+        ));
         return r;
     }
     for v in 0..nv {
         let t = tiling.vertex_tile[v];
         let unref = conn_in.is_unreferenced(VertexId::from(v));
         if unref != !t.is_valid() || (t.is_valid() && t.idx() >= nt) {
-            r.fail(format!("vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"));
+            r.fail(format!(
+                "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
+            ));
         }
     }
     for (t, &s) in tiling.tile_seed.iter().enumerate() {
@@ -120,7 +129,10 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
         return r;
     }
     if tiling.retriangulated_face_tile.len() != retri.triangles.len()
-        || tiling.retriangulated_face_tile.iter().any(|t| t.idx() >= nt)
+        || tiling
+            .retriangulated_face_tile
+            .iter()
+            .any(|t| t.idx() >= nt)
     {
         r.fail("retriangulated face tiles are missing or out of range".into());
         return r;
@@ -148,7 +160,9 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     topo_in.sort_unstable();
     topo_r.sort_unstable();
     if topo_in != topo_r {
-        r.fail(format!("the retriangulated mesh's topology {topo_r:?} differs from the input's {topo_in:?}"));
+        r.fail(format!(
+            "the retriangulated mesh's topology {topo_r:?} differs from the input's {topo_in:?}"
+        ));
     }
     check_tiles(&mut r, retri, &conn_r, ftile, tiling, nt, cut_ratio);
     check_base(&mut r, mesh, tiling, &topo_in);
@@ -181,11 +195,19 @@ fn check_tiles(
         inc_offset[v] = inc_tile.len() as u32;
         local.clear();
         let faces = conn.ring_faces(vid);
-        let valid: Vec<TileId> = faces.iter().filter(|f| f.is_valid()).map(|f| ftile[f.idx()]).collect();
+        let valid: Vec<TileId> = faces
+            .iter()
+            .filter(|f| f.is_valid())
+            .map(|f| ftile[f.idx()])
+            .collect();
         let n = valid.len();
         let open = conn.is_boundary_vertex(vid);
         for i in 0..n {
-            let starts = if open { i == 0 || valid[i - 1] != valid[i] } else { valid[(i + n - 1) % n] != valid[i] };
+            let starts = if open {
+                i == 0 || valid[i - 1] != valid[i]
+            } else {
+                valid[(i + n - 1) % n] != valid[i]
+            };
             match local.iter_mut().find(|(t, _)| *t == valid[i]) {
                 Some(e) => e.1 += starts as u32,
                 None => local.push((valid[i], starts as u32)),
@@ -196,7 +218,9 @@ fn check_tiles(
         }
         for &(t, runs) in &local {
             if runs > 1 {
-                r.fail(format!("tile {t} is pinched at retriangulated vertex {v} ({runs} fans)"));
+                r.fail(format!(
+                    "tile {t} is pinched at retriangulated vertex {v} ({runs} fans)"
+                ));
             }
             vcount[t.idx()] += 1;
             inc_tile.push(t);
@@ -212,8 +236,14 @@ fn check_tiles(
     }
     inc_offset[nv] = inc_tile.len() as u32;
     let inc = |v: VertexId, t: TileId| -> u32 {
-        let (lo, hi) = (inc_offset[v.idx()] as usize, inc_offset[v.idx() + 1] as usize);
-        (lo..hi).find(|&i| inc_tile[i] == t).map(|i| i as u32).unwrap_or(u32::MAX)
+        let (lo, hi) = (
+            inc_offset[v.idx()] as usize,
+            inc_offset[v.idx() + 1] as usize,
+        );
+        (lo..hi)
+            .find(|&i| inc_tile[i] == t)
+            .map(|i| i as u32)
+            .unwrap_or(u32::MAX)
     };
 
     // Edges: per tile counts; tile borders; connectivity of each tile's faces.
@@ -238,7 +268,9 @@ fn check_tiles(
             ecount[t.idx()] += 1;
             let (ia, ib) = (inc(a, t), inc(b, t));
             if ia == u32::MAX || ib == u32::MAX {
-                r.fail(format!("edge ({a}, {b}) of tile {t} has a corner outside it"));
+                r.fail(format!(
+                    "edge ({a}, {b}) of tile {t} has a corner outside it"
+                ));
                 return;
             }
             on_tile_border[ia as usize] = true;
@@ -281,7 +313,9 @@ fn check_tiles(
         lp.dedup();
         let chi = vcount[t] - ecount[t] + fcount[t];
         if fcount[t] == 0 {
-            r.fail(format!("tile {t} has no triangle in the retriangulated mesh"));
+            r.fail(format!(
+                "tile {t} has no triangle in the retriangulated mesh"
+            ));
         } else if fr.len() != 1 || chi != 1 || lp.len() != 1 {
             r.fail(format!(
                 "tile {t} is not a disk: {} pieces, Euler characteristic {chi}, {} boundary loops",
@@ -324,12 +358,19 @@ fn check_tiles(
         roots.sort_unstable();
         roots.dedup();
         if roots.len() > 1 {
-            r.fail(format!("tiles {} and {} share {} cuts", pair[0], pair[1], roots.len()));
+            r.fail(format!(
+                "tiles {} and {} share {} cuts",
+                pair[0],
+                pair[1],
+                roots.len()
+            ));
         }
         let first_cut = cut_len.len();
         for root in &roots {
-            let d: Vec<u32> =
-                (0..deg.len()).filter(|&i| per_vertex_root[i] == *root).map(|i| deg[i]).collect();
+            let d: Vec<u32> = (0..deg.len())
+                .filter(|&i| per_vertex_root[i] == *root)
+                .map(|i| deg[i])
+                .collect();
             let ones = d.iter().filter(|&&x| x == 1).count();
             if d.iter().any(|&x| x > 2) || ones != 2 {
                 r.fail(format!(
@@ -337,7 +378,11 @@ fn check_tiles(
                     pair[0],
                     pair[1],
                     ones,
-                    if ones == 0 { ": it closes into a loop" } else { "" }
+                    if ones == 0 {
+                        ": it closes into a loop"
+                    } else {
+                        ""
+                    }
                 ));
             }
             cut_len.push(0.0);
@@ -371,13 +416,16 @@ fn check_tiles(
         }
         let seed = tiling.tile_seed[t.idx()];
         if !deg.contains_key(&seed.0) {
-            r.fail(format!("tile {t} meets the mesh boundary but its seed {seed} is not on it"));
+            r.fail(format!(
+                "tile {t} meets the mesh boundary but its seed {seed} is not on it"
+            ));
         }
     }
 
     // Condition (5): at every triple point, each tile's two cuts there.
     if cut_ratio > 0.0 {
-        let ring_tiles = |v: VertexId| &inc_tile[inc_offset[v.idx()] as usize..inc_offset[v.idx() + 1] as usize];
+        let ring_tiles =
+            |v: VertexId| &inc_tile[inc_offset[v.idx()] as usize..inc_offset[v.idx() + 1] as usize];
         for v in 0..nv {
             let vid = VertexId::from(v);
             if ring_tiles(vid).len() != 3 || conn.is_boundary_vertex(vid) {
@@ -389,7 +437,11 @@ fn check_tiles(
                 .filter_map(|&w| cut_of_edge.get(&(vid.0.min(w.0), vid.0.max(w.0))).copied())
                 .collect();
             for &t in ring_tiles(vid) {
-                let mine: Vec<usize> = cuts.iter().copied().filter(|&c| cut_tiles[c].contains(&t)).collect();
+                let mine: Vec<usize> = cuts
+                    .iter()
+                    .copied()
+                    .filter(|&c| cut_tiles[c].contains(&t))
+                    .collect();
                 if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
                     continue;
                 }
@@ -402,7 +454,9 @@ fn check_tiles(
             }
         }
         let reported = tiling.stats.cut_ratio_violations as usize;
-        if reported < r.cut_ratio_violations || reported > r.cut_ratio_violations + r.cut_ratio_borderline {
+        if reported < r.cut_ratio_violations
+            || reported > r.cut_ratio_violations + r.cut_ratio_borderline
+        {
             r.fail(format!(
                 "{} condition (5) failures found, {} reported",
                 r.cut_ratio_violations, reported
@@ -412,11 +466,20 @@ fn check_tiles(
 }
 
 /// The base mesh: a manifold simplicial surface like the input.
-fn check_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, topo_in: &[topology::ComponentTopology]) {
+fn check_base(
+    r: &mut Report,
+    mesh: &TriMesh,
+    tiling: &Tiling,
+    topo_in: &[topology::ComponentTopology],
+) {
     let base = &tiling.base;
     let nt = tiling.tile_seed.len();
     if base.positions.len() != nt {
-        r.fail(format!("the base mesh has {} vertices for {} tiles", base.positions.len(), nt));
+        r.fail(format!(
+            "the base mesh has {} vertices for {} tiles",
+            base.positions.len(),
+            nt
+        ));
         return;
     }
     for (t, &s) in tiling.tile_seed.iter().enumerate() {
@@ -428,17 +491,30 @@ fn check_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, topo_in: &[topolo
         r.fail("the base mesh's face sources are missing".into());
         return;
     }
-    for (i, (bt, f)) in base.triangles.iter().zip(&tiling.base_face_source).enumerate() {
-        let t = mesh.triangles.get(f.idx()).copied().unwrap_or([u32::MAX; 3]);
+    for (i, (bt, f)) in base
+        .triangles
+        .iter()
+        .zip(&tiling.base_face_source)
+        .enumerate()
+    {
+        let t = mesh
+            .triangles
+            .get(f.idx())
+            .copied()
+            .unwrap_or([u32::MAX; 3]);
         let tiles = t.map(|v| tiling.vertex_tile.get(v as usize).map_or(u32::MAX, |t| t.0));
         if &tiles != bt {
-            r.fail(format!("base triangle {i} is not the triple point of input triangle {f}"));
+            r.fail(format!(
+                "base triangle {i} is not the triple point of input triangle {f}"
+            ));
         }
     }
     let conn_b = match validate(base) {
         Ok(c) => c,
         Err(e) => {
-            r.fail(format!("the base mesh is not a manifold simplicial surface: {e}"));
+            r.fail(format!(
+                "the base mesh is not a manifold simplicial surface: {e}"
+            ));
             return;
         }
     };
@@ -448,6 +524,8 @@ fn check_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, topo_in: &[topolo
     let mut topo_b = topology::components(&conn_b);
     topo_b.sort_unstable();
     if topo_b != topo_in {
-        r.fail(format!("the base mesh's topology {topo_b:?} differs from the input's {topo_in:?}"));
+        r.fail(format!(
+            "the base mesh's topology {topo_b:?} differs from the input's {topo_in:?}"
+        ));
     }
 }

@@ -39,7 +39,14 @@ fn families() -> Vec<(&'static str, TriMesh)> {
 fn every_family_verifies_with_and_without_condition_5() {
     for (name, m) in families() {
         for cut_ratio in [0.0, 0.1] {
-            let t = check(name, &m, &Options { cut_ratio, ..Default::default() });
+            let t = check(
+                name,
+                &m,
+                &Options {
+                    cut_ratio,
+                    ..Default::default()
+                },
+            );
             assert!(t.stats.tiles >= 3, "{name}: {} tiles", t.stats.tiles);
         }
     }
@@ -52,13 +59,22 @@ fn random_meshes_seeds_targets_and_jitter() {
         let (name, m) = random_mesh(&mut rng);
         let opts = Options {
             seed: rng.next(),
-            target_tiles: if rng.below(2) == 0 { 0 } else { rng.range(1, 40) },
+            target_tiles: if rng.below(2) == 0 {
+                0
+            } else {
+                rng.range(1, 40)
+            },
             cut_ratio: [0.0, 0.1, 0.2][rng.below(3) as usize],
             ..Default::default()
         };
         let t = check(&format!("case {case}: {name}"), &m, &opts);
-        let referenced = (0..m.positions.len()).filter(|&v| t.vertex_tile[v].is_valid()).count() as u32;
-        assert!(t.stats.tiles >= opts.target_tiles.min(referenced), "case {case}: {name}: target not reached");
+        let referenced = (0..m.positions.len())
+            .filter(|&v| t.vertex_tile[v].is_valid())
+            .count() as u32;
+        assert!(
+            t.stats.tiles >= opts.target_tiles.min(referenced),
+            "case {case}: {name}: target not reached"
+        );
     }
 }
 
@@ -66,14 +82,34 @@ fn random_meshes_seeds_targets_and_jitter() {
 fn same_seed_same_output_and_other_seeds_differ() {
     let m = shapes::genus(2, 3);
     for seed in [0u64, 1, 77] {
-        let o = Options { seed, ..Default::default() };
+        let o = Options {
+            seed,
+            ..Default::default()
+        };
         let a = check("genus", &m, &o);
         let b = check("genus", &m, &o);
         assert!(same_output(&a, &b), "seed {seed}: two runs differ");
     }
-    let a = check("genus", &m, &Options { seed: 1, ..Default::default() });
-    let b = check("genus", &m, &Options { seed: 2, ..Default::default() });
-    assert_ne!(a.vertex_tile, b.vertex_tile, "the seed should matter on a closed surface");
+    let a = check(
+        "genus",
+        &m,
+        &Options {
+            seed: 1,
+            ..Default::default()
+        },
+    );
+    let b = check(
+        "genus",
+        &m,
+        &Options {
+            seed: 2,
+            ..Default::default()
+        },
+    );
+    assert_ne!(
+        a.vertex_tile, b.vertex_tile,
+        "the seed should matter on a closed surface"
+    );
 }
 
 /// The incremental restarts leave exactly the labelling that one growth from
@@ -83,14 +119,25 @@ fn incremental_growth_equals_growth_from_scratch() {
     let mut rng = Rng(99);
     for case in 0..80 {
         let (name, m) = random_mesh(&mut rng);
-        let opts = Options { seed: rng.next(), target_tiles: rng.range(0, 20), ..Default::default() };
+        let opts = Options {
+            seed: rng.next(),
+            target_tiles: rng.range(0, 20),
+            ..Default::default()
+        };
         let t = check(&name, &m, &opts);
         let conn = validate(&m).unwrap();
         let w = ring_weights(&conn, &m.positions);
         let mut g = Growth::new(&conn, &w);
         g.add_seeds(&t.tile_seed);
-        assert_eq!(g.labels(), &t.vertex_tile[..], "case {case}: {name}: labels differ from scratch");
-        assert!(g.first_violation().is_none(), "case {case}: {name}: from scratch a vertex violates (1) or (2)");
+        assert_eq!(
+            g.labels(),
+            &t.vertex_tile[..],
+            "case {case}: {name}: labels differ from scratch"
+        );
+        assert!(
+            g.first_violation().is_none(),
+            "case {case}: {name}: from scratch a vertex violates (1) or (2)"
+        );
     }
 }
 
@@ -107,15 +154,31 @@ fn every_vertex_a_seed_gives_the_input_as_base_mesh() {
     ];
     for (name, m) in meshes {
         let n = m.positions.len() as u32;
-        let t = check(name, &m, &Options { target_tiles: n, cut_ratio: 0.0, ..Default::default() });
+        let t = check(
+            name,
+            &m,
+            &Options {
+                target_tiles: n,
+                cut_ratio: 0.0,
+                ..Default::default()
+            },
+        );
         assert_eq!(t.stats.tiles, n, "{name}");
-        let mut base: Vec<[u32; 3]> =
-            t.base.triangles.iter().map(|tri| tri.map(|b| t.tile_seed[b as usize].0)).collect();
+        let mut base: Vec<[u32; 3]> = t
+            .base
+            .triangles
+            .iter()
+            .map(|tri| tri.map(|b| t.tile_seed[b as usize].0))
+            .collect();
         let mut input = m.triangles.clone();
         base.sort_unstable();
         input.sort_unstable();
         assert_eq!(base, input, "{name}: base mesh is not the input");
-        assert_eq!(t.retriangulated.triangles.len(), 6 * m.triangles.len(), "{name}");
+        assert_eq!(
+            t.retriangulated.triangles.len(),
+            6 * m.triangles.len(),
+            "{name}"
+        );
     }
 }
 
@@ -126,7 +189,15 @@ fn eck_failure_case_is_tiled() {
     let m = shapes::eck_failure();
     for seed in 0..20 {
         for cut_ratio in [0.0, 0.1] {
-            check("eck_failure", &m, &Options { seed, cut_ratio, ..Default::default() });
+            check(
+                "eck_failure",
+                &m,
+                &Options {
+                    seed,
+                    cut_ratio,
+                    ..Default::default()
+                },
+            );
         }
     }
 }
@@ -136,7 +207,15 @@ fn eck_failure_case_is_tiled() {
 #[test]
 fn unsatisfiable_condition_5_terminates_and_is_reported() {
     let m = shapes::uv_sphere(6, 64);
-    let t = check("uv_sphere(6,64)", &m, &Options { cut_ratio: 0.3, target_tiles: 30, ..Default::default() });
+    let t = check(
+        "uv_sphere(6,64)",
+        &m,
+        &Options {
+            cut_ratio: 0.3,
+            target_tiles: 30,
+            ..Default::default()
+        },
+    );
     assert!(t.stats.seeds_cut_ratio <= t.stats.tiles);
 }
 
@@ -155,7 +234,10 @@ fn unreferenced_vertices_get_no_tile() {
     assert_eq!(t.vertex_tile[0], TileId::INVALID);
     assert_eq!(t.vertex_tile[n + 1], TileId::INVALID);
     assert_eq!(t.stats.unreferenced_vertices, 2);
-    assert_eq!(t.retriangulated.positions[..m.positions.len()], m.positions[..]);
+    assert_eq!(
+        t.retriangulated.positions[..m.positions.len()],
+        m.positions[..]
+    );
 }
 
 #[test]
@@ -165,7 +247,11 @@ fn zero_area_triangles_and_coincident_vertices() {
     let mut m = shapes::grid_with_holes(8, 8, &[]);
     let ys: Vec<f64> = m.positions.iter().map(|p| p.y).collect();
     let y1 = ys.iter().cloned().fold(f64::INFINITY, f64::min);
-    let y2 = ys.iter().cloned().filter(|&y| y > y1 + 1e-12).fold(f64::INFINITY, f64::min);
+    let y2 = ys
+        .iter()
+        .cloned()
+        .filter(|&y| y > y1 + 1e-12)
+        .fold(f64::INFINITY, f64::min);
     for p in &mut m.positions {
         if (p.y - y2).abs() < 1e-12 {
             p.y = y1;
@@ -198,42 +284,91 @@ fn err(m: &TriMesh) -> MeshError {
 #[test]
 fn invalid_meshes_name_the_element_and_count() {
     let tet = shapes::tetrahedron();
-    assert_eq!(err(&TriMesh::default()), MeshError::Empty { vertices: 0, triangles: 0 });
+    assert_eq!(
+        err(&TriMesh::default()),
+        MeshError::Empty {
+            vertices: 0,
+            triangles: 0
+        }
+    );
     let mut m = tet.clone();
     m.triangles[1][2] = 9;
     m.triangles[3][0] = 10;
-    assert!(matches!(err(&m), MeshError::IndexOutOfRange { triangle, index: 9, count: 2, .. } if triangle.0 == 1));
+    assert!(
+        matches!(err(&m), MeshError::IndexOutOfRange { triangle, index: 9, count: 2, .. } if triangle.0 == 1)
+    );
     let mut m = tet.clone();
     m.positions[2].x = f64::NAN;
     m.positions[3].z = f64::INFINITY;
-    assert_eq!(err(&m), MeshError::NonFiniteCoordinate { vertex: VertexId(2), count: 2 });
+    assert_eq!(
+        err(&m),
+        MeshError::NonFiniteCoordinate {
+            vertex: VertexId(2),
+            count: 2
+        }
+    );
     let mut m = tet.clone();
     m.triangles[2] = [1, 1, 2];
     assert!(matches!(err(&m), MeshError::RepeatedIndex { triangle, count: 1 } if triangle.0 == 2));
     let mut m = tet.clone();
     let t0 = m.triangles[0];
     m.triangles.push([t0[2], t0[0], t0[1]]);
-    assert!(matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 4 && first.0 == 0));
+    assert!(
+        matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 4 && first.0 == 0)
+    );
     // Three triangles on edge (0, 1).
     let m = TriMesh::from_f64(
-        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],
+        &[
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
         &[[0, 1, 2], [1, 0, 3], [0, 1, 4]],
     );
-    assert!(matches!(err(&m), MeshError::NonManifoldEdge { edge, triangles: 3, count: 1 } if edge == (VertexId(0), VertexId(1))));
+    assert!(
+        matches!(err(&m), MeshError::NonManifoldEdge { edge, triangles: 3, count: 1 } if edge == (VertexId(0), VertexId(1)))
+    );
     // A bow tie at vertex 0.
     let m = TriMesh::from_f64(
-        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [-1.0, -1.0, 0.0]],
+        &[
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [-1.0, -1.0, 0.0],
+        ],
         &[[0, 1, 2], [0, 3, 4]],
     );
-    assert_eq!(err(&m), MeshError::NonManifoldVertex { vertex: VertexId(0), fans: 2, count: 1 });
+    assert_eq!(
+        err(&m),
+        MeshError::NonManifoldVertex {
+            vertex: VertexId(0),
+            fans: 2,
+            count: 1
+        }
+    );
     let msg = Error::InvalidMesh(err(&m)).to_string();
-    assert!(msg.contains("vertex 0") && msg.contains("1 non-manifold"), "{msg}");
+    assert!(
+        msg.contains("vertex 0") && msg.contains("1 non-manifold"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn options_out_of_range_are_refused() {
     let m = shapes::tetrahedron();
     for r in [-0.1, 1.0, f64::NAN] {
-        assert!(matches!(tile(&m, &Options { cut_ratio: r, ..Default::default() }), Err(Error::InvalidOption(_))));
+        assert!(matches!(
+            tile(
+                &m,
+                &Options {
+                    cut_ratio: r,
+                    ..Default::default()
+                }
+            ),
+            Err(Error::InvalidOption(_))
+        ));
     }
 }

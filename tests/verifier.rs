@@ -18,7 +18,9 @@ fn fails(m: &vtile::TriMesh, t: &vtile::Tiling, what: &str) {
 fn moved_vertex_tile_is_caught() {
     let (m, mut t) = good();
     // Move one non-seed vertex to another tile without touching the rest.
-    let v = (0..m.positions.len()).find(|&v| !t.tile_seed.contains(&vtile::VertexId(v as u32))).unwrap();
+    let v = (0..m.positions.len())
+        .find(|&v| !t.tile_seed.contains(&vtile::VertexId(v as u32)))
+        .unwrap();
     t.vertex_tile[v] = TileId((t.vertex_tile[v].0 + 1) % t.stats.tiles);
     fails(&m, &t, "a vertex in another tile than its triangles");
 }
@@ -28,7 +30,11 @@ fn merged_tiles_are_caught() {
     let (m, mut t) = good();
     // Relabel tile 1 as tile 0 everywhere: tile 0 is then no longer a disk or
     // shares several cuts; tile 1 is empty.
-    for x in t.vertex_tile.iter_mut().chain(t.retriangulated_face_tile.iter_mut()) {
+    for x in t
+        .vertex_tile
+        .iter_mut()
+        .chain(t.retriangulated_face_tile.iter_mut())
+    {
         if x.0 == 1 {
             *x = TileId(0);
         }

@@ -53,7 +53,10 @@ pub fn random_mesh(rng: &mut Rng) -> (String, TriMesh) {
         }
         2 => {
             let (a, b) = (rng.range(6, 40), rng.range(3, 16));
-            (format!("torus({a},{b})"), shapes::torus(a, b, 1.0, 0.2 + 0.5 * rng.below(100) as f64 / 100.0))
+            (
+                format!("torus({a},{b})"),
+                shapes::torus(a, b, 1.0, 0.2 + 0.5 * rng.below(100) as f64 / 100.0),
+            )
         }
         3 => {
             let (g, r) = (rng.range(2, 5), rng.range(1, 3));
@@ -98,13 +101,19 @@ pub fn random_mesh(rng: &mut Rng) -> (String, TriMesh) {
         }
         _ => {
             let (nx, ny) = (rng.range(2, 20), rng.range(2, 20));
-            (format!("grid({nx},{ny})"), shapes::grid_with_holes(nx, ny, &[]))
+            (
+                format!("grid({nx},{ny})"),
+                shapes::grid_with_holes(nx, ny, &[]),
+            )
         }
     };
     if rng.below(2) == 0 {
         let amount = rng.below(40) as f64 / 100.0;
         let s = rng.next();
-        (format!("jitter({name}, {amount})"), shapes::jitter(&m, amount, s))
+        (
+            format!("jitter({name}, {amount})"),
+            shapes::jitter(&m, amount, s),
+        )
     } else {
         (name, m)
     }
