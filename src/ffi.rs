@@ -37,9 +37,9 @@ pub const VT_VERSION_MINOR: u32 = 1;
 pub const VT_VERSION_PATCH: u32 = 0;
 
 /// The tile of a vertex that lies in no triangle (`vt_result_vertex_tiles`).
-pub const VT_NO_TILE: u32 = 0xFFFFFFFF;
+pub const VT_NO_TILE: u32 = 0xFFFF_FFFF_u32;
 /// "No element": the unused `b` of a face-centroid `vt_new_vertex`.
-pub const VT_NO_INDEX: u32 = 0xFFFFFFFF;
+pub const VT_NO_INDEX: u32 = 0xFFFF_FFFF_u32;
 /// `vt_new_vertex.kind` of an edge midpoint: `a` and `b` are the edge's two
 /// input vertices, smaller first.
 pub const VT_NEW_VERTEX_EDGE_MIDPOINT: u32 = 0;
@@ -585,7 +585,7 @@ unsafe fn tile_impl<T: Coordinate>(
         && (vertex_count - 1)
             .checked_mul(stride)
             .and_then(|s| s.checked_add(size))
-            .map_or(true, |span| span > isize::MAX as usize)
+            .is_none_or(|span| span > isize::MAX as usize)
     {
         return fail(
             INVALID,
@@ -1371,17 +1371,76 @@ mod tests {
     }
 
     #[test]
+    fn a_broken_result_fails_verification() {
+        // An octahedron, through the C entry point.
+        let positions: [f64; 18] = [
+            1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0,
+            -1.0,
+        ];
+        let indices: [u32; 24] = [
+            0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5,
+        ];
+        let mut out: *mut vt_result = ptr::null_mut();
+        // SAFETY: the buffers match their counts.
+        let status = unsafe {
+            vt_tile_f64(
+                ptr::null(),
+                positions.as_ptr(),
+                6,
+                0,
+                indices.as_ptr(),
+                24,
+                None,
+                ptr::null_mut(),
+                &mut out,
+            )
+        };
+        assert_eq!(status, vt_status::VT_OK, "{}", last_error());
+        assert_eq!(last_error(), "");
+        // SAFETY: `out` is a live handle from `vt_tile_f64`.
+        assert_eq!(unsafe { vt_result_verify(out, 0.1) }, vt_status::VT_OK);
+        let mut stats = vt_run_stats::default();
+        // SAFETY: as above; `stats` is writable.
+        assert_eq!(
+            unsafe { vt_result_run_stats(out, &mut stats) },
+            vt_status::VT_OK
+        );
+        assert_eq!(stats.verified, 1);
+
+        // Move vertex 0 into another tile: the verifier must notice.
+        // SAFETY: `out` is live and not shared.
+        let r = unsafe { &mut *out };
+        let t = r.tiling.vertex_tile[0];
+        let other = TileId((t.0 + 1) % r.tiling.tile_seed.len() as u32);
+        r.tiling.vertex_tile[0] = if r.tiling.tile_seed.len() > 1 {
+            other
+        } else {
+            TileId::INVALID
+        };
+        // SAFETY: as above.
+        let status = unsafe { vt_result_verify(out, 0.1) };
+        assert_eq!(status, vt_status::VT_ERR_VERIFICATION_FAILED);
+        assert!(
+            last_error().starts_with("vt_result_verify: the result fails verification: "),
+            "{}",
+            last_error()
+        );
+        // SAFETY: a live handle, freed once.
+        unsafe { vt_result_free(out) };
+    }
+
+    #[test]
     fn unaligned_strided_positions_are_read() {
         // Each vertex is 8 bytes of padding and three floats (stride 20), and
         // the buffer starts one byte in: every read is unaligned.
-        let mut bytes = vec![0u8; 1 + 3 * 20];
+        let mut bytes = [0u8; 1 + 3 * 20];
         for v in 0..3 {
             for k in 0..3 {
                 let at = 1 + v * 20 + 8 + 4 * k;
                 bytes[at..at + 4].copy_from_slice(&((10 * v + k) as f32).to_ne_bytes());
             }
         }
-        let mut index_bytes = vec![0u8; 1 + 12];
+        let mut index_bytes = [0u8; 1 + 12];
         for (k, i) in [2u32, 0, 1].iter().enumerate() {
             index_bytes[1 + 4 * k..5 + 4 * k].copy_from_slice(&i.to_ne_bytes());
         }

@@ -129,14 +129,14 @@ fn incremental_growth_equals_growth_from_scratch() {
         let w = ring_weights(&conn, &m.positions);
         let mut g = Growth::new(&conn, &w);
         g.add_seeds(&t.tile_seed);
+        assert!(
+            g.first_violation().is_none(),
+            "case {case}: {name}: from scratch a vertex violates (1) or (2)"
+        );
         assert_eq!(
             g.labels(),
             &t.vertex_tile[..],
             "case {case}: {name}: labels differ from scratch"
-        );
-        assert!(
-            g.first_violation().is_none(),
-            "case {case}: {name}: from scratch a vertex violates (1) or (2)"
         );
     }
 }

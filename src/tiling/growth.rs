@@ -12,6 +12,12 @@
 //! their neighbours, so a restart costs the size of the new seed's cell, not
 //! the mesh.
 //!
+//! The labelling is also lazy, as the paper's pass is: vertices are *settled*
+//! in pop order only as far as needed to find the first violation. Settled
+//! vertices are exactly those with a key up to the frontier key; the rest wait
+//! in the frontier heap with tentative distances. A vertex's check looks only
+//! at neighbours popped before it, all settled, so it is final once it settles.
+//!
 //! Determinism: the pop order is the order of keys `(distance, vertex index)`;
 //! distances are strictly increasing along a shortest path (see [`relax`]), so
 //! a vertex's parent always precedes it. Among neighbours giving the same
@@ -143,9 +149,16 @@ pub struct Growth<'a> {
     conn: &'a Connectivity,
     /// Edge length per flat ring entry.
     weights: &'a [f64],
+    /// Exact for settled vertices, tentative for the others.
     dist: Vec<f64>,
     parent: Vec<VertexId>,
+    /// Tile of settled vertices (`INVALID` for the others).
     label: Vec<TileId>,
+    settled: Vec<bool>,
+    /// Key of the last settled vertex: every vertex up to it is settled.
+    frontier_key: Option<(u64, u32)>,
+    /// Tentative keys of unsettled vertices (lazy: stale entries skipped).
+    frontier: BinaryHeap<Reverse<(u64, u32)>>,
     seeds: Vec<VertexId>,
     is_seed: Vec<bool>,
     /// Per tile: whether its seed lies on the mesh boundary.
@@ -154,7 +167,8 @@ pub struct Growth<'a> {
     violators: BTreeSet<(u64, u32)>,
     /// Distance bits under which each violator is filed.
     violation_key: Vec<u64>,
-    /// Vertices whose tile changed in the last update (for the caller).
+    /// Vertices whose tile changed (or that settled) since the caller last
+    /// took them with [`Growth::take_relabelled`].
     relabelled: Vec<VertexId>,
     // Scratch, reused across updates (no allocation per vertex).
     heap: BinaryHeap<Reverse<(u64, u32)>>,
@@ -162,6 +176,7 @@ pub struct Growth<'a> {
     epoch: u32,
     touched: Vec<u32>,
     ties: Vec<u32>,
+    recheck: Vec<u32>,
 }
 
 impl<'a> Growth<'a> {
@@ -174,6 +189,9 @@ impl<'a> Growth<'a> {
             dist: vec![f64::INFINITY; n],
             parent: vec![VertexId::INVALID; n],
             label: vec![TileId::INVALID; n],
+            settled: vec![false; n],
+            frontier_key: None,
+            frontier: BinaryHeap::new(),
             seeds: Vec::new(),
             is_seed: vec![false; n],
             tile_on_boundary: Vec::new(),
@@ -186,6 +204,7 @@ impl<'a> Growth<'a> {
             epoch: 0,
             touched: Vec::new(),
             ties: Vec::new(),
+            recheck: Vec::new(),
         }
     }
 
@@ -193,7 +212,8 @@ impl<'a> Growth<'a> {
     pub fn weights(&self) -> &'a [f64] {
         self.weights
     }
-    /// Tile of every vertex (`INVALID` where unreached).
+    /// Tile of every vertex (`INVALID` where not settled yet). Complete once
+    /// [`Self::first_violation`] has returned `None`.
     pub fn labels(&self) -> &[TileId] {
         &self.label
     }
@@ -209,21 +229,70 @@ impl<'a> Growth<'a> {
     pub fn dist(&self, v: VertexId) -> f64 {
         self.dist[v.idx()]
     }
-    /// The vertices whose tile changed in the last [`Self::add_seeds`].
-    pub fn relabelled(&self) -> &[VertexId] {
-        &self.relabelled
+    /// The vertices whose tile changed since the last call (to update
+    /// whatever depends on tiles); clears the list.
+    pub fn take_relabelled(&mut self, into: &mut Vec<VertexId>) {
+        into.clear();
+        into.append(&mut self.relabelled);
     }
 
     /// The first vertex, in pop order, that violates (1) or (2): where the
-    /// paper's growth pass stops.
-    pub fn first_violation(&self) -> Option<(VertexId, Violation)> {
-        self.violators.first().map(|&(_, v)| {
-            let v = VertexId(v);
-            (
-                v,
-                self.violation[v.idx()].expect("violator without violation"),
-            )
-        })
+    /// paper's growth pass stops. Settles vertices as far as needed; `None`
+    /// when the pass completes (every reachable vertex settled).
+    pub fn first_violation(&mut self) -> Option<(VertexId, Violation)> {
+        loop {
+            if let Some(&(_, v)) = self.violators.first() {
+                let v = VertexId(v);
+                return Some((
+                    v,
+                    self.violation[v.idx()].expect("violator without violation"),
+                ));
+            }
+            if !self.settle_next() {
+                return None;
+            }
+        }
+    }
+
+    /// Settles the next vertex of the frontier; false when there is none.
+    fn settle_next(&mut self) -> bool {
+        let offs = self.conn.ring_offsets();
+        let ring = self.conn.ring_vertices_flat();
+        loop {
+            let Some(Reverse((db, u))) = self.frontier.pop() else {
+                return false;
+            };
+            let ui = u as usize;
+            if self.settled[ui] || self.dist[ui].to_bits() != db {
+                continue;
+            }
+            self.settled[ui] = true;
+            self.frontier_key = Some((db, u));
+            if !self.is_seed[ui] {
+                self.label[ui] = self.label[self.parent[ui].idx()];
+            }
+            self.relabelled.push(VertexId(u));
+            let d = f64::from_bits(db);
+            let ku = (db, u);
+            for k in offs[ui] as usize..offs[ui + 1] as usize {
+                let x = ring[k].idx();
+                if self.settled[x] {
+                    continue; // popped before u: u cannot improve it
+                }
+                let nd = relax(d, self.weights[k]);
+                if nd < self.dist[x] {
+                    self.dist[x] = nd;
+                    self.parent[x] = VertexId(u);
+                    self.frontier.push(Reverse(key(nd, x as u32)));
+                } else if nd == self.dist[x]
+                    && ku < key(self.dist[self.parent[x].idx()], self.parent[x].0)
+                {
+                    self.parent[x] = VertexId(u);
+                }
+            }
+            self.update_violation(ui);
+            return true;
+        }
     }
 
     fn next_epoch(&mut self) -> u32 {
@@ -235,15 +304,20 @@ impl<'a> Growth<'a> {
         self.epoch
     }
 
+    #[inline]
+    fn is_behind_frontier(&self, k: (u64, u32)) -> bool {
+        self.frontier_key.is_some_and(|f| k <= f)
+    }
+
     /// Adds `new_seeds` (each becomes a tile, ids in order) and brings the
-    /// labelling and the violation set up to date.
+    /// settled labelling and the violation set up to date.
     pub fn add_seeds(&mut self, new_seeds: &[VertexId]) {
         let conn = self.conn;
         let offs = conn.ring_offsets();
         let ring = conn.ring_vertices_flat();
-        self.relabelled.clear();
 
-        // 1. Distances: Dijkstra from the new seeds over what they improve.
+        // 1. Distances: Dijkstra from the new seeds over the settled vertices
+        // they improve; improved vertices beyond the frontier wait there.
         let ep = self.next_epoch();
         self.touched.clear();
         for &s in new_seeds {
@@ -254,30 +328,34 @@ impl<'a> Growth<'a> {
             self.is_seed[s.idx()] = true;
             self.dist[s.idx()] = 0.0;
             self.parent[s.idx()] = VertexId::INVALID;
-            if self.label[s.idx()] != t {
-                self.label[s.idx()] = t;
-                self.relabelled.push(s);
-            }
+            self.label[s.idx()] = t;
             self.heap.push(Reverse(key(0.0, s.0)));
         }
         // The parent is tracked while relaxing: a vertex whose distance drops
         // takes the first popped neighbour giving it (as a full Dijkstra would;
         // an unchanged neighbour cannot tie, since the old distance was larger).
-        // A vertex whose distance stays but whose parent may now be another
-        // (a tie) or has a new tile goes to `ties`, for the slow path below.
+        // A settled vertex whose distance stays but whose parent may now be
+        // another (a tie) or has a new tile goes to `ties`.
         let mut ties = std::mem::take(&mut self.ties);
         ties.clear();
         while let Some(Reverse((db, u))) = self.heap.pop() {
             let d = f64::from_bits(db);
-            if d > self.dist[u as usize] {
+            let ui = u as usize;
+            if d > self.dist[ui] {
                 continue;
             }
-            if self.stamp[u as usize] != ep {
-                self.stamp[u as usize] = ep;
+            if !self.is_behind_frontier((db, u)) {
+                // Beyond the frontier: it settles in its turn.
+                self.settled[ui] = false;
+                self.frontier.push(Reverse((db, u)));
+                continue;
+            }
+            if self.stamp[ui] != ep {
+                self.stamp[ui] = ep;
                 self.touched.push(u);
             }
-            let ku = key(d, u);
-            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+            let ku = (db, u);
+            for k in offs[ui] as usize..offs[ui + 1] as usize {
                 let x = ring[k].idx();
                 if self.is_seed[x] {
                     continue;
@@ -291,26 +369,31 @@ impl<'a> Growth<'a> {
                     let p = self.parent[x];
                     if p.0 == u || ku < key(self.dist[p.idx()], p.0) {
                         self.parent[x] = VertexId(u);
-                        ties.push(x as u32);
+                        if self.settled[x] {
+                            ties.push(x as u32);
+                        }
                     }
                 }
             }
         }
-        let changed_dist = self.touched.len();
+        let changed = self.touched.len();
 
         // 2. Tiles of the changed vertices, in pop order: parents come first.
-        for i in 0..changed_dist {
+        for i in 0..changed {
             let v = self.touched[i] as usize;
-            if self.is_seed[v] {
-                continue;
-            }
-            let t = self.label[self.parent[v].idx()];
-            if t != self.label[v] {
-                self.label[v] = t;
+            let newly = !self.settled[v];
+            self.settled[v] = true;
+            if !self.is_seed[v] {
+                let t = self.label[self.parent[v].idx()];
+                if t != self.label[v] || newly {
+                    self.label[v] = t;
+                    self.relabelled.push(VertexId(v as u32));
+                }
+            } else {
                 self.relabelled.push(VertexId(v as u32));
             }
         }
-        // 3. Ties: the new tile passes down to children, in pop order.
+        // 3. Ties: the new tile passes down to settled children, in pop order.
         let ep2 = self.next_epoch();
         for &x in &ties {
             if self.stamp[x as usize] != ep2 {
@@ -326,7 +409,7 @@ impl<'a> Growth<'a> {
                 self.relabelled.push(VertexId(v as u32));
                 for k in offs[v] as usize..offs[v + 1] as usize {
                     let x = ring[k].idx();
-                    if self.parent[x].idx() == v && self.stamp[x] != ep2 {
+                    if self.settled[x] && self.parent[x].idx() == v && self.stamp[x] != ep2 {
                         self.stamp[x] = ep2;
                         self.heap.push(Reverse(key(self.dist[x], x as u32)));
                     }
@@ -334,30 +417,35 @@ impl<'a> Growth<'a> {
             }
         }
         self.ties = ties;
+
         // 4. Violations wherever a vertex's or a neighbour's key or tile moved.
         let ep3 = self.next_epoch();
-        let mut recheck = std::mem::take(&mut self.touched);
-        let base_len = changed_dist;
-        recheck.truncate(base_len);
-        for i in 0..self.relabelled.len() {
-            recheck.push(self.relabelled[i].0);
+        let mut recheck = std::mem::take(&mut self.recheck);
+        recheck.clear();
+        let mark = |v: u32, stamp: &mut [u32], recheck: &mut Vec<u32>| {
+            if stamp[v as usize] != ep3 {
+                stamp[v as usize] = ep3;
+                recheck.push(v);
+            }
+        };
+        for i in 0..changed {
+            let u = self.touched[i];
+            mark(u, &mut self.stamp, &mut recheck);
+            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+                mark(ring[k].0, &mut self.stamp, &mut recheck);
+            }
         }
-        let core = recheck.len();
-        for i in 0..core {
-            let u = recheck[i] as usize;
-            for k in offs[u] as usize..offs[u + 1] as usize {
-                recheck.push(ring[k].0);
+        for i in 0..self.relabelled.len() {
+            let u = self.relabelled[i].0;
+            mark(u, &mut self.stamp, &mut recheck);
+            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
+                mark(ring[k].0, &mut self.stamp, &mut recheck);
             }
         }
         for &v in &recheck {
-            if self.stamp[v as usize] == ep3 {
-                continue;
-            }
-            self.stamp[v as usize] = ep3;
             self.update_violation(v as usize);
         }
-        recheck.clear();
-        self.touched = recheck;
+        self.recheck = recheck;
     }
 
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it
@@ -376,7 +464,7 @@ impl<'a> Growth<'a> {
     }
 
     fn compute_violation(&self, v: usize) -> Option<Violation> {
-        if self.is_seed[v] || !self.dist[v].is_finite() {
+        if self.is_seed[v] || !self.settled[v] {
             return None;
         }
         let vid = VertexId(v as u32);
@@ -387,7 +475,9 @@ impl<'a> Growth<'a> {
         let kv = key(self.dist[v], v as u32);
         let ring = self.conn.ring(vid);
         let n = ring.len();
-        let inside = |u: VertexId| self.label[u.idx()] == t && key(self.dist[u.idx()], u.0) < kv;
+        let inside = |u: VertexId| {
+            self.settled[u.idx()] && self.label[u.idx()] == t && key(self.dist[u.idx()], u.0) < kv
+        };
         // Count runs of "inside" neighbours.
         let mut runs = 0usize;
         let mut all = true;

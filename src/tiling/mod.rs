@@ -197,6 +197,7 @@ struct Tiler<'a> {
     border_faces: Vec<FaceId>,
     border_slot: Vec<u32>,
     visited: Vec<u8>,
+    relabelled: Vec<VertexId>,
     final_borders: Option<Borders>,
 }
 
@@ -215,15 +216,30 @@ impl<'a> Tiler<'a> {
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
             visited: vec![0; conn.face_count()],
+            relabelled: Vec::new(),
             final_borders: None,
         }
     }
 
     fn add_seeds(&mut self, seeds: &[VertexId]) {
         self.growth.add_seeds(seeds);
+        self.update_border_faces();
+    }
+
+    /// The first violation of (1) or (2), settling vertices as needed.
+    fn first_violation(&mut self) -> Option<(VertexId, Violation)> {
+        let v = self.growth.first_violation();
+        self.update_border_faces();
+        v
+    }
+
+    /// Keeps `border_faces` in step with the vertices whose tile changed.
+    fn update_border_faces(&mut self) {
         let conn = self.conn;
+        let mut relabelled = std::mem::take(&mut self.relabelled);
+        self.growth.take_relabelled(&mut relabelled);
         let labels = self.growth.labels();
-        for &v in self.growth.relabelled() {
+        for &v in &relabelled {
             for &f in conn.ring_faces(v) {
                 if !f.is_valid() {
                     continue;
@@ -243,6 +259,7 @@ impl<'a> Tiler<'a> {
                 }
             }
         }
+        self.relabelled = relabelled;
     }
 
     fn initial_seeds(&self) -> Vec<VertexId> {
@@ -319,7 +336,7 @@ impl<'a> Tiler<'a> {
                 let r = stats.restarts as f32;
                 progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles");
             }
-            if let Some((v, why)) = self.growth.first_violation() {
+            if let Some((v, why)) = self.first_violation() {
                 match why {
                     Violation::Ring => stats.seeds_disk += 1,
                     Violation::Boundary => stats.seeds_boundary_seed += 1,
