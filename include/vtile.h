@@ -490,6 +490,19 @@ enum vt_status vt_result_tile_seeds(const struct vt_result *result,
                                     size_t out_len);
 
 /**
+ * Copies a display colour per tile (red, green, blue per tile: 3 *
+ * `vt_result_tile_count` bytes) into `out`; adjacent tiles get different
+ * colours. The command line, the OpenMesh adapter and the MeshLab plugin all
+ * colour with these.
+ *
+ * # Safety
+ * `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_result_tile_colors(const struct vt_result *result,
+                                     uint8_t *out,
+                                     size_t out_len);
+
+/**
  * Copies the base-mesh positions (x, y, z per vertex: 3 *
  * `vt_result_base_vertex_count` doubles; vertex `i` is tile `i`, at its seed)
  * into `out`.

@@ -950,6 +950,35 @@ pub unsafe extern "C" fn vt_result_tile_seeds(
     }
 }
 
+/// Copies a display colour per tile (red, green, blue per tile: 3 *
+/// `vt_result_tile_count` bytes) into `out`; adjacent tiles get different
+/// colours. The command line, the OpenMesh adapter and the MeshLab plugin all
+/// colour with these.
+///
+/// # Safety
+/// `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_result_tile_colors(
+    result: *const vt_result,
+    out: *mut u8,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `getter`'s.
+    unsafe {
+        getter(
+            "vt_result_tile_colors",
+            result,
+            out,
+            out_len,
+            "the tile colours",
+            |r| {
+                let c = crate::colors::tile_colors(&r.tiling, &r.input.triangles);
+                (3 * c.len(), c.into_iter().flatten())
+            },
+        )
+    }
+}
+
 /// Copies the base-mesh positions (x, y, z per vertex: 3 *
 /// `vt_result_base_vertex_count` doubles; vertex `i` is tile `i`, at its seed)
 /// into `out`.

@@ -594,6 +594,24 @@ static outputs copy_outputs(const vt_result *r) {
     o.retri_face_source = get_u32(r, vt_result_retri_face_source, o.retri_triangles);
     o.new_vertex = get_new_vertices(r, o.new_vertices);
     o.tile_stats = get_tile_stats(r, o.tiles);
+    {
+        /* Colours: 3 bytes per tile; adjacent tiles (sharing a triangle) differ. */
+        size_t n = 3 * o.tiles, f;
+        unsigned char *c = malloc(n);
+        CHECK(c != NULL);
+        CHECK_STATUS(vt_result_tile_colors(r, c, n - 1), VT_ERR_BUFFER_TOO_SMALL);
+        CHECK_STATUS(vt_result_tile_colors(r, c, n), VT_OK);
+        /* The three tiles of every base triangle are adjacent. */
+        for (f = 0; f < o.base_triangles; ++f) {
+            size_t k;
+            for (k = 0; k < 3; ++k) {
+                const unsigned char *x = c + 3 * o.base_indices[3 * f + k];
+                const unsigned char *y = c + 3 * o.base_indices[3 * f + (k + 1) % 3];
+                CHECK(x[0] != y[0] || x[1] != y[1] || x[2] != y[2]);
+            }
+        }
+        free(c);
+    }
     CHECK_STATUS(vt_result_run_stats(r, NULL), VT_ERR_NULL_ARGUMENT);
     CHECK_MESSAGE("`out` is NULL");
     CHECK_STATUS(vt_result_run_stats(r, &o.stats), VT_OK);
