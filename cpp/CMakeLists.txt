@@ -14,40 +14,9 @@ get_filename_component(VTILE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." REALPATH)
 option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests" ON)
 
 # ---------------------------------------------------------------------------
-# The Rust library, built by cargo.
-
-find_program(CARGO_EXECUTABLE cargo HINTS "$ENV{CARGO_HOME}/bin" "$ENV{HOME}/.cargo/bin")
-if(NOT CARGO_EXECUTABLE)
-  message(FATAL_ERROR "cargo not found: install Rust (https://rustup.rs) or set CARGO_EXECUTABLE")
-endif()
-
-set(VTILE_CARGO_TARGET_DIR "${CMAKE_BINARY_DIR}/cargo"
-    CACHE PATH "cargo's --target-dir for the vtile static library")
-set(VTILE_STATICLIB "${VTILE_CARGO_TARGET_DIR}/release/${CMAKE_STATIC_LIBRARY_PREFIX}vtile${CMAKE_STATIC_LIBRARY_SUFFIX}")
-
-# A custom target is always out of date, so cargo runs on every build and
-# decides itself (incrementally) whether anything changed.
-add_custom_target(vtile_cargo
-  COMMAND "${CARGO_EXECUTABLE}" build --release --lib --target-dir "${VTILE_CARGO_TARGET_DIR}"
-  WORKING_DIRECTORY "${VTILE_ROOT}"
-  BYPRODUCTS "${VTILE_STATICLIB}"
-  COMMENT "cargo build --release --lib (libvtile.a)"
-  USES_TERMINAL
-  VERBATIM)
-
-find_package(Threads REQUIRED)
-
-# vtile::vtile: the static library with the C header (include/vtile.h) and
-# the system libraries Rust's std needs (`cargo rustc --release -- --print
-# native-static-libs`).
-add_library(vtile_rust STATIC IMPORTED GLOBAL)
-set_target_properties(vtile_rust PROPERTIES
-  IMPORTED_LOCATION "${VTILE_STATICLIB}"
-  INTERFACE_INCLUDE_DIRECTORIES "${VTILE_ROOT}/include")
-set_property(TARGET vtile_rust PROPERTY
-  INTERFACE_LINK_LIBRARIES Threads::Threads ${CMAKE_DL_LIBS} m rt util)
-add_dependencies(vtile_rust vtile_cargo)
-add_library(vtile::vtile ALIAS vtile_rust)
+# The Rust library (vtile::vtile) and the command line (VTILE_CLI), built by
+# cargo; shared with the MeshLab plugin's build.
+include("${VTILE_ROOT}/cmake/VtileRust.cmake")
 
 # ---------------------------------------------------------------------------
 # The OpenMesh adapter (C++ over the C API) goes here: its library target and,
