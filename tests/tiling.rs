@@ -54,8 +54,17 @@ fn every_family_verifies_with_and_without_condition_5() {
 
 #[test]
 fn random_meshes_seeds_targets_and_jitter() {
-    let mut rng = Rng(20261212);
-    for case in 0..300 {
+    // VTILE_CASES=5000 for a longer run; VTILE_RNG to explore other cases.
+    let cases: u64 = std::env::var("VTILE_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300);
+    let start: u64 = std::env::var("VTILE_RNG")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20261212);
+    let mut rng = Rng(start);
+    for case in 0..cases {
         let (name, m) = random_mesh(&mut rng);
         let opts = Options {
             seed: rng.next(),

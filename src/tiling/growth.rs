@@ -145,6 +145,7 @@ pub fn farthest_points(
 }
 
 /// The incrementally maintained growth state.
+#[derive(Clone)]
 pub struct Growth<'a> {
     conn: &'a Connectivity,
     /// Edge length per flat ring entry.

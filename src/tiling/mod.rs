@@ -14,9 +14,10 @@
 //!    simplicial surface (no two triple points on the same three tiles, no cut
 //!    from boundary to boundary, every base vertex's link one cycle or path).
 //!    The worst violation gets one new seed near its middle; growth restarts.
-//! 4. Condition (5), a quality criterion, is repaired the same way while a
-//!    new seed can help, within a budget, so that it never inflates the tile
-//!    count unboundedly; the violations left are reported.
+//! 4. Condition (5), a quality criterion, is repaired the same way where a
+//!    new seed helps: each repair is tried, and kept only if the tiling, once
+//!    valid again, has fewer (5) failures; otherwise it is undone. So it never
+//!    costs tiles for nothing; the failures left are reported.
 //!
 //! One seed is added per restart, as in the paper: batching seeds costs many
 //! more tiles. Restarts are cheap instead: [`growth::Growth`] updates only the
@@ -188,6 +189,15 @@ enum Repair {
     Simplicial,
 }
 
+/// A condition (5) repair on trial: the state to go back to.
+struct Trial<'a> {
+    growth: Growth<'a>,
+    border_faces: Vec<FaceId>,
+    stats: RunStats,
+    violations_before: usize,
+    vertex: VertexId,
+}
+
 struct Tiler<'a> {
     conn: &'a Connectivity,
     pos: &'a [DVec3],
@@ -329,6 +339,8 @@ impl<'a> Tiler<'a> {
         }
         self.add_seeds(&initial);
         let mut budget_5: Option<usize> = None;
+        let mut trial: Option<Trial> = None;
+        let mut hopeless: Vec<VertexId> = Vec::new();
         let mut last_report = Instant::now();
         loop {
             if last_report.elapsed().as_millis() > 100 {
@@ -345,14 +357,7 @@ impl<'a> Tiler<'a> {
                 self.add_seeds(&[v]);
                 continue;
             }
-            let b = Borders::compute(
-                self.conn,
-                self.pos,
-                self.growth.labels(),
-                self.growth.seeds().len(),
-                &self.border_faces,
-                &mut self.visited,
-            );
+            let b = self.borders();
             if let Some((v, why)) = self.check_borders(&b)? {
                 match why {
                     Repair::Cuts => stats.seeds_cuts += 1,
@@ -362,25 +367,69 @@ impl<'a> Tiler<'a> {
                 self.add_seeds(&[v]);
                 continue;
             }
+            // A valid tiling. Condition (5): try the worst failure a new seed
+            // might help; keep the try only if, once the tiling is valid again,
+            // fewer failures are left; otherwise go back and never try that
+            // vertex again. So (5) never costs tiles for nothing.
             let ratio = self.options.cut_ratio;
-            let violations = if ratio > 0.0 {
+            let mut violations = if ratio > 0.0 {
                 self.cut_ratio_violations(&b, ratio)
             } else {
                 Vec::new()
             };
-            let budget = budget_5.get_or_insert(self.growth.seeds().len() / 4 + 2);
-            if *budget > 0 {
-                if let Some(&(_, v)) = violations.iter().find(|(_, v)| v.is_valid()) {
-                    *budget -= 1;
-                    stats.seeds_cut_ratio += 1;
-                    stats.restarts += 1;
-                    self.add_seeds(&[v]);
-                    continue;
+            let mut b = b;
+            if let Some(t) = trial.take() {
+                if violations.len() >= t.violations_before {
+                    self.growth = t.growth;
+                    self.border_faces = t.border_faces;
+                    self.rebuild_border_slots();
+                    *stats = t.stats;
+                    hopeless.push(t.vertex);
+                    b = self.borders();
+                    violations = self.cut_ratio_violations(&b, ratio);
                 }
+            }
+            let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
+            let next = violations
+                .iter()
+                .map(|&(_, v)| v)
+                .find(|v| v.is_valid() && !hopeless.contains(v));
+            if let (Some(v), true) = (next, *budget > 0) {
+                *budget -= 1;
+                trial = Some(Trial {
+                    growth: self.growth.clone(),
+                    border_faces: self.border_faces.clone(),
+                    stats: stats.clone(),
+                    violations_before: violations.len(),
+                    vertex: v,
+                });
+                stats.seeds_cut_ratio += 1;
+                stats.restarts += 1;
+                self.add_seeds(&[v]);
+                continue;
             }
             stats.cut_ratio_violations = violations.len() as u32;
             self.final_borders = Some(b);
             return Ok(());
+        }
+    }
+
+    fn borders(&mut self) -> Borders {
+        Borders::compute(
+            self.conn,
+            self.pos,
+            self.growth.labels(),
+            self.growth.seeds().len(),
+            &self.border_faces,
+            &mut self.visited,
+        )
+    }
+
+    /// `border_slot` from `border_faces`, after a restore.
+    fn rebuild_border_slots(&mut self) {
+        self.border_slot.iter_mut().for_each(|s| *s = u32::MAX);
+        for (i, f) in self.border_faces.iter().enumerate() {
+            self.border_slot[f.idx()] = i as u32;
         }
     }
 
