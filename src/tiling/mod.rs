@@ -36,6 +36,7 @@
 //! then, and the loop ends. `tests/tiling.rs` checks this extreme case.
 
 pub mod borders;
+pub mod checks;
 pub mod growth;
 mod types;
 pub use types::*;
@@ -44,6 +45,7 @@ use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use borders::{Borders, Cut};
+use checks::{ArcView, BorderView, CutView, Seeder};
 use glam::DVec3;
 use growth::{Growth, Violation};
 use std::time::Instant;
@@ -184,9 +186,48 @@ impl SplitMix64 {
 
 /// Why a seed is added after growth completed.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Repair {
+pub enum Repair {
+    /// Condition (4).
     Cuts,
+    /// The base mesh must be a simplicial surface.
     Simplicial,
+}
+
+/// Owned data behind a [`BorderView`].
+struct View<S> {
+    cuts: Vec<CutView>,
+    triples: Vec<([TileId; 3], [usize; 3])>,
+    arcs: Vec<Vec<ArcView<S>>>,
+    boundary_length: Vec<f64>,
+    tiles: usize,
+}
+
+impl<S> View<S> {
+    fn as_view(&self) -> BorderView<'_, S> {
+        BorderView {
+            cuts: &self.cuts,
+            triples: &self.triples,
+            arcs: &self.arcs,
+            boundary_length: &self.boundary_length,
+            tiles: self.tiles,
+        }
+    }
+}
+
+/// Seeds for the vertex-based method: vertices.
+struct VertexSeeder<'t, 'a> {
+    tiler: &'t Tiler<'a>,
+    borders: &'t Borders,
+}
+
+impl Seeder for VertexSeeder<'_, '_> {
+    type Seed = VertexId;
+    fn seed_on_cut(&self, c: usize) -> Result<VertexId, Error> {
+        self.tiler.seed_on_cut(self.borders, c)
+    }
+    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
+        self.tiler.seed_in_tiles(tiles)
+    }
 }
 
 /// A condition (5) repair on trial: the state to go back to.
@@ -358,7 +399,15 @@ impl<'a> Tiler<'a> {
                 continue;
             }
             let b = self.borders();
-            if let Some((v, why)) = self.check_borders(&b)? {
+            let view = self.view(&b);
+            let found = checks::worst_violation(
+                &view.as_view(),
+                &VertexSeeder {
+                    tiler: self,
+                    borders: &b,
+                },
+            )?;
+            if let Some((v, why)) = found {
                 match why {
                     Repair::Cuts => stats.seeds_cuts += 1,
                     Repair::Simplicial => stats.seeds_simplicial += 1,
@@ -373,7 +422,7 @@ impl<'a> Tiler<'a> {
             // vertex again. So (5) never costs tiles for nothing.
             let ratio = self.options.cut_ratio;
             let mut violations = if ratio > 0.0 {
-                self.cut_ratio_violations(&b, ratio)
+                self.cut_ratio_violations(&b, &view, ratio)
             } else {
                 Vec::new()
             };
@@ -386,7 +435,7 @@ impl<'a> Tiler<'a> {
                     *stats = t.stats;
                     hopeless.push(t.vertex);
                     b = self.borders();
-                    violations = self.cut_ratio_violations(&b, ratio);
+                    violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
                 }
             }
             let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
@@ -433,173 +482,85 @@ impl<'a> Tiler<'a> {
         }
     }
 
-    /// Condition (5) failures, worst first, each with the vertex to seed for it
-    /// (`INVALID` where no new seed can help).
-    fn cut_ratio_violations(&self, b: &Borders, ratio: f64) -> Vec<(f64, VertexId)> {
-        let tiles = self.growth.seeds().len();
-        let mut perimeter = b.boundary_length.clone();
-        perimeter.resize(tiles, 0.0);
-        for c in &b.cuts {
-            perimeter[c.tiles[0].idx()] += c.length;
-            perimeter[c.tiles[1].idx()] += c.length;
-        }
+    /// The method-neutral view of `b` for [`checks`].
+    fn view(&self, b: &Borders) -> View<VertexId> {
         let labels = self.growth.labels();
-        let mut out = Vec::new();
-        for (f, cuts) in &b.triples {
-            let corners = self.conn.face(*f);
-            for k in 0..3 {
-                let (c1, c2) = (cuts[(k + 1) % 3], cuts[(k + 2) % 3]);
-                if c1 == usize::MAX || c2 == usize::MAX {
-                    continue;
-                }
-                let t = labels[corners[k].idx()];
-                let sum = b.cuts[c1].length + b.cuts[c2].length;
-                let p = perimeter[t.idx()];
-                // Zero-length borders (all vertices at one point) cannot be judged.
-                if p > 0.0 && sum <= ratio * p {
-                    let v = corners[k];
-                    let v = if self.growth.is_seed(v) {
+        let cuts = b
+            .cuts
+            .iter()
+            .map(|c| CutView {
+                tiles: c.tiles,
+                ends_on_boundary: c
+                    .ends
+                    .map(|e| e.map(|x| matches!(x, borders::CutEnd::Boundary(_)))),
+                length: c.length,
+            })
+            .collect();
+        let triples = b
+            .triples
+            .iter()
+            .map(|(f, cuts)| (self.conn.face(*f).map(|v| labels[v.idx()]), *cuts))
+            .collect();
+        let loops = self.conn.boundary_loops();
+        let arcs = b
+            .boundary_arcs
+            .iter()
+            .enumerate()
+            .map(|(t, arcs)| {
+                let seed = self.growth.seeds()[t];
+                arcs.iter()
+                    .map(|&(li, start, len)| {
+                        let lp = &loops[li];
+                        let at = |k: usize| lp[(start + k) % lp.len()];
+                        let whole = len == lp.len();
+                        let has_seed = (0..len).any(|k| at(k) == seed);
+                        let candidate = if has_seed && !whole {
+                            None
+                        } else {
+                            (0..len)
+                                .map(|k| at((len / 2 + k) % len))
+                                .find(|&v| !self.growth.is_seed(v))
+                        };
+                        ArcView {
+                            len,
+                            whole,
+                            candidate,
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        View {
+            cuts,
+            triples,
+            arcs,
+            boundary_length: b.boundary_length.clone(),
+            tiles: self.growth.seeds().len(),
+        }
+    }
+
+    /// Condition (5) failures, worst first, each with the vertex to seed for
+    /// it (`INVALID` where no new seed can help).
+    fn cut_ratio_violations(
+        &self,
+        b: &Borders,
+        view: &View<VertexId>,
+        ratio: f64,
+    ) -> Vec<(f64, VertexId)> {
+        checks::cut_ratio_failures(&view.as_view(), ratio)
+            .into_iter()
+            .map(|(r, i, k)| {
+                let v = self.conn.face(b.triples[i].0)[k];
+                (
+                    r,
+                    if self.growth.is_seed(v) {
                         VertexId::INVALID
                     } else {
                         v
-                    };
-                    out.push((sum / p, v));
-                }
-            }
-        }
-        out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        out
-    }
-
-    /// The worst violation of (4) or of the base mesh being a simplicial
-    /// surface, and the vertex to seed for it.
-    fn check_borders(&self, b: &Borders) -> Result<Option<(VertexId, Repair)>, Error> {
-        let longest = |it: &mut dyn Iterator<Item = usize>| -> Option<usize> {
-            it.max_by(|&x, &y| {
-                b.cuts[x]
-                    .length
-                    .total_cmp(&b.cuts[y].length)
-                    .then(y.cmp(&x))
+                    },
+                )
             })
-        };
-        // A cut that closes into a loop.
-        if let Some(c) = longest(&mut (0..b.cuts.len()).filter(|&c| b.cuts[c].ends.is_none())) {
-            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Cuts)));
-        }
-        // Two tiles sharing more than one cut.
-        let mut by_pair: Vec<usize> = (0..b.cuts.len()).collect();
-        by_pair.sort_unstable_by_key(|&c| (b.cuts[c].tiles, c));
-        let mut offending = Vec::new();
-        for w in by_pair.chunk_by(|&x, &y| b.cuts[x].tiles == b.cuts[y].tiles) {
-            if w.len() > 1 {
-                offending.extend_from_slice(w);
-            }
-        }
-        if let Some(c) = longest(&mut offending.into_iter()) {
-            return self.seed_on_cut(b, c).map(|v| Some((v, Repair::Cuts)));
-        }
-        // A tile meeting the boundary along several arcs (or a whole loop).
-        let loops = self.conn.boundary_loops();
-        let mut worst: Option<(usize, VertexId)> = None;
-        for (t, arcs) in b.boundary_arcs.iter().enumerate() {
-            let whole = arcs.len() == 1 && arcs[0].2 == loops[arcs[0].0].len();
-            if arcs.len() < 2 && !whole {
-                continue;
-            }
-            let seed = self.growth.seeds()[t];
-            for &(li, start, len) in arcs {
-                let lp = &loops[li];
-                let verts = (0..len).map(|k| lp[(start + k) % lp.len()]);
-                if verts.clone().any(|v| v == seed) && !whole {
-                    continue;
-                }
-                // The arc's middle vertex that is not a seed.
-                let mid = (0..len)
-                    .map(|k| (len / 2 + k) % len)
-                    .map(|k| lp[(start + k) % lp.len()])
-                    .find(|&v| !self.growth.is_seed(v));
-                if let Some(v) = mid {
-                    if worst.is_none_or(|(l, _)| len > l) {
-                        worst = Some((len, v));
-                    }
-                }
-            }
-        }
-        if let Some((_, v)) = worst {
-            return Ok(Some((v, Repair::Cuts)));
-        }
-        // A cut from boundary to boundary: an edge of the base mesh in no triangle.
-        let b2b = (0..b.cuts.len()).filter(|&c| {
-            matches!(
-                b.cuts[c].ends,
-                Some([borders::CutEnd::Boundary(_), borders::CutEnd::Boundary(_)])
-            )
-        });
-        if let Some(c) = longest(&mut b2b.into_iter()) {
-            return self
-                .seed_on_cut(b, c)
-                .map(|v| Some((v, Repair::Simplicial)));
-        }
-        // Two triple points on the same three tiles: a doubled base triangle.
-        let labels = self.growth.labels();
-        let mut keyed: Vec<([TileId; 3], usize)> = b
-            .triples
-            .iter()
-            .enumerate()
-            .map(|(i, (f, _))| {
-                let [x, y, z] = self.conn.face(*f);
-                let mut k = [labels[x.idx()], labels[y.idx()], labels[z.idx()]];
-                k.sort_unstable();
-                (k, i)
-            })
-            .collect();
-        keyed.sort_unstable();
-        let mut dup_cuts = Vec::new();
-        for w in keyed.chunk_by(|x, y| x.0 == y.0) {
-            if w.len() > 1 {
-                for &(_, i) in w {
-                    dup_cuts.extend(b.triples[i].1.iter().copied().filter(|&c| c != usize::MAX));
-                }
-            }
-        }
-        if let Some(c) = longest(&mut dup_cuts.into_iter()) {
-            return self
-                .seed_on_cut(b, c)
-                .map(|v| Some((v, Repair::Simplicial)));
-        }
-        // The base mesh itself: every tile in a triangle, manifold links.
-        let tiles = self.growth.seeds().len();
-        let tris: Vec<[u32; 3]> = keyed
-            .iter()
-            .map(|(k, _)| [k[0].0, k[1].0, k[2].0])
-            .collect();
-        let mut used = vec![false; tiles];
-        for t in &tris {
-            for &x in t {
-                used[x as usize] = true;
-            }
-        }
-        if let Some(t) = (0..tiles).find(|&t| !used[t]) {
-            let t = TileId::from(t);
-            return self
-                .seed_in_tiles(&[t])
-                .map(|v| Some((v, Repair::Simplicial)));
-        }
-        let bad_tiles: Vec<TileId> = match Connectivity::build(tiles, &tris) {
-            Ok(_) => return Ok(None),
-            Err(crate::mesh::MeshError::NonManifoldVertex { vertex, .. }) => vec![TileId(vertex.0)],
-            Err(crate::mesh::MeshError::NonManifoldEdge { edge, .. }) => {
-                vec![TileId(edge.0 .0), TileId(edge.1 .0)]
-            }
-            Err(e) => return Err(Error::Internal(format!("base mesh check: {e}"))),
-        };
-        let of_bad =
-            (0..b.cuts.len()).filter(|&c| b.cuts[c].tiles.iter().any(|t| bad_tiles.contains(t)));
-        match longest(&mut of_bad.into_iter()) {
-            Some(c) => self.seed_on_cut(b, c),
-            None => self.seed_in_tiles(&bad_tiles),
-        }
-        .map(|v| Some((v, Repair::Simplicial)))
+            .collect()
     }
 
     /// A non-seed vertex near the middle of cut `c`.
