@@ -122,7 +122,7 @@ typedef enum vt_status {
      */
     VT_ERR_NON_MANIFOLD_VERTEX = 10,
     /**
-     * The requested feature is not available (for instance `VT_METHOD_FACE`).
+     * The requested feature is not available.
      */
     VT_ERR_UNSUPPORTED = 11,
     /**
@@ -137,6 +137,12 @@ typedef enum vt_status {
      * `vt_result_verify` found the result broken; the last error lists why.
      */
     VT_ERR_VERIFICATION_FAILED = 14,
+    /**
+     * The method cannot tile this mesh: the face-based method's known
+     * failure (condition (3) at a vertex whose faces are all seeds); the
+     * vertex-based method does not fail so.
+     */
+    VT_ERR_METHOD_FAILED = 15,
 } vt_status;
 
 /**
@@ -479,8 +485,22 @@ enum vt_status vt_result_vertex_tiles(const struct vt_result *result,
                                       size_t out_len);
 
 /**
- * Copies the seed vertex of every tile (`vt_result_tile_count` input vertex
- * indices) into `out`.
+ * Copies the tile of every input triangle (`vt_result_triangle_count`
+ * values) into `out`: with `VT_METHOD_FACE` every triangle's tile; with
+ * `VT_METHOD_VERTEX` the tile holding all three corners, or `VT_NO_TILE`
+ * for a triangle split between tiles (see the retriangulated mesh).
+ *
+ * # Safety
+ * `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_result_face_tiles(const struct vt_result *result,
+                                    uint32_t *out,
+                                    size_t out_len);
+
+/**
+ * Copies the seed of every tile (`vt_result_tile_count` indices) into `out`:
+ * input vertex indices with `VT_METHOD_VERTEX`, input face indices with
+ * `VT_METHOD_FACE` (whose tiles grow from faces).
  *
  * # Safety
  * `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
@@ -526,8 +546,9 @@ enum vt_status vt_result_base_indices(const struct vt_result *result,
                                       size_t out_len);
 
 /**
- * Copies, for each base triangle, the input triangle that holds its triple
- * point (`vt_result_base_triangle_count` elements) into `out`.
+ * Copies, for each base triangle, where its triple point is
+ * (`vt_result_base_triangle_count` elements) into `out`: the input triangle
+ * holding it with `VT_METHOD_VERTEX`, the input vertex with `VT_METHOD_FACE`.
  *
  * # Safety
  * `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.

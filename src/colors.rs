@@ -22,17 +22,26 @@ const PALETTE: [[u8; 3]; 12] = [
 ];
 
 /// One colour per tile, by tile id: greedy colouring of the tile adjacency
-/// graph (tiles sharing an input triangle are adjacent) over [`PALETTE`];
-/// beyond it, further colours are derived from the colour index.
-pub fn tile_colors(tiling: &Tiling, triangles: &[[u32; 3]]) -> Vec<[u8; 3]> {
-    let n = tiling.tile_seed.len();
+/// graph (tiles meeting at a vertex of the retriangulated mesh are adjacent)
+/// over [`PALETTE`]; beyond it, further colours are derived from the index.
+pub fn tile_colors(tiling: &Tiling) -> Vec<[u8; 3]> {
+    let n = tiling.tile_count();
+    let r = &tiling.retriangulated;
+    let mut at: Vec<(u32, u32)> = Vec::with_capacity(3 * r.triangles.len());
+    for (t, tri) in r.triangles.iter().zip(&tiling.retriangulated_face_tile) {
+        for &v in t {
+            at.push((v, tri.0));
+        }
+    }
+    at.sort_unstable();
+    at.dedup();
     let mut adj: Vec<(u32, u32)> = Vec::new();
-    for t in triangles {
-        let l = t.map(|v| tiling.vertex_tile[v as usize].0);
-        for (a, b) in [(l[0], l[1]), (l[1], l[2]), (l[0], l[2])] {
-            if a != b {
-                adj.push((a.min(b), a.max(b)));
-                adj.push((a.max(b), a.min(b)));
+    for group in at.chunk_by(|a, b| a.0 == b.0) {
+        for a in group {
+            for b in group {
+                if a.1 != b.1 {
+                    adj.push((a.1, b.1));
+                }
             }
         }
     }

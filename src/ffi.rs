@@ -76,7 +76,7 @@ pub enum vt_status {
     VT_ERR_NON_MANIFOLD_EDGE = 9,
     /// The triangles around a vertex form more than one fan (a bow tie).
     VT_ERR_NON_MANIFOLD_VERTEX = 10,
-    /// The requested feature is not available (for instance `VT_METHOD_FACE`).
+    /// The requested feature is not available.
     VT_ERR_UNSUPPORTED = 11,
     /// A broken invariant inside vtile: a bug. Please report it with the mesh.
     VT_ERR_INTERNAL = 12,
@@ -84,6 +84,10 @@ pub enum vt_status {
     VT_ERR_PANIC = 13,
     /// `vt_result_verify` found the result broken; the last error lists why.
     VT_ERR_VERIFICATION_FAILED = 14,
+    /// The method cannot tile this mesh: the face-based method's known
+    /// failure (condition (3) at a vertex whose faces are all seeds); the
+    /// vertex-based method does not fail so.
+    VT_ERR_METHOD_FAILED = 15,
 }
 
 /// Which tiling algorithm `vt_tile` runs.
@@ -305,7 +309,7 @@ unsafe fn result_ref<'a>(result: *const vt_result) -> Result<&'a vt_result, Fail
 
 fn status_text(status: u32) -> &'static CStr {
     use vt_status::*;
-    const TABLE: [(vt_status, &CStr); 15] = [
+    const TABLE: [(vt_status, &CStr); 16] = [
         (VT_OK, c"success"),
         (VT_ERR_NULL_ARGUMENT, c"a required pointer argument is NULL"),
         (VT_ERR_INVALID_ARGUMENT, c"an argument is out of its range"),
@@ -348,6 +352,7 @@ fn status_text(status: u32) -> &'static CStr {
             VT_ERR_VERIFICATION_FAILED,
             c"the result failed verification",
         ),
+        (VT_ERR_METHOD_FAILED, c"the method cannot tile this mesh"),
     ];
     TABLE
         .iter()
@@ -467,6 +472,7 @@ fn error_status(e: &Error) -> vt_status {
         Error::InvalidMesh(m) => mesh_status(m),
         Error::InvalidOption(_) => vt_status::VT_ERR_INVALID_ARGUMENT,
         Error::Unsupported(_) => vt_status::VT_ERR_UNSUPPORTED,
+        Error::MethodFailed(_) => vt_status::VT_ERR_METHOD_FAILED,
         Error::Internal(_) => vt_status::VT_ERR_INTERNAL,
     }
 }
@@ -756,7 +762,7 @@ unsafe fn size_of_result(
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_tile_count(result: *const vt_result) -> usize {
     // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.tile_seed.len()) }
+    unsafe { size_of_result(result, |r| r.tiling.tile_count()) }
 }
 
 /// Number of input vertices (the length of `vt_result_vertex_tiles`); 0 for NULL.
@@ -926,8 +932,35 @@ pub unsafe extern "C" fn vt_result_vertex_tiles(
     }
 }
 
-/// Copies the seed vertex of every tile (`vt_result_tile_count` input vertex
-/// indices) into `out`.
+/// Copies the tile of every input triangle (`vt_result_triangle_count`
+/// values) into `out`: with `VT_METHOD_FACE` every triangle's tile; with
+/// `VT_METHOD_VERTEX` the tile holding all three corners, or `VT_NO_TILE`
+/// for a triangle split between tiles (see the retriangulated mesh).
+///
+/// # Safety
+/// `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_result_face_tiles(
+    result: *const vt_result,
+    out: *mut u32,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `getter`'s.
+    unsafe {
+        getter(
+            "vt_result_face_tiles",
+            result,
+            out,
+            out_len,
+            "the face tiles",
+            |r| all(r.tiling.face_tile.iter().map(|&t| tile_index(t))),
+        )
+    }
+}
+
+/// Copies the seed of every tile (`vt_result_tile_count` indices) into `out`:
+/// input vertex indices with `VT_METHOD_VERTEX`, input face indices with
+/// `VT_METHOD_FACE` (whose tiles grow from faces).
 ///
 /// # Safety
 /// `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
@@ -945,7 +978,12 @@ pub unsafe extern "C" fn vt_result_tile_seeds(
             out,
             out_len,
             "the tile seeds",
-            |r| all(r.tiling.tile_seed.iter().map(|v| v.0)),
+            |r| {
+                let t = &r.tiling;
+                let faces = t.tile_seed_face.iter().map(|f| f.0);
+                let verts = t.tile_seed.iter().map(|v| v.0);
+                (t.tile_count(), verts.chain(faces))
+            },
         )
     }
 }
@@ -972,7 +1010,7 @@ pub unsafe extern "C" fn vt_result_tile_colors(
             out_len,
             "the tile colours",
             |r| {
-                let c = crate::colors::tile_colors(&r.tiling, &r.input.triangles);
+                let c = crate::colors::tile_colors(&r.tiling);
                 (3 * c.len(), c.into_iter().flatten())
             },
         )
@@ -1028,8 +1066,9 @@ pub unsafe extern "C" fn vt_result_base_indices(
     }
 }
 
-/// Copies, for each base triangle, the input triangle that holds its triple
-/// point (`vt_result_base_triangle_count` elements) into `out`.
+/// Copies, for each base triangle, where its triple point is
+/// (`vt_result_base_triangle_count` elements) into `out`: the input triangle
+/// holding it with `VT_METHOD_VERTEX`, the input vertex with `VT_METHOD_FACE`.
 ///
 /// # Safety
 /// `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
@@ -1047,7 +1086,12 @@ pub unsafe extern "C" fn vt_result_base_face_source(
             out,
             out_len,
             "the base face sources",
-            |r| all(r.tiling.base_face_source.iter().map(|f| f.0)),
+            |r| {
+                let t = &r.tiling;
+                let faces = t.base_face_source.iter().map(|f| f.0);
+                let verts = t.base_vertex_source.iter().map(|v| v.0);
+                (t.base.triangles.len(), faces.chain(verts))
+            },
         )
     }
 }
@@ -1339,13 +1383,13 @@ mod tests {
 
     #[test]
     fn every_status_has_a_text() {
-        let texts: Vec<&CStr> = (0..=14).map(status_text).collect();
+        let texts: Vec<&CStr> = (0..=15).map(status_text).collect();
         assert!(texts.iter().all(|t| *t != c"unknown status"));
         let mut sorted = texts.clone();
         sorted.sort();
         sorted.dedup();
         assert_eq!(sorted.len(), texts.len(), "texts are distinct");
-        assert_eq!(status_text(15), c"unknown status");
+        assert_eq!(status_text(16), c"unknown status");
         assert_eq!(status_text(u32::MAX), c"unknown status");
     }
 

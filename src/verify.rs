@@ -18,7 +18,7 @@
 use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
 use crate::mesh::{validate, TriMesh};
-use crate::tiling::Tiling;
+use crate::tiling::{Method, Tiling};
 use crate::topology;
 use std::collections::HashMap;
 
@@ -84,7 +84,7 @@ impl UnionFind {
 /// tiling was made with (0: not checked).
 pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     let mut r = Report {
-        tiles: tiling.tile_seed.len(),
+        tiles: tiling.tile_count(),
         ..Default::default()
     };
     let conn_in = match validate(mesh) {
@@ -95,28 +95,76 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
         }
     };
     let nv = mesh.positions.len();
-    let nt = tiling.tile_seed.len();
+    let nf = mesh.triangles.len();
+    let nt = tiling.tile_count();
+    let face_based = tiling.method == Method::FaceBased;
     // Outputs agree in size and with each other.
-    if tiling.vertex_tile.len() != nv {
+    if tiling.vertex_tile.len() != nv || tiling.face_tile.len() != nf {
         r.fail(format!(
-            "{} vertex tiles for {} vertices",
+            "{} vertex tiles for {nv} vertices, {} face tiles for {nf} faces",
             tiling.vertex_tile.len(),
-            nv
+            tiling.face_tile.len()
         ));
         return r;
     }
-    for v in 0..nv {
-        let t = tiling.vertex_tile[v];
-        let unref = conn_in.is_unreferenced(VertexId::from(v));
-        if unref != !t.is_valid() || (t.is_valid() && t.idx() >= nt) {
-            r.fail(format!(
-                "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
-            ));
+    if face_based {
+        // Tiles are sets of faces: the retriangulated mesh is the input itself.
+        if tiling.vertex_tile.iter().any(|t| t.is_valid()) {
+            r.fail("a face-based tiling gives vertices a tile".into());
         }
-    }
-    for (t, &s) in tiling.tile_seed.iter().enumerate() {
-        if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
-            r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
+        if tiling.retriangulated != *mesh || tiling.retriangulated_face_tile != tiling.face_tile {
+            r.fail(
+                "a face-based tiling's retriangulated mesh is not the input with its face tiles"
+                    .into(),
+            );
+        }
+        if tiling.tile_seed_face.len() != nt {
+            r.fail(format!(
+                "{} seed faces for {nt} tiles",
+                tiling.tile_seed_face.len()
+            ));
+            return r;
+        }
+        for (t, &s) in tiling.tile_seed_face.iter().enumerate() {
+            if s.idx() >= nf || tiling.face_tile[s.idx()] != TileId::from(t) {
+                r.fail(format!("seed face {s} of tile {t} is not in tile {t}"));
+            }
+        }
+    } else {
+        for v in 0..nv {
+            let t = tiling.vertex_tile[v];
+            let unref = conn_in.is_unreferenced(VertexId::from(v));
+            if unref != !t.is_valid() || (t.is_valid() && t.idx() >= nt) {
+                r.fail(format!(
+                    "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
+                ));
+            }
+        }
+        if tiling.tile_seed.len() != nt {
+            r.fail(format!("{} seeds for {nt} tiles", tiling.tile_seed.len()));
+            return r;
+        }
+        for (t, &s) in tiling.tile_seed.iter().enumerate() {
+            if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
+                r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
+            }
+        }
+        if !r.is_ok() {
+            return r;
+        }
+        for (f, tri) in mesh.triangles.iter().enumerate() {
+            let l = tri.map(|v| tiling.vertex_tile[v as usize]);
+            let whole = if l[0] == l[1] && l[1] == l[2] {
+                l[0]
+            } else {
+                TileId::INVALID
+            };
+            if tiling.face_tile[f] != whole {
+                r.fail(format!(
+                    "face {f} has tile {:?}, its corners {l:?}",
+                    tiling.face_tile[f]
+                ));
+            }
         }
     }
     if !r.is_ok() {
@@ -147,7 +195,7 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     let ftile = &tiling.retriangulated_face_tile;
     for (f, t) in retri.triangles.iter().enumerate() {
         for &v in t {
-            if (v as usize) < nv && tiling.vertex_tile[v as usize] != ftile[f] {
+            if !face_based && (v as usize) < nv && tiling.vertex_tile[v as usize] != ftile[f] {
                 r.fail(format!(
                     "retriangulated triangle {f} is in tile {} but its corner {v} is in tile {}",
                     ftile[f], tiling.vertex_tile[v as usize]
@@ -414,10 +462,18 @@ fn check_tiles(
                 if ones == 0 { "closed loop(s)" } else { "arcs" }
             ));
         }
-        let seed = tiling.tile_seed[t.idx()];
-        if !deg.contains_key(&seed.0) {
+        // The seed (a vertex, or a face for the face-based method) on the arc.
+        let on_arc = match tiling.method {
+            Method::VertexBased => deg.contains_key(&tiling.tile_seed[t.idx()].0),
+            Method::FaceBased => {
+                let f = tiling.tile_seed_face[t.idx()];
+                let tri = m.triangles[f.idx()];
+                tri.iter().any(|v| deg.contains_key(v))
+            }
+        };
+        if !on_arc {
             r.fail(format!(
-                "tile {t} meets the mesh boundary but its seed {seed} is not on it"
+                "tile {t} meets the mesh boundary but its seed is not on it"
             ));
         }
     }
@@ -473,7 +529,7 @@ fn check_base(
     topo_in: &[topology::ComponentTopology],
 ) {
     let base = &tiling.base;
-    let nt = tiling.tile_seed.len();
+    let nt = tiling.tile_count();
     if base.positions.len() != nt {
         r.fail(format!(
             "the base mesh has {} vertices for {} tiles",
@@ -482,12 +538,17 @@ fn check_base(
         ));
         return;
     }
-    for (t, &s) in tiling.tile_seed.iter().enumerate() {
-        if base.positions[t] != mesh.positions[s.idx()] {
-            r.fail(format!("base vertex {t} is not at its seed {s}"));
+    if tiling.method == Method::FaceBased {
+        check_face_based_base(r, mesh, tiling);
+    } else {
+        for (t, &s) in tiling.tile_seed.iter().enumerate() {
+            if base.positions[t] != mesh.positions[s.idx()] {
+                r.fail(format!("base vertex {t} is not at its seed {s}"));
+            }
         }
     }
-    if tiling.base_face_source.len() != base.triangles.len() {
+    if tiling.method == Method::VertexBased && tiling.base_face_source.len() != base.triangles.len()
+    {
         r.fail("the base mesh's face sources are missing".into());
         return;
     }
@@ -527,5 +588,57 @@ fn check_base(
         r.fail(format!(
             "the base mesh's topology {topo_b:?} differs from the input's {topo_in:?}"
         ));
+    }
+}
+
+/// A face-based base mesh: vertices at the centroids of the seed faces, a
+/// triangle for every vertex where three tiles meet, on those three tiles.
+fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
+    let centroid = |f: crate::ids::FaceId| {
+        let t = mesh.triangles[f.idx()];
+        (mesh.positions[t[0] as usize]
+            + mesh.positions[t[1] as usize]
+            + mesh.positions[t[2] as usize])
+            / 3.0
+    };
+    for (t, &s) in tiling.tile_seed_face.iter().enumerate() {
+        if tiling.base.positions[t] != centroid(s) {
+            r.fail(format!(
+                "base vertex {t} is not at the centroid of its seed face {s}"
+            ));
+        }
+    }
+    if tiling.base_vertex_source.len() != tiling.base.triangles.len() {
+        r.fail("the base mesh's vertex sources are missing".into());
+        return;
+    }
+    let mut around: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        for &v in t {
+            around[v as usize].push(tiling.face_tile[f].0);
+        }
+    }
+    for (i, (bt, v)) in tiling
+        .base
+        .triangles
+        .iter()
+        .zip(&tiling.base_vertex_source)
+        .enumerate()
+    {
+        let Some(a) = around.get_mut(v.idx()) else {
+            r.fail(format!(
+                "base triangle {i} comes from vertex {v}, which does not exist"
+            ));
+            continue;
+        };
+        a.sort_unstable();
+        a.dedup();
+        let mut want = bt.to_vec();
+        want.sort_unstable();
+        if *a != want {
+            r.fail(format!(
+                "base triangle {i} is not the triple point at vertex {v}"
+            ));
+        }
     }
 }

@@ -319,6 +319,7 @@ static void test_status_strings(void) {
     CHECK(VT_ERR_BUFFER_TOO_SMALL == 3 && VT_ERR_EMPTY_MESH == 4);
     CHECK(VT_ERR_NON_MANIFOLD_VERTEX == 10 && VT_ERR_UNSUPPORTED == 11);
     CHECK(VT_ERR_INTERNAL == 12 && VT_ERR_PANIC == 13);
+    CHECK(VT_ERR_VERIFICATION_FAILED == 14 && VT_ERR_METHOD_FAILED == 15);
 }
 
 static void test_version_and_defaults(void) {
@@ -822,24 +823,47 @@ static void test_torus(void) {
     free_outputs(&o2);
     vt_result_free(r2);
 
-    /* The face-based method either works or says it is unsupported. */
+    /* The face-based method: tiles are sets of faces; the vertex tiles are
+     * all VT_NO_TILE, the retriangulated mesh is the input. */
     {
-        int anchor = 0;
-        vt_status s;
-        r2 = (vt_result *)(void *)&anchor;
+        size_t f, i, nf = ni / 3;
+        uint32_t *ft = malloc(nf * sizeof *ft);
+        CHECK(ft != NULL);
         opts = vt_options_default();
         opts.method = VT_METHOD_FACE;
-        s = vt_tile(&opts, m.positions, nv, 0, m.indices, ni, NULL, NULL, &r2);
-        CHECK(s == VT_OK || s == VT_ERR_UNSUPPORTED);
-        if (s == VT_OK) {
-            o2 = copy_outputs(r2);
-            check_outputs(r2, &m, &o2, 0, 0);
-            free_outputs(&o2);
-            vt_result_free(r2);
-        } else {
-            CHECK(r2 == (vt_result *)(void *)&anchor);
-            CHECK(vt_last_error()[0] != '\0');
+        CHECK_STATUS(vt_tile(&opts, m.positions, nv, 0, m.indices, ni, NULL, NULL, &r2), VT_OK);
+        o2 = copy_outputs(r2);
+        CHECK(o2.tiles > 0 && o2.retri_triangles == nf && o2.retri_vertices == nv);
+        for (i = 0; i < nv; ++i) {
+            CHECK(o2.vertex_tile[i] == VT_NO_TILE);
         }
+        CHECK_STATUS(vt_result_face_tiles(r2, ft, nf), VT_OK);
+        for (f = 0; f < nf; ++f) {
+            CHECK(ft[f] < o2.tiles && ft[f] == o2.retri_face_tile[f]);
+        }
+        CHECK_STATUS(vt_result_verify(r2, opts.cut_ratio), VT_OK);
+        free(ft);
+        free_outputs(&o2);
+        vt_result_free(r2);
+    }
+    /* ... and its known failure: a strip one triangle wide (condition (3) at
+     * a vertex whose faces are all seeds), where the vertex method works. */
+    {
+        mesh strip = make_grid(41, 2, 0);
+        r2 = NULL;
+        opts = vt_options_default();
+        opts.method = VT_METHOD_FACE;
+        CHECK_STATUS(vt_tile(&opts, strip.positions, strip.vertex_count, 0, strip.indices,
+                             3 * strip.triangle_count, NULL, NULL, &r2),
+                     VT_ERR_METHOD_FAILED);
+        CHECK(r2 == NULL);
+        CHECK_MESSAGE("condition (3)");
+        opts.method = VT_METHOD_VERTEX;
+        CHECK_STATUS(vt_tile(&opts, strip.positions, strip.vertex_count, 0, strip.indices,
+                             3 * strip.triangle_count, NULL, NULL, &r2),
+                     VT_OK);
+        vt_result_free(r2);
+        mesh_free(&strip);
     }
 
     free_outputs(&o);

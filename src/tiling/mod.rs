@@ -37,6 +37,7 @@
 
 pub mod borders;
 pub mod checks;
+pub mod face_based;
 pub mod growth;
 mod types;
 pub use types::*;
@@ -84,11 +85,6 @@ pub fn tile_with_progress(
             options.cut_ratio
         )));
     }
-    if options.method == Method::FaceBased {
-        return Err(Error::Unsupported(
-            "the face-based method of Eck et al. is not implemented yet; use the vertex-based method".into(),
-        ));
-    }
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::mesh::validate(mesh)?;
@@ -103,6 +99,9 @@ pub fn tile_with_progress(
     };
     progress(0.05, "growing tiles");
     let t1 = Instant::now();
+    if options.method == Method::FaceBased {
+        return tile_face_based(mesh, &conn, options, stats, t1, progress);
+    }
     let weights = ring_weights(&conn, &mesh.positions);
     let mut tiler = Tiler::new(&conn, &mesh.positions, &weights, options);
     tiler.run(&mut stats, progress)?;
@@ -121,14 +120,39 @@ pub fn tile_with_progress(
     let retri = crate::retriangulate::build(&conn, &mesh.positions, &labels);
     stats.ms_retriangulate = ms(t3);
 
-    let tile_stats = tile_statistics(&labels, seeds.len(), &borders, &retri.face_tile);
+    let cuts: Vec<([TileId; 2], f64)> = borders.cuts.iter().map(|c| (c.tiles, c.length)).collect();
+    let mut tile_stats = tile_statistics(
+        seeds.len(),
+        &cuts,
+        &borders.boundary_length,
+        &retri.face_tile,
+    );
+    for l in labels.iter().filter(|l| l.is_valid()) {
+        tile_stats[l.idx()].vertices += 1;
+    }
     stats.tiles = seeds.len() as u32;
+    let face_tile = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let l = t.map(|v| labels[v as usize]);
+            if l[0] == l[1] && l[1] == l[2] {
+                l[0]
+            } else {
+                TileId::INVALID
+            }
+        })
+        .collect();
     progress(1.0, "done");
     Ok(Tiling {
+        method: Method::VertexBased,
         vertex_tile: labels,
+        face_tile,
         tile_seed: seeds,
+        tile_seed_face: Vec::new(),
         base,
         base_face_source,
+        base_vertex_source: Vec::new(),
         retriangulated: retri.mesh,
         retriangulated_face_tile: retri.face_tile,
         retriangulated_face_source: retri.face_source,
@@ -138,29 +162,89 @@ pub fn tile_with_progress(
     })
 }
 
+/// The face-based method: tiles are sets of faces, the retriangulated mesh is
+/// the input, the base mesh is the dual (a triangle per vertex with three tiles).
+fn tile_face_based(
+    mesh: &TriMesh,
+    conn: &Connectivity,
+    options: &Options,
+    mut stats: RunStats,
+    t1: Instant,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<Tiling, Error> {
+    let ft = face_based::tile_faces(conn, &mesh.positions, options, &mut stats, progress)?;
+    stats.ms_tiling = ms(t1);
+    let t2 = Instant::now();
+    let centroid = |f: FaceId| {
+        let [a, b, c] = conn.face(f);
+        (mesh.positions[a.idx()] + mesh.positions[b.idx()] + mesh.positions[c.idx()]) / 3.0
+    };
+    let base = TriMesh {
+        positions: ft.seeds.iter().map(|&f| centroid(f)).collect(),
+        triangles: ft
+            .base_triangles
+            .iter()
+            .map(|(t, _)| t.map(|x| x.0))
+            .collect(),
+    };
+    let base_vertex_source = ft.base_triangles.iter().map(|(_, v)| *v).collect();
+    stats.ms_base_mesh = ms(t2);
+    let cuts: Vec<([TileId; 2], f64)> = ft.cuts.iter().map(|c| (c.tiles, c.length)).collect();
+    let mut tile_stats = tile_statistics(ft.seeds.len(), &cuts, &ft.boundary_length, &ft.face_tile);
+    // A tile's vertices: the corners of its faces, each once.
+    let mut last = vec![TileId::INVALID; mesh.positions.len()];
+    let mut pairs: Vec<(TileId, u32)> = Vec::new();
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        for &v in t {
+            pairs.push((ft.face_tile[f], v));
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    for (t, _) in pairs {
+        tile_stats[t.idx()].vertices += 1;
+    }
+    last.clear();
+    stats.tiles = ft.seeds.len() as u32;
+    progress(1.0, "done");
+    Ok(Tiling {
+        method: Method::FaceBased,
+        vertex_tile: vec![TileId::INVALID; mesh.positions.len()],
+        face_tile: ft.face_tile.clone(),
+        tile_seed: Vec::new(),
+        tile_seed_face: ft.seeds,
+        base,
+        base_face_source: Vec::new(),
+        base_vertex_source,
+        retriangulated: mesh.clone(),
+        retriangulated_face_tile: ft.face_tile,
+        retriangulated_face_source: (0..mesh.triangles.len()).map(FaceId::from).collect(),
+        new_vertex_source: Vec::new(),
+        tile_stats,
+        stats,
+    })
+}
+
 fn tile_statistics(
-    labels: &[TileId],
     tiles: usize,
-    b: &Borders,
+    cuts: &[([TileId; 2], f64)],
+    boundary_length: &[f64],
     face_tile: &[TileId],
 ) -> Vec<TileStats> {
     let mut st = vec![TileStats::default(); tiles];
-    for l in labels.iter().filter(|l| l.is_valid()) {
-        st[l.idx()].vertices += 1;
-    }
     for t in face_tile {
         st[t.idx()].triangles += 1;
     }
     let mut nbrs: Vec<Vec<TileId>> = vec![Vec::new(); tiles];
-    for c in &b.cuts {
-        for (i, &t) in c.tiles.iter().enumerate() {
+    for (pair, length) in cuts {
+        for (i, &t) in pair.iter().enumerate() {
             st[t.idx()].cuts += 1;
-            st[t.idx()].perimeter += c.length;
-            nbrs[t.idx()].push(c.tiles[1 - i]);
+            st[t.idx()].perimeter += length;
+            nbrs[t.idx()].push(pair[1 - i]);
         }
     }
     for (t, s) in st.iter_mut().enumerate() {
-        s.perimeter += b.boundary_length.get(t).copied().unwrap_or(0.0);
+        s.perimeter += boundary_length.get(t).copied().unwrap_or(0.0);
         let n = &mut nbrs[t];
         n.sort_unstable();
         n.dedup();

@@ -10,8 +10,8 @@ pub enum Method {
     /// neighbourhoods of vertices. Default.
     #[default]
     VertexBased,
-    /// The face-based tiling of Eck et al. (the paper's baseline; not yet
-    /// implemented: returns [`Error::Unsupported`]).
+    /// The face-based tiling of Eck et al., the paper's baseline: tiles are
+    /// sets of faces. It can fail ([`Error::MethodFailed`]).
     FaceBased,
 }
 
@@ -86,8 +86,11 @@ pub struct RunStats {
     pub seeds_target: u32,
     /// Seeds added because a vertex broke condition (1) (criterion (*)).
     pub seeds_disk: u32,
-    /// Seeds added because a boundary vertex was nearest to an interior-seeded tile (2).
+    /// Seeds added because a boundary vertex (face) was nearest to an interior-seeded tile (2).
     pub seeds_boundary_seed: u32,
+    /// Seeds added because more than three tiles met at a vertex (3); only
+    /// the face-based method needs them.
+    pub seeds_meeting: u32,
     /// Seeds added for condition (4): two tiles sharing several cuts, a cut
     /// closing into a loop, or a tile meeting the boundary along several arcs.
     pub seeds_cuts: u32,
@@ -111,15 +114,31 @@ pub struct RunStats {
 /// The result of [`crate::tile`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tiling {
-    /// Tile of every input vertex; `INVALID` for vertices in no triangle.
+    /// The method that made it.
+    pub method: Method,
+    /// Tile of every input vertex; `INVALID` for vertices in no triangle, and
+    /// for every vertex with the face-based method (its tiles are sets of faces).
     pub vertex_tile: Vec<TileId>,
-    /// Seed vertex of every tile, by tile id.
+    /// Tile of every input face: with the face-based method, its tile; with
+    /// the vertex-based method, the tile holding all three corners, or
+    /// `INVALID` for a face split between tiles.
+    pub face_tile: Vec<TileId>,
+    /// Seed vertex of every tile, by tile id (vertex-based method; empty for
+    /// the face-based one).
     pub tile_seed: Vec<VertexId>,
+    /// Seed face of every tile, by tile id (face-based method; empty for the
+    /// vertex-based one).
+    pub tile_seed_face: Vec<FaceId>,
     /// The Delaunay base mesh: vertex `i` stands for tile `i`, at its seed's
-    /// position; one triangle per triple point, oriented like the input triangle.
+    /// position (the centroid of a seed face); one triangle per triple point,
+    /// oriented like the input around it.
     pub base: TriMesh,
-    /// For each base triangle, the input triangle holding its triple point.
+    /// For each base triangle, the input triangle holding its triple point
+    /// (vertex-based method; empty for the face-based one).
     pub base_face_source: Vec<FaceId>,
+    /// For each base triangle, the input vertex that is its triple point
+    /// (face-based method; empty for the vertex-based one).
+    pub base_vertex_source: Vec<VertexId>,
     /// The retriangulated mesh: the input vertices first (same order, unmoved),
     /// then edge midpoints, then face centroids; every triangle in one tile.
     pub retriangulated: TriMesh,
@@ -144,6 +163,9 @@ pub enum Error {
     InvalidOption(String),
     /// The requested feature is not available.
     Unsupported(String),
+    /// The method cannot tile this mesh (the face-based method's known
+    /// failure: condition (3) at a vertex whose faces are all seeds).
+    MethodFailed(String),
     /// A broken invariant: a bug in vtile. Please report it with the mesh.
     Internal(String),
 }
@@ -154,12 +176,20 @@ impl std::fmt::Display for Error {
             Error::InvalidMesh(e) => write!(f, "invalid mesh: {e}"),
             Error::InvalidOption(m) => write!(f, "invalid option: {m}"),
             Error::Unsupported(m) => write!(f, "unsupported: {m}"),
+            Error::MethodFailed(m) => write!(f, "{m}"),
             Error::Internal(m) => write!(f, "internal error (a bug in vtile): {m}"),
         }
     }
 }
 
 impl std::error::Error for Error {}
+
+impl Tiling {
+    /// Number of tiles.
+    pub fn tile_count(&self) -> usize {
+        self.base.positions.len()
+    }
+}
 
 impl From<MeshError> for Error {
     fn from(e: MeshError) -> Self {

@@ -8,7 +8,7 @@ pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
     let t = tile(mesh, options).unwrap_or_else(|e| panic!("{name}: tiling failed: {e}"));
     let report = verify::verify(mesh, &t, options.cut_ratio);
     assert!(report.is_ok(), "{name} ({options:?}): {report}");
-    assert_eq!(t.stats.tiles as usize, t.tile_seed.len());
+    assert_eq!(t.stats.tiles as usize, t.tile_count());
     t
 }
 

@@ -2,7 +2,8 @@
 //! mesh and a report, and verify the result.
 //!
 //! Exit codes: 0 success, 1 internal error or failed verification, 2 usage
-//! error, 3 invalid mesh, 4 I/O or parse error.
+//! error, 3 invalid mesh, 4 I/O or parse error, 5 the method cannot tile the
+//! mesh (the face-based method's known failure).
 
 mod meshio;
 mod report;
@@ -30,7 +31,9 @@ options:
   --tiles N           at least N tiles (default 0: as few as the conditions allow)
   --seed S            random seed (default 0); the same seed gives the same tiling
   --cut-ratio R       condition (5) threshold in [0, 1) (default 0.1; 0 disables)
-  --method M          vertex (default) or face
+  --method M          vertex (default) or face (Eck et al.'s face-based tiling:
+                      tiles are sets of faces; tiles.ply then has a face
+                      property `tile`, base.ply's `seed` is a face index)
   --ascii             write ASCII PLY instead of binary little-endian
   --quiet             print only errors
   -h, --help          this help
@@ -213,6 +216,7 @@ fn run(args: &Args) -> ExitCode {
             return ExitCode::from(match e {
                 Error::InvalidMesh(_) => 3,
                 Error::InvalidOption(_) | Error::Unsupported(_) => 2,
+                Error::MethodFailed(_) => 5,
                 Error::Internal(_) => 1,
             });
         }
@@ -272,12 +276,20 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
         path: args.out.clone(),
         source,
     })?;
-    let tile_color = colors::tile_colors(t, &mesh.triangles);
+    let tile_color = colors::tile_colors(t);
     let vtile_ids: Vec<i32> = t
         .vertex_tile
         .iter()
         .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
         .collect();
+    let comment = format!(
+        "vtile {} seed {} cut_ratio {}",
+        vtile::VERSION,
+        args.options.seed,
+        args.options.cut_ratio
+    );
+    // Vertex-based tiles are sets of vertices, face-based ones sets of faces.
+    let face_based = t.method == Method::FaceBased;
     let vcolor: Vec<[u8; 3]> = t
         .vertex_tile
         .iter()
@@ -289,21 +301,35 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
             }
         })
         .collect();
-    let comment = format!(
-        "vtile {} seed {} cut_ratio {}",
-        vtile::VERSION,
-        args.options.seed,
-        args.options.cut_ratio
-    );
+    let in_ftile: Vec<i32> = t
+        .face_tile
+        .iter()
+        .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
+        .collect();
+    let in_fcolor: Vec<[u8; 3]> = t
+        .face_tile
+        .iter()
+        .map(|x| {
+            if x.is_valid() {
+                tile_color[x.idx()]
+            } else {
+                [128, 128, 128]
+            }
+        })
+        .collect();
     write_ply(
         &args.out.join("tiles.ply"),
         &PlyOut {
             positions: &mesh.positions,
             vertex_int: vec![("tile", &vtile_ids)],
-            vertex_color: Some(&vcolor),
+            vertex_color: if face_based { None } else { Some(&vcolor) },
             triangles: &mesh.triangles,
-            face_int: vec![],
-            face_color: None,
+            face_int: if face_based {
+                vec![("tile", &in_ftile)]
+            } else {
+                vec![]
+            },
+            face_color: if face_based { Some(&in_fcolor) } else { None },
             comments: vec![comment.clone()],
         },
         args.ascii,
@@ -331,7 +357,11 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
         },
         args.ascii,
     )?;
-    let seeds: Vec<i32> = t.tile_seed.iter().map(|s| s.0 as i32).collect();
+    let seeds: Vec<i32> = if face_based {
+        t.tile_seed_face.iter().map(|s| s.0 as i32).collect()
+    } else {
+        t.tile_seed.iter().map(|s| s.0 as i32).collect()
+    };
     write_ply(
         &args.out.join("base.ply"),
         &PlyOut {
