@@ -119,3 +119,31 @@ fn exit_codes() {
     assert_eq!(code, 4, "{err}");
     let _ = std::fs::remove_dir_all(d);
 }
+
+#[test]
+fn face_method_writes_face_tiles_and_fails_cleanly() {
+    let d = tmp("face");
+    let (code, _, err) = vtile(&["-o", d.to_str().unwrap(), "--method", "face", "--ascii", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let t = std::fs::read_to_string(d.join("tiles.ply")).unwrap();
+    let header = &t[..t.find("end_header").unwrap()];
+    assert!(header.contains("element face") && header.matches("property int tile").count() == 2, "{header}");
+    assert!(std::fs::read_to_string(d.join("report.json")).unwrap().contains(r#""method": "face""#));
+    // A strip one triangle wide: the face-based method's known failure, exit 5.
+    let off = d.join("strip.off");
+    let mut s = String::from("OFF\n42 40 0\n");
+    for i in 0..21 {
+        s += &format!("{i} 0 0\n{i} 1 0\n");
+    }
+    for i in 0..20 {
+        let (a, b, c, e) = (2 * i, 2 * i + 2, 2 * i + 3, 2 * i + 1);
+        s += &format!("3 {a} {b} {c}\n3 {a} {c} {e}\n");
+    }
+    std::fs::write(&off, s).unwrap();
+    let (code, _, err) = vtile(&[off.to_str().unwrap(), "-o", d.to_str().unwrap(), "--method", "face"]);
+    assert_eq!(code, 5, "{err}");
+    assert!(err.contains("condition (3)"), "{err}");
+    let (code, _, err) = vtile(&[off.to_str().unwrap(), "-o", d.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let _ = std::fs::remove_dir_all(d);
+}
