@@ -21,6 +21,7 @@ pub mod ffi;
 pub mod ids;
 pub mod mesh;
 pub mod retriangulate;
+pub mod rng;
 pub mod shapes;
 pub mod tiling;
 pub mod topology;

@@ -22,6 +22,7 @@
 //! | [`demo`] | −5 (genus 3) | 1 | yes |
 
 use crate::mesh::TriMesh;
+use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
@@ -685,24 +686,6 @@ pub fn eck_failure() -> TriMesh {
     TriMesh {
         positions,
         triangles,
-    }
-}
-
-/// A tiny SplitMix64 generator (deterministic, no dependencies).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[-1, 1)`.
-    fn next_signed(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (2.0 / (1u64 << 53) as f64) - 1.0
     }
 }
 

@@ -1,17 +1,6 @@
 //! The `vtile` command line: outputs, exit codes, determinism.
-use std::process::Command;
-
-fn vtile(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vtile"))
-        .args(args)
-        .output()
-        .expect("run vtile");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::vtile_cli as vtile;
 
 fn tmp(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("vtile-cli-{}-{name}", std::process::id()))
@@ -123,12 +112,24 @@ fn exit_codes() {
 #[test]
 fn face_method_writes_face_tiles_and_fails_cleanly() {
     let d = tmp("face");
-    let (code, _, err) = vtile(&["-o", d.to_str().unwrap(), "--method", "face", "--ascii", "--quiet"]);
+    let (code, _, err) = vtile(&[
+        "-o",
+        d.to_str().unwrap(),
+        "--method",
+        "face",
+        "--ascii",
+        "--quiet",
+    ]);
     assert_eq!(code, 0, "{err}");
     let t = std::fs::read_to_string(d.join("tiles.ply")).unwrap();
     let header = &t[..t.find("end_header").unwrap()];
-    assert!(header.contains("element face") && header.matches("property int tile").count() == 2, "{header}");
-    assert!(std::fs::read_to_string(d.join("report.json")).unwrap().contains(r#""method": "face""#));
+    assert!(
+        header.contains("element face") && header.matches("property int tile").count() == 2,
+        "{header}"
+    );
+    assert!(std::fs::read_to_string(d.join("report.json"))
+        .unwrap()
+        .contains(r#""method": "face""#));
     // A strip one triangle wide: the face-based method's known failure, exit 5.
     let off = d.join("strip.off");
     let mut s = String::from("OFF\n42 40 0\n");
@@ -140,7 +141,13 @@ fn face_method_writes_face_tiles_and_fails_cleanly() {
         s += &format!("3 {a} {b} {c}\n3 {a} {c} {e}\n");
     }
     std::fs::write(&off, s).unwrap();
-    let (code, _, err) = vtile(&[off.to_str().unwrap(), "-o", d.to_str().unwrap(), "--method", "face"]);
+    let (code, _, err) = vtile(&[
+        off.to_str().unwrap(),
+        "-o",
+        d.to_str().unwrap(),
+        "--method",
+        "face",
+    ]);
     assert_eq!(code, 5, "{err}");
     assert!(err.contains("condition (3)"), "{err}");
     let (code, _, err) = vtile(&[off.to_str().unwrap(), "-o", d.to_str().unwrap(), "--quiet"]);

@@ -40,7 +40,7 @@ fn face_based_results_verify() {
 /// stops with `MethodFailed`: never another error, never a broken result.
 #[test]
 fn face_based_verifies_or_fails_cleanly() {
-    let mut rng = Rng(6);
+    let mut rng = Rng::new(6);
     let (mut ok, mut failed) = (0, 0);
     for case in 0..200 {
         let (name, m) = random_mesh(&mut rng);

@@ -2,8 +2,9 @@
 //! the `vtile` command line (which verifies every result): the valid ones must
 //! tile and verify with and without condition (5); the broken ones must be
 //! refused with exit code 3 and the right error.
+mod common;
+use common::vtile_cli as vtile;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn shared() -> Option<PathBuf> {
     let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
@@ -16,18 +17,6 @@ fn shared() -> Option<PathBuf> {
         );
         None
     }
-}
-
-fn vtile(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vtile"))
-        .args(args)
-        .output()
-        .expect("run vtile");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 const VALID: &[&str] = &[

@@ -63,7 +63,7 @@ fn random_meshes_seeds_targets_and_jitter() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(20261212);
-    let mut rng = Rng(start);
+    let mut rng = Rng::new(start);
     for case in 0..cases {
         let (name, m) = random_mesh(&mut rng);
         let opts = Options {
@@ -125,7 +125,7 @@ fn same_seed_same_output_and_other_seeds_differ() {
 /// scratch with the final seeds gives: the restarts are the paper's, only cheaper.
 #[test]
 fn incremental_growth_equals_growth_from_scratch() {
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     for case in 0..80 {
         let (name, m) = random_mesh(&mut rng);
         let opts = Options {

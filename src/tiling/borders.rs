@@ -250,21 +250,8 @@ impl Borders {
                     b.boundary_length[lab(w).idx()] += 0.5 * len;
                 }
             }
-            let start = (0..n).find(|&k| lab(lp[k]) != lab(lp[(k + n - 1) % n]));
-            match start {
-                None => b.boundary_arcs[lab(lp[0]).idx()].push((li, 0, n)), // a whole loop
-                Some(s) => {
-                    let mut k = 0;
-                    while k < n {
-                        let t = lab(lp[(s + k) % n]);
-                        let mut len = 1;
-                        while k + len < n && lab(lp[(s + k + len) % n]) == t {
-                            len += 1;
-                        }
-                        b.boundary_arcs[t.idx()].push((li, (s + k) % n, len));
-                        k += len;
-                    }
-                }
+            for (start, len) in super::checks::cyclic_runs(n, |k| lab(lp[k])) {
+                b.boundary_arcs[lab(lp[start]).idx()].push((li, start, len));
             }
         }
         b

@@ -189,3 +189,23 @@ pub fn cut_ratio_failures<S>(b: &BorderView<S>, ratio: f64) -> Vec<(f64, usize, 
     out.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
     out
 }
+
+/// The runs of equal values around a cycle of `n` elements, as (start, length);
+/// one run of length `n` when all are equal.
+pub fn cyclic_runs<T: PartialEq>(n: usize, value: impl Fn(usize) -> T) -> Vec<(usize, usize)> {
+    let Some(s) = (0..n).find(|&k| value(k) != value((k + n - 1) % n)) else {
+        return vec![(0, n)];
+    };
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < n {
+        let v = value((s + k) % n);
+        let mut len = 1;
+        while k + len < n && value((s + k + len) % n) == v {
+            len += 1;
+        }
+        runs.push(((s + k) % n, len));
+        k += len;
+    }
+    runs
+}

@@ -17,9 +17,10 @@
 
 use super::checks::{self, ArcView, BorderView, CutView, Seeder};
 use super::growth::relax;
-use super::{Error, Options, Repair, RunStats, SplitMix64};
+use super::{Error, Options, Repair, RunStats};
 use crate::connectivity::Connectivity;
 use crate::ids::{EdgeId, FaceId, TileId, VertexId};
+use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -324,24 +325,7 @@ impl<'a> FaceTiler<'a> {
                 let (e, f) = face_of(k);
                 boundary_length[self.tile[f.idx()].idx()] += elen(e);
             }
-            let start = (0..n).find(|&k| tile_of(k) != tile_of((k + n - 1) % n));
-            let runs: Vec<(usize, usize)> = match start {
-                None => vec![(0, n)],
-                Some(s) => {
-                    let mut runs = Vec::new();
-                    let mut k = 0;
-                    while k < n {
-                        let t = tile_of((s + k) % n);
-                        let mut len = 1;
-                        while k + len < n && tile_of((s + k + len) % n) == t {
-                            len += 1;
-                        }
-                        runs.push(((s + k) % n, len));
-                        k += len;
-                    }
-                    runs
-                }
-            };
+            let runs = checks::cyclic_runs(n, tile_of);
             for (start, len) in runs {
                 let t = tile_of(start);
                 let seed = self.seeds[t.idx()];
@@ -478,9 +462,8 @@ pub fn tile_faces(
     for lp in conn.boundary_loops() {
         has_boundary[conn.vertex_component(lp[0]).idx()] = true;
         let n = lp.len();
-        let s0 = rng.below(n);
-        for k in [0, n / 3, 2 * n / 3] {
-            let (a, b) = (lp[(s0 + k) % n], lp[(s0 + k + 1) % n]);
+        for k in super::loop_thirds(lp, pos, &mut rng) {
+            let (a, b) = (lp[k], lp[(k + 1) % n]);
             let f = conn.edge_faces(conn.find_edge(a, b).expect("loop edge"))[0];
             if !t.is_seed[f.idx()] {
                 t.add_seed(f);

@@ -58,13 +58,18 @@ pub enum Violation {
     Boundary,
 }
 
-/// One plain multi-source Dijkstra pass over the vertices (the benchmark
-/// yardstick): distances to the nearest of `sources`.
-pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId]) -> Vec<f64> {
+/// Dijkstra from `sources` (set to distance 0) over the vertices they bring
+/// closer; `improved(vertex, distance)` hears of every improvement.
+fn dijkstra_from(
+    conn: &Connectivity,
+    weights: &[f64],
+    dist: &mut [f64],
+    sources: &[VertexId],
+    heap: &mut BinaryHeap<Reverse<(u64, u32)>>,
+    mut improved: impl FnMut(u32, f64),
+) {
     let offs = conn.ring_offsets();
     let ring = conn.ring_vertices_flat();
-    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
-    let mut heap = BinaryHeap::new();
     for &s in sources {
         dist[s.idx()] = 0.0;
         heap.push(Reverse(key(0.0, s.0)));
@@ -80,9 +85,24 @@ pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId])
             if nd < dist[x] {
                 dist[x] = nd;
                 heap.push(Reverse(key(nd, x as u32)));
+                improved(x as u32, nd);
             }
         }
     }
+}
+
+/// One plain multi-source Dijkstra pass over the vertices (the benchmark
+/// yardstick): distances to the nearest of `sources`.
+pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId]) -> Vec<f64> {
+    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
+    dijkstra_from(
+        conn,
+        weights,
+        &mut dist,
+        sources,
+        &mut BinaryHeap::new(),
+        |_, _| {},
+    );
     dist
 }
 
@@ -94,35 +114,16 @@ pub fn farthest_points(
     seeds: &[VertexId],
     target: usize,
 ) -> Vec<VertexId> {
-    let offs = conn.ring_offsets();
-    let ring = conn.ring_vertices_flat();
-    let n = conn.vertex_count();
-    let mut dist = vec![f64::INFINITY; n];
+    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
     let mut far: BinaryHeap<(u64, u32)> = BinaryHeap::new();
     let mut heap = BinaryHeap::new();
     let mut added = Vec::new();
     let mut count = seeds.len();
     let mut batch: Vec<VertexId> = seeds.to_vec();
     loop {
-        for &s in &batch {
-            dist[s.idx()] = 0.0;
-            heap.push(Reverse(key(0.0, s.0)));
-        }
-        while let Some(Reverse((db, u))) = heap.pop() {
-            let d = f64::from_bits(db);
-            if d > dist[u as usize] {
-                continue;
-            }
-            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
-                let x = ring[k].idx();
-                let nd = relax(d, weights[k]);
-                if nd < dist[x] {
-                    dist[x] = nd;
-                    heap.push(Reverse(key(nd, x as u32)));
-                    far.push((nd.to_bits(), x as u32));
-                }
-            }
-        }
+        dijkstra_from(conn, weights, &mut dist, &batch, &mut heap, |x, d| {
+            far.push((d.to_bits(), x))
+        });
         if count >= target {
             return added;
         }

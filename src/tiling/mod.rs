@@ -45,6 +45,7 @@ pub use types::*;
 use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
+use crate::rng::SplitMix64;
 use borders::{Borders, Cut};
 use checks::{ArcView, BorderView, CutView, Seeder};
 use glam::DVec3;
@@ -253,19 +254,21 @@ fn tile_statistics(
     st
 }
 
-/// SplitMix64: a tiny, portable, seeded generator (same numbers everywhere).
-struct SplitMix64(u64);
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+/// Three roughly equidistant positions on a boundary loop (by length), the
+/// first at a random vertex: where both methods put their boundary seeds.
+fn loop_thirds(lp: &[VertexId], pos: &[DVec3], rng: &mut SplitMix64) -> [usize; 3] {
+    let n = lp.len();
+    let s0 = rng.below(n);
+    let at = |k: usize| lp[(s0 + k) % n];
+    let mut cum = vec![0.0; n + 1];
+    for k in 0..n {
+        cum[k + 1] = cum[k] + (pos[at(k).idx()] - pos[at(k + 1).idx()]).length();
     }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
+    let total = cum[n];
+    let index_at = |x: f64| (0..n).find(|&k| cum[k] >= x).unwrap_or(n - 1);
+    let i1 = index_at(total / 3.0).clamp(1, n - 2);
+    let i2 = index_at(2.0 * total / 3.0).clamp(i1 + 1, n - 1);
+    [s0, (s0 + i1) % n, (s0 + i2) % n]
 }
 
 /// Why a seed is added after growth completed.
@@ -405,18 +408,7 @@ impl<'a> Tiler<'a> {
         let mut seeds = Vec::new();
         for lp in conn.boundary_loops() {
             has_boundary[conn.vertex_component(lp[0]).idx()] = true;
-            let n = lp.len();
-            let s0 = rng.below(n);
-            let at = |k: usize| lp[(s0 + k) % n];
-            let mut cum = vec![0.0; n + 1];
-            for k in 0..n {
-                cum[k + 1] = cum[k] + (self.pos[at(k).idx()] - self.pos[at(k + 1).idx()]).length();
-            }
-            let total = cum[n];
-            let index_at = |x: f64| (0..n).find(|&k| cum[k] >= x).unwrap_or(n - 1);
-            let i1 = index_at(total / 3.0).clamp(1, n - 2);
-            let i2 = index_at(2.0 * total / 3.0).clamp(i1 + 1, n - 1);
-            seeds.extend([at(0), at(i1), at(i2)]);
+            seeds.extend(loop_thirds(lp, self.pos, &mut rng).map(|k| lp[k]));
         }
         let mut comp_size = vec![0usize; nc];
         for v in 0..conn.vertex_count() {

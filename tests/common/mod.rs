@@ -1,7 +1,7 @@
 //! Shared by the integration tests: tile, then verify from the outputs alone.
 #![allow(dead_code)]
 
-use vtile::{shapes, tile, verify, Options, Tiling, TriMesh};
+use vtile::{rng::SplitMix64, shapes, tile, verify, Options, Tiling, TriMesh};
 
 /// Tiles `mesh` with `options` and asserts that the verifier accepts the result.
 pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
@@ -24,22 +24,34 @@ pub fn same_output(a: &Tiling, b: &Tiling) -> bool {
         && a.stats.restarts == b.stats.restarts
 }
 
-/// SplitMix64, for seeded random test cases.
-pub struct Rng(pub u64);
+/// Seeded random test cases, from vtile's own generator.
+pub struct Rng(SplitMix64);
 impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(SplitMix64(seed))
+    }
     pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     pub fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
+        self.0.below(n as usize) as u64
     }
     pub fn range(&mut self, lo: u32, hi: u32) -> u32 {
         lo + self.below((hi - lo + 1) as u64) as u32
     }
+}
+
+/// Runs the `vtile` command line: (exit code, stdout, stderr).
+pub fn vtile_cli(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vtile"))
+        .args(args)
+        .output()
+        .expect("run vtile");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 /// A random small mesh from every generated family, and its name.
