@@ -303,9 +303,9 @@ static void test_status_strings(void) {
     int s;
     const char *unknown = vt_status_str(9999);
     CHECK(unknown != NULL && strcmp(unknown, "unknown status") == 0);
-    CHECK(strcmp(vt_status_str(VT_ERR_VERIFICATION_FAILED + 1), "unknown status") == 0);
+    CHECK(strcmp(vt_status_str(VT_ERR_METHOD_FAILED + 1), "unknown status") == 0);
     CHECK(strcmp(vt_status_str(UINT32_MAX), "unknown status") == 0);
-    for (s = VT_OK; s <= VT_ERR_VERIFICATION_FAILED; ++s) {
+    for (s = VT_OK; s <= VT_ERR_METHOD_FAILED; ++s) {
         const char *text = vt_status_str((uint32_t)s);
         int t;
         CHECK(text != NULL && text[0] != '\0');
