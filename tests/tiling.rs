@@ -381,3 +381,43 @@ fn options_out_of_range_are_refused() {
         ));
     }
 }
+
+/// The paper's restart, literally: regrow from scratch after every new seed
+/// and stop at the first violation. The incremental, lazy growth must choose
+/// the very same seeds in the same order, so its tile counts are the paper's.
+#[test]
+fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
+    let meshes = [
+        ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("klein(30,16)", shapes::klein_bottle(30, 16)),
+        ("jittered icosphere(3)", shapes::jitter(&shapes::icosphere(3), 0.3, 4)),
+        ("disc_with_holes(5)", shapes::disc_with_holes(5)),
+    ];
+    for (name, m) in meshes {
+        let conn = validate(&m).unwrap();
+        let w = ring_weights(&conn, &m.positions);
+        let first = vec![VertexId(0)];
+        // Incremental.
+        let mut inc = Growth::new(&conn, &w);
+        inc.add_seeds(&first);
+        while let Some((v, _)) = inc.first_violation() {
+            inc.add_seeds(&[v]);
+        }
+        // From scratch every time.
+        let mut seeds = first.clone();
+        loop {
+            let mut g = Growth::new(&conn, &w);
+            g.add_seeds(&seeds);
+            match g.first_violation() {
+                Some((v, _)) => seeds.push(v),
+                None => {
+                    assert_eq!(g.labels(), inc.labels(), "{name}");
+                    break;
+                }
+            }
+        }
+        assert_eq!(inc.seeds(), &seeds[..], "{name}: the restarts chose other seeds");
+        assert!(seeds.len() >= 2, "{name}: too easy a case");
+    }
+}
