@@ -16,7 +16,7 @@ step() { printf '\n==> %s\n' "$*"; }
 # ---------------------------------------------------------------------------
 # Debian packages.
 packages=(cmake g++ make pkg-config libopenmesh-dev libgtest-dev meshlab qtbase5-dev
-          libglew-dev libeigen3-dev xvfb xauth)
+          libqt5opengl5-dev libglew-dev libeigen3-dev xvfb xauth)
 missing=()
 for p in "${packages[@]}"; do
     dpkg -s "$p" 2>/dev/null | grep -q '^Status: install ok installed' || missing+=("$p")
@@ -55,7 +55,17 @@ if [[ " ${failed[*]-} " != *" cmake configure "* ]]; then
 fi
 
 # ---------------------------------------------------------------------------
-# The MeshLab plugin's end-to-end test (meshlabserver under xvfb-run) goes here.
+# The MeshLab plugin and its end-to-end tests (meshlabserver under xvfb-run).
+# The configure fetches MeshLab's Debian source package (the headers) into
+# build/meshlab once; cargo's output of the C/C++ build is reused.
+run "meshlab configure" cmake -S meshlab-plugin -B build/meshlab -DCMAKE_BUILD_TYPE=Release \
+    -DVTILE_CARGO_TARGET_DIR="$PWD/build/cpp/cargo"
+if [[ " ${failed[*]-} " != *" meshlab configure "* ]]; then
+    run "meshlab build" cmake --build build/meshlab -j2
+    if [[ " ${failed[*]-} " != *" meshlab build "* ]]; then
+        run "meshlab ctest" ctest --test-dir build/meshlab --output-on-failure
+    fi
+fi
 
 # ---------------------------------------------------------------------------
 if ((${#failed[@]})); then

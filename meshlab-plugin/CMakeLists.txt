@@ -1,0 +1,116 @@
+# vtile's MeshLab filter plugin, for the MeshLab 2020.09 that Debian 12 (and
+# the Ubuntu releases with the same package) installs with apt.
+#
+#   cmake -S meshlab-plugin -B build/meshlab && cmake --build build/meshlab -j2
+#   sudo cmake --install build/meshlab      # into /usr/lib/<arch>/meshlab/plugins
+#   ctest --test-dir build/meshlab --output-on-failure
+#
+# The MeshLab headers come from the distribution's own source package of the
+# installed meshlab, fetched at configure time by fetch-meshlab-source.sh into
+# the build folder (or point MESHLAB_SOURCE_DIR at an extracted tree).
+cmake_minimum_required(VERSION 3.16)
+project(vtile_meshlab LANGUAGES C CXX)
+
+get_filename_component(VTILE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." REALPATH)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Installing puts the plugin where the system's MeshLab looks: under /usr.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix (MeshLab's own)" FORCE)
+endif()
+
+option(VTILE_MESHLAB_TESTS "Build the MeshLab plugin's end-to-end tests" ON)
+option(VTILE_MESHLAB_WERROR "Treat warnings in the plugin's own code as errors" ON)
+
+# ---------------------------------------------------------------------------
+# The installed MeshLab: libmeshlab-common.so and the matching headers.
+
+if(NOT CMAKE_LIBRARY_ARCHITECTURE)
+  set(CMAKE_LIBRARY_ARCHITECTURE x86_64-linux-gnu)
+endif()
+find_library(MESHLAB_COMMON_LIBRARY meshlab-common
+  HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/meshlab /usr/lib/meshlab
+  DOC "MeshLab's libmeshlab-common.so (Debian package meshlab)")
+if(NOT MESHLAB_COMMON_LIBRARY)
+  message(FATAL_ERROR "libmeshlab-common.so not found: install MeshLab (apt-get install meshlab) "
+                      "or set MESHLAB_COMMON_LIBRARY")
+endif()
+get_filename_component(MESHLAB_LIB_DIR "${MESHLAB_COMMON_LIBRARY}" DIRECTORY)
+
+set(MESHLAB_SOURCE_DIR "" CACHE PATH
+    "An extracted MeshLab 2020.09 source tree (src/ and vcglib/); empty: fetch the installed meshlab's Debian source package into the build folder")
+if(MESHLAB_SOURCE_DIR)
+  set(_meshlab_src "${MESHLAB_SOURCE_DIR}")
+else()
+  set(_meshlab_src "${CMAKE_BINARY_DIR}/meshlab-source/meshlab")
+  if(NOT EXISTS "${_meshlab_src}/.vtile-extracted")
+    execute_process(
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fetch-meshlab-source.sh" "${CMAKE_BINARY_DIR}/meshlab-source"
+      RESULT_VARIABLE _fetch_rc)
+    if(NOT _fetch_rc EQUAL 0)
+      message(FATAL_ERROR "fetching MeshLab's source failed (${_fetch_rc}); see above, "
+                          "or set MESHLAB_SOURCE_DIR to an extracted MeshLab 2020.09 tree")
+    endif()
+  endif()
+endif()
+if(NOT EXISTS "${_meshlab_src}/src/common/interfaces.h" OR NOT EXISTS "${_meshlab_src}/vcglib/vcg")
+  message(FATAL_ERROR "${_meshlab_src} is not a MeshLab source tree (no src/common/interfaces.h, vcglib/)")
+endif()
+message(STATUS "MeshLab headers: ${_meshlab_src}; library: ${MESHLAB_COMMON_LIBRARY}")
+
+find_package(Qt5 REQUIRED COMPONENTS Core Gui Widgets OpenGL Xml)
+find_package(GLEW REQUIRED)
+find_package(OpenGL REQUIRED)
+find_package(Eigen3 REQUIRED CONFIG)
+
+# MeshLab's common library as an imported target. Debian's file has no
+# soname: link it by name, as MeshLab's own plugins do.
+add_library(meshlab_common SHARED IMPORTED)
+set_target_properties(meshlab_common PROPERTIES
+  IMPORTED_LOCATION "${MESHLAB_COMMON_LIBRARY}"
+  IMPORTED_NO_SONAME TRUE)
+# MeshLab's and vcglib's headers are not ours: include them as system headers
+# so that their warnings do not drown ours. MESHLAB_SCALAR must be float, as
+# in Debian's build (with double the plugin loads, then crashes).
+target_include_directories(meshlab_common SYSTEM INTERFACE
+  "${_meshlab_src}/src" "${_meshlab_src}/vcglib")
+target_compile_definitions(meshlab_common INTERFACE MESHLAB_SCALAR=float)
+target_link_libraries(meshlab_common INTERFACE
+  Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml
+  GLEW::GLEW OpenGL::GL Eigen3::Eigen)
+
+# ---------------------------------------------------------------------------
+# vtile itself (the Rust library behind include/vtile.h) and its command line.
+include("${VTILE_ROOT}/cmake/VtileRust.cmake")
+
+# ---------------------------------------------------------------------------
+# The plugin.
+
+set(CMAKE_AUTOMOC ON)
+add_library(filter_vtile MODULE
+  filter_vtile.cpp filter_vtile.h
+  meshlab_tiling.cpp meshlab_tiling.h)
+set_target_properties(filter_vtile PROPERTIES
+  CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(filter_vtile PRIVATE meshlab_common vtile::vtile)
+target_compile_options(filter_vtile PRIVATE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${VTILE_MESHLAB_WERROR}>:-Werror>)
+# Every symbol resolved at link time; the Rust library's symbols kept inside
+# the plugin, so that they can clash with nothing else MeshLab loads.
+target_link_options(filter_vtile PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+
+set(VTILE_MESHLAB_PLUGIN_DIR "lib/${CMAKE_LIBRARY_ARCHITECTURE}/meshlab/plugins" CACHE STRING
+    "Where the plugin is installed, under CMAKE_INSTALL_PREFIX (MeshLab reads <exe>/../${VTILE_MESHLAB_PLUGIN_DIR})")
+install(TARGETS filter_vtile LIBRARY DESTINATION "${VTILE_MESHLAB_PLUGIN_DIR}")
+
+# ---------------------------------------------------------------------------
+# End-to-end tests: meshlabserver under xvfb-run, from a private copy of
+# MeshLab that loads this build of the plugin.
+
+if(VTILE_MESHLAB_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,429 @@
+// SPDX-License-Identifier: MIT
+
+#include "meshlab_tiling.h"
+
+#include <QFileInfo>
+
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace vtile_meshlab {
+namespace {
+
+// Progress: vtile's own stages fill 0-90 %, writing into MeshLab the rest.
+constexpr int kTilingPercent = 90;
+
+struct ResultDeleter
+{
+	void operator()(vt_result *r) const { vt_result_free(r); }
+};
+using ResultPtr = std::unique_ptr<vt_result, ResultDeleter>;
+
+/// Forwards vtile's progress to MeshLab's callback. Called from inside
+/// vt_tile, so it must not throw.
+struct Progress
+{
+	vcg::CallBackPos *cb = nullptr;
+	int lastPercent = -1;
+	std::string lastStage;
+	std::string message;
+
+	void report(int percent, const char *stage)
+	{
+		if (cb == nullptr)
+			return;
+		try {
+			if (percent == lastPercent && lastStage == stage)
+				return;
+			lastPercent = percent;
+			lastStage = stage;
+			message = "Voronoi tiling: " + lastStage;
+			cb(percent, message.c_str());
+		} catch (...) {
+			// A callback that throws must not unwind through vtile.
+		}
+	}
+
+	static void fromVtile(void *userdata, float fraction, const char *stage)
+	{
+		float f = std::min(1.0f, std::max(0.0f, fraction));
+		static_cast<Progress *>(userdata)->report(int(f * kTilingPercent),
+		                                          stage != nullptr ? stage : "");
+	}
+};
+
+/// vt_last_error() without the leading "vt_tile: " (the user did not call
+/// it) and, when `dropInvalidMesh`, without "invalid mesh: ".
+QString lastError(bool dropInvalidMesh = false)
+{
+	QString e = QString::fromUtf8(vt_last_error());
+	if (e.startsWith("vt_tile: "))
+		e.remove(0, int(strlen("vt_tile: ")));
+	if (dropInvalidMesh && e.startsWith("invalid mesh: "))
+		e.remove(0, int(strlen("invalid mesh: ")));
+	return e;
+}
+
+/// The message for a failed vt_tile: the problem in vtile's words (which
+/// name the offending element), what the filter needs, and for a bad mesh
+/// which of MeshLab's own filters repair it.
+QString tileFailure(vt_status status, vt_method method)
+{
+	const QString bad = "The mesh cannot be tiled: " + lastError(true) + ". ";
+	const QString manifold =
+		"Vertex-based Voronoi Tiling needs a manifold triangle mesh (every edge in at most "
+		"two triangles, the triangles around each vertex forming one fan), without "
+		"duplicate or degenerate triangles. ";
+	const QString repair =
+		"Repair it first with MeshLab's own filters in Filters > Cleaning and Repairing";
+	switch (status) {
+	case VT_ERR_EMPTY_MESH:
+		return bad + "Vertex-based Voronoi Tiling needs a triangle mesh; a point cloud has "
+		             "no triangles (Filters > Remeshing has surface reconstructions).";
+	case VT_ERR_NON_MANIFOLD_EDGE:
+		return bad + manifold + repair +
+		       ", for instance \"Repair non Manifold Edges by removing faces\" or \"Repair "
+		       "non Manifold Edges by splitting vertices\" (Filters > Selection > \"Select "
+		       "non Manifold Edges\" shows them).";
+	case VT_ERR_NON_MANIFOLD_VERTEX:
+		return bad + manifold + repair +
+		       ", for instance \"Repair non Manifold Vertices by splitting\" (Filters > "
+		       "Selection > \"Select non Manifold Vertices\" shows them).";
+	case VT_ERR_DUPLICATE_TRIANGLE:
+		return bad + manifold + repair + ", for instance \"Remove Duplicate Faces\".";
+	case VT_ERR_REPEATED_INDEX:
+		return bad + manifold + repair + ", for instance \"Remove Zero Area Faces\".";
+	case VT_ERR_NON_FINITE_COORDINATE:
+		return bad + "Every vertex needs finite coordinates. " + repair + ".";
+	case VT_ERR_INDEX_OUT_OF_RANGE:
+		return bad + repair + ", for instance \"Remove Unreferenced Vertices\" and "
+		                      "\"Compact faces\".";
+	case VT_ERR_INVALID_ARGUMENT:
+		return "Invalid parameter: " + lastError() + ".";
+	case VT_ERR_UNSUPPORTED:
+		return "Not available in this version of vtile: " + lastError() + ".";
+	case VT_ERR_METHOD_FAILED:
+		return "The face-based method of Eck et al. cannot tile this mesh: " + lastError() +
+		       ". This is the failure the vertex-based method was made to avoid: choose "
+		       "the vertex-based method.";
+	case VT_ERR_INTERNAL:
+	case VT_ERR_PANIC:
+	case VT_ERR_VERIFICATION_FAILED:
+		return "vtile failed with an internal error (a bug: please report it with the "
+		       "mesh): " + lastError() + ".";
+	default:
+		return QString("vtile failed: %1: %2.%3")
+			.arg(QString::fromUtf8(vt_status_str(uint32_t(status))), lastError(),
+			     method == VT_METHOD_FACE
+			         ? " The face-based method of Eck et al. can fail where the "
+			           "vertex-based method does not: try the vertex-based method."
+			         : "");
+	}
+}
+
+/// The tiling, copied out of the C result before the document is touched.
+struct Copied
+{
+	size_t tiles = 0;
+	std::vector<uint32_t> vertexTile;
+	std::vector<uint8_t> colors;
+	std::vector<double> retriPositions;
+	std::vector<uint32_t> retriIndices;
+	std::vector<uint32_t> retriFaceTile;
+	std::vector<double> basePositions;
+	std::vector<uint32_t> baseIndices;
+	std::vector<uint32_t> faceTile;
+	vt_run_stats stats{};
+};
+
+/// Reads `n` elements with one of the vt_result_* copy functions.
+template <typename T, typename F>
+bool copyOut(F f, const vt_result *r, size_t n, std::vector<T> &out, QString &error)
+{
+	out.resize(n);
+	vt_status s = f(r, out.data(), out.size());
+	if (s != VT_OK) {
+		error = QString("vtile failed to return its result (a bug): %1").arg(lastError());
+		return false;
+	}
+	return true;
+}
+
+bool copyResult(const vt_result *r, const Options &opts, Copied &c, QString &error)
+{
+	c.tiles = vt_result_tile_count(r);
+	if (!copyOut(vt_result_vertex_tiles, r, vt_result_vertex_count(r), c.vertexTile, error) ||
+	    !copyOut(vt_result_face_tiles, r, vt_result_triangle_count(r), c.faceTile, error) ||
+	    !copyOut(vt_result_tile_colors, r, 3 * c.tiles, c.colors, error))
+		return false;
+	if (opts.addRetriangulated) {
+		const size_t nt = vt_result_retri_triangle_count(r);
+		if (!copyOut(vt_result_retri_positions, r, 3 * vt_result_retri_vertex_count(r),
+		             c.retriPositions, error) ||
+		    !copyOut(vt_result_retri_indices, r, 3 * nt, c.retriIndices, error) ||
+		    !copyOut(vt_result_retri_face_tile, r, nt, c.retriFaceTile, error))
+			return false;
+	}
+	if (opts.addBaseMesh) {
+		if (!copyOut(vt_result_base_positions, r, 3 * vt_result_base_vertex_count(r),
+		             c.basePositions, error) ||
+		    !copyOut(vt_result_base_indices, r, 3 * vt_result_base_triangle_count(r),
+		             c.baseIndices, error))
+			return false;
+	}
+	if (vt_result_run_stats(r, &c.stats) != VT_OK) {
+		error = QString("vtile failed to return its statistics (a bug): %1").arg(lastError());
+		return false;
+	}
+	return true;
+}
+
+vcg::Color4b tileColor(const Copied &c, uint32_t tile)
+{
+	if (tile >= c.tiles)
+		return vcg::Color4b(128, 128, 128, 255); // no tile (VT_NO_TILE): a vertex in no triangle
+	const uint8_t *rgb = &c.colors[3 * size_t(tile)];
+	return vcg::Color4b(rgb[0], rgb[1], rgb[2], 255);
+}
+
+/// Fills `m` (empty) with `positions` (x, y, z doubles) and `indices`.
+void fillMesh(CMeshO &m, const std::vector<double> &positions, const std::vector<uint32_t> &indices)
+{
+	const size_t nv = positions.size() / 3, nf = indices.size() / 3;
+	vcg::tri::Allocator<CMeshO>::AddVertices(m, nv);
+	for (size_t i = 0; i < nv; ++i)
+		m.vert[i].P() = Point3m(Scalarm(positions[3 * i]), Scalarm(positions[3 * i + 1]),
+		                        Scalarm(positions[3 * i + 2]));
+	vcg::tri::Allocator<CMeshO>::AddFaces(m, nf);
+	for (size_t f = 0; f < nf; ++f)
+		for (int k = 0; k < 3; ++k)
+			m.face[f].V(k) = &m.vert[indices[3 * f + size_t(k)]];
+}
+
+/// Adds a layer named `label`, filled by `fill`; removes it again if `fill`
+/// throws. The current layer is not changed.
+template <typename Fill>
+MeshModel *addLayer(MeshDocument &md, const MeshModel &input, const QString &label, Fill fill)
+{
+	MeshModel *layer = md.addNewMesh("", label, false);
+	try {
+		fill(*layer);
+		layer->cm.Tr = input.cm.Tr;
+		layer->UpdateBoxAndNormals();
+	} catch (...) {
+		md.delMesh(layer);
+		throw;
+	}
+	return layer;
+}
+
+Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vcg::CallBackPos *cb)
+{
+	Result res;
+	CMeshO &m = input.cm;
+
+	// MeshLab's mesh as the C API's arrays: live vertices and faces only,
+	// renumbered in order (so they match the indices of the saved mesh).
+	constexpr uint32_t kDeleted = std::numeric_limits<uint32_t>::max();
+	std::vector<uint32_t> compact(m.vert.size(), kDeleted);
+	std::vector<float> positions;
+	positions.reserve(3 * size_t(std::max(m.vn, 0)));
+	uint32_t nv = 0;
+	for (size_t i = 0; i < m.vert.size(); ++i) {
+		const CVertexO &v = m.vert[i];
+		if (v.IsD())
+			continue;
+		if (nv == kDeleted) {
+			res.error = "The mesh has too many vertices for vtile (at most 2^32 - 1).";
+			return res;
+		}
+		compact[i] = nv++;
+		positions.push_back(float(v.cP()[0]));
+		positions.push_back(float(v.cP()[1]));
+		positions.push_back(float(v.cP()[2]));
+	}
+	std::vector<uint32_t> indices;
+	indices.reserve(3 * size_t(std::max(m.fn, 0)));
+	for (size_t f = 0; f < m.face.size(); ++f) {
+		const CFaceO &face = m.face[f];
+		if (face.IsD())
+			continue;
+		for (int k = 0; k < 3; ++k) {
+			const CVertexO *v = face.cV(k);
+			const size_t vi = v != nullptr ? size_t(vcg::tri::Index(m, v)) : compact.size();
+			if (vi >= compact.size() || compact[vi] == kDeleted) {
+				res.error = QString("The mesh is inconsistent: face %1 refers to a deleted or "
+				                    "missing vertex. Try \"Compact faces\" and \"Compact "
+				                    "vertices\" in Filters > Cleaning and Repairing.")
+				                .arg(indices.size() / 3);
+				return res;
+			}
+			indices.push_back(compact[vi]);
+		}
+	}
+
+	Progress progress;
+	progress.cb = cb;
+	progress.report(0, "starting");
+	vt_result *raw = nullptr;
+	const vt_status status =
+		vt_tile(&opts.core, positions.data(), nv, 0, indices.data(), indices.size(),
+		        &Progress::fromVtile, &progress, &raw);
+	if (status != VT_OK) {
+		res.error = tileFailure(status, opts.core.method);
+		return res;
+	}
+	ResultPtr result(raw);
+
+	Copied c;
+	if (!copyResult(result.get(), opts, c, res.error))
+		return res;
+	if (c.vertexTile.size() != nv) {
+		res.error = "vtile returned a tiling of another mesh (a bug).";
+		return res;
+	}
+	if (!c.stats.verified) {
+		vt_result_verify(result.get(), opts.core.cut_ratio);
+		res.error = QString("vtile's verifier rejected the tiling (a bug: please report it "
+		                    "with the mesh): %1")
+		                .arg(QString::fromUtf8(vt_last_error()));
+		return res;
+	}
+	result.reset();
+
+	// Write into the document: the input's vertex colour and quality, and
+	// the new layers. Only allocations can fail from here on.
+	progress.report(kTilingPercent + 1, "writing the results");
+	// Layer labels end in .ply: MeshLab shows a label up to its last dot, and
+	// offers it as the file name when the layer is exported.
+	const QString base = QFileInfo(input.label()).completeBaseName();
+	std::vector<MeshModel *> added;
+	try {
+		added.reserve(2); // so that push_back cannot throw after a layer exists
+		if (opts.addRetriangulated) {
+			added.push_back(addLayer(md, input, base + "_voronoi_tiles.ply", [&](MeshModel &layer) {
+				layer.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
+				fillMesh(layer.cm, c.retriPositions, c.retriIndices);
+				for (size_t f = 0; f < c.retriFaceTile.size(); ++f) {
+					const uint32_t t = c.retriFaceTile[f];
+					layer.cm.face[f].C() = tileColor(c, t);
+					layer.cm.face[f].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1);
+				}
+			}));
+		}
+		if (opts.addBaseMesh) {
+			added.push_back(addLayer(md, input, base + "_delaunay_base.ply", [&](MeshModel &layer) {
+				layer.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
+				fillMesh(layer.cm, c.basePositions, c.baseIndices);
+				for (size_t t = 0; t < layer.cm.vert.size(); ++t) {
+					layer.cm.vert[t].C() = tileColor(c, uint32_t(t));
+					layer.cm.vert[t].Q() = Scalarm(t);
+				}
+			}));
+		}
+		if (opts.colorInput && opts.core.method == VT_METHOD_FACE) {
+			// Face-based tiles are sets of faces: colour and quality on faces.
+			input.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
+			size_t live = 0;
+			for (size_t f = 0; f < m.face.size(); ++f) {
+				if (m.face[f].IsD())
+					continue;
+				const uint32_t t = c.faceTile[live++];
+				m.face[f].C() = tileColor(c, t);
+				m.face[f].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1);
+			}
+		} else if (opts.colorInput) {
+			input.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
+			for (size_t i = 0; i < m.vert.size(); ++i) {
+				if (compact[i] == kDeleted)
+					continue;
+				const uint32_t t = c.vertexTile[compact[i]];
+				m.vert[i].C() = tileColor(c, t);
+				m.vert[i].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1); // -1: VT_NO_TILE
+			}
+		}
+	} catch (...) {
+		for (MeshModel *layer : added)
+			md.delMesh(layer);
+		throw;
+	}
+
+	const vt_run_stats &s = c.stats;
+	res.log << QString("Vertex-based Voronoi Tiling: %1 tiles on %2 vertices and %3 triangles "
+	                   "(%4 components, %5 boundary loops), %6 restarts")
+	               .arg(s.tiles)
+	               .arg(nv)
+	               .arg(indices.size() / 3)
+	               .arg(s.components)
+	               .arg(s.boundary_loops)
+	               .arg(s.restarts);
+	const size_t deletedVertices = m.vert.size() - nv, deletedFaces = m.face.size() - indices.size() / 3;
+	if (deletedVertices > 0 || deletedFaces > 0)
+		res.log << QString("Skipped %1 deleted vertices and %2 deleted faces of MeshLab's mesh")
+		               .arg(deletedVertices)
+		               .arg(deletedFaces);
+	if (s.unreferenced_vertices > 0)
+		res.log << QString("%1 vertices lie in no triangle: they get no tile "
+		                   "(quality -1, grey)")
+		               .arg(s.unreferenced_vertices);
+	if (s.cut_ratio_violations > 0)
+		res.log << QString("%1 (tile, triple point) pairs still fail the cut-ratio condition "
+		                   "(5)")
+		               .arg(s.cut_ratio_violations);
+	if (opts.addRetriangulated)
+		res.log << QString("Retriangulated layer: %1 vertices, %2 triangles (face quality = tile)")
+		               .arg(c.retriPositions.size() / 3)
+		               .arg(c.retriIndices.size() / 3);
+	if (opts.addBaseMesh)
+		res.log << QString("Delaunay base mesh layer: %1 vertices, %2 triangles")
+		               .arg(c.basePositions.size() / 3)
+		               .arg(c.baseIndices.size() / 3);
+	res.log << QString("vtile %1, verified; %2 ms")
+	               .arg(vt_version())
+	               .arg(s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate,
+	                    0, 'f', 1);
+	if (cb != nullptr)
+		cb(100, "Voronoi tiling: finished");
+	res.ok = true;
+	return res;
+}
+
+} // namespace
+
+Result tile(MeshDocument &md, MeshModel &input, const Options &opts, vcg::CallBackPos *cb)
+{
+	try {
+		return tileUnchecked(md, input, opts, cb);
+	} catch (const std::bad_alloc &) {
+		Result r;
+		r.error = "Out of memory while tiling the mesh.";
+		return r;
+	} catch (const std::exception &e) {
+		Result r;
+		r.error = QString("Unexpected error while tiling the mesh: %1").arg(e.what());
+		return r;
+	} catch (...) {
+		Result r;
+		r.error = "Unexpected error while tiling the mesh.";
+		return r;
+	}
+}
+
+double floatParameterToDouble(float f)
+{
+	// QString's conversions use the C locale whatever the user's is.
+	for (int digits = 1; digits <= std::numeric_limits<float>::max_digits10; ++digits) {
+		const double d = QString::number(double(f), 'g', digits).toDouble();
+		if (float(d) == f)
+			return d;
+	}
+	return double(f);
+}
+
+} // namespace vtile_meshlab
