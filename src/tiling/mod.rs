@@ -193,7 +193,6 @@ fn tile_face_based(
     let cuts: Vec<([TileId; 2], f64)> = ft.cuts.iter().map(|c| (c.tiles, c.length)).collect();
     let mut tile_stats = tile_statistics(ft.seeds.len(), &cuts, &ft.boundary_length, &ft.face_tile);
     // A tile's vertices: the corners of its faces, each once.
-    let mut last = vec![TileId::INVALID; mesh.positions.len()];
     let mut pairs: Vec<(TileId, u32)> = Vec::new();
     for (f, t) in mesh.triangles.iter().enumerate() {
         for &v in t {
@@ -205,7 +204,6 @@ fn tile_face_based(
     for (t, _) in pairs {
         tile_stats[t.idx()].vertices += 1;
     }
-    last.clear();
     stats.tiles = ft.seeds.len() as u32;
     progress(1.0, "done");
     Ok(Tiling {

@@ -55,7 +55,7 @@ pub enum NewVertex {
 /// Statistics of one tile.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct TileStats {
-    /// Input vertices in the tile.
+    /// Input vertices in the tile (face-based method: corners of its faces).
     pub vertices: u32,
     /// Triangles of the retriangulated mesh in the tile.
     pub triangles: u32,
