@@ -3,6 +3,10 @@
 //!
 //! `cargo run --release --example bench [-- MESH_SCALE]` prints, per mesh,
 //! the time of each and their ratio.
+#[path = "../src/bin/vtile/meshio.rs"]
+#[allow(dead_code)]
+mod meshio;
+
 use std::time::Instant;
 use vtile::tiling::{growth::bare_dijkstra, ring_weights};
 use vtile::{mesh::validate, shapes, tile, Options, TriMesh, VertexId};
@@ -54,6 +58,24 @@ fn main() {
     );
     let g = shapes::jitter(&shapes::genus(4, 60 * scale), 0.2, 1);
     bench("genus 4 (jittered)", &g, &Options::default());
+    // A real mesh made large: the horse of ../shared/meshes, subdivided 4-to-1 twice.
+    let horse = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/meshes/cyberware_horse.ply");
+    match meshio::read_mesh(&horse) {
+        Ok(l) => {
+            let big = shapes::subdivide_midpoint(&shapes::subdivide_midpoint(&l.mesh));
+            bench("horse, subdivided twice", &big, &Options::default());
+            bench(
+                "horse, subdivided twice, 200 tiles",
+                &big,
+                &Options {
+                    target_tiles: 200,
+                    ..Default::default()
+                },
+            );
+        }
+        Err(e) => println!("horse skipped: {e}"),
+    }
     let mut s = shapes::icosphere(9);
     s = shapes::jitter(&s, 0.1, 2);
     bench("icosphere(9) jittered", &s, &Options::default());

@@ -791,3 +791,31 @@ pub fn demo() -> TriMesh {
         triangles,
     })
 }
+
+/// 4-to-1 midpoint subdivision: every triangle split into four at its edge
+/// midpoints (positions unsmoothed). Topology is kept; for large benchmarks
+/// from real meshes.
+pub fn subdivide_midpoint(mesh: &TriMesh) -> TriMesh {
+    let mut positions = mesh.positions.clone();
+    let mut mid: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.triangles.len() * 3 / 2);
+    let mut triangles = Vec::with_capacity(mesh.triangles.len() * 4);
+    for t in &mesh.triangles {
+        let mut m = [0u32; 3];
+        for i in 0..3 {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let key = (a.min(b), a.max(b));
+            m[i] = *mid.entry(key).or_insert_with(|| {
+                positions.push((mesh.positions[a as usize] + mesh.positions[b as usize]) * 0.5);
+                (positions.len() - 1) as u32
+            });
+        }
+        triangles.push([t[0], m[0], m[2]]);
+        triangles.push([t[1], m[1], m[0]]);
+        triangles.push([t[2], m[2], m[1]]);
+        triangles.push(m);
+    }
+    TriMesh {
+        positions,
+        triangles,
+    }
+}

@@ -396,6 +396,7 @@ impl<'a> Growth<'a> {
             }
         }
         // 3. Ties: the new tile passes down to settled children, in pop order.
+        let tie_relabels = self.relabelled.len();
         let ep2 = self.next_epoch();
         for &x in &ties {
             if self.stamp[x as usize] != ep2 {
@@ -437,7 +438,8 @@ impl<'a> Growth<'a> {
                 mark(ring[k].0, &mut self.stamp, &mut recheck);
             }
         }
-        for i in 0..self.relabelled.len() {
+        // (Vertices relabelled in step 2 are changed ones, marked above.)
+        for i in tie_relabels..self.relabelled.len() {
             let u = self.relabelled[i].0;
             mark(u, &mut self.stamp, &mut recheck);
             for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
