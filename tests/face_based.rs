@@ -111,3 +111,19 @@ fn face_tiles_of_the_vertex_method_are_whole_faces_only() {
         assert_eq!(t.face_tile[f], want);
     }
 }
+
+/// The same failure at an interior vertex, as in the paper: on an icosahedron
+/// (every vertex interior, valence 5) the face-based method can end with all
+/// five faces of a vertex seeds and five tiles meeting there; the
+/// vertex-based method tiles it for every seed.
+#[test]
+fn the_papers_failure_case_at_an_interior_vertex() {
+    let ico = shapes::icosphere(0);
+    let failures: Vec<u64> = (0..20)
+        .filter(|&s| matches!(tile(&ico, &face(s)), Err(Error::MethodFailed(m)) if m.contains("condition (3)")))
+        .collect();
+    assert!(!failures.is_empty(), "the face-based method never failed on the icosahedron");
+    for seed in 0..20 {
+        check("icosahedron, vertex-based", &ico, &Options { seed, ..Default::default() });
+    }
+}
