@@ -1,9 +1,12 @@
 # vtile's C and C++ side: the Rust static library as an imported CMake target,
-# the C API tests, and (later) the OpenMesh adapter and the MeshLab plugin.
+# the C API tests, the OpenMesh adapter (header-only, cpp/include) with its
+# GoogleTest tests and example, the installed CMake package, and (later) the
+# MeshLab plugin.
 #
 #   cmake -S cpp -B build/cpp -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/cpp -j2
 #   ctest --test-dir build/cpp --output-on-failure
+#   cmake --install build/cpp --prefix <prefix>   # then find_package(vtile)
 #
 # (test.sh at the repository root runs exactly this, after cargo test.)
 cmake_minimum_required(VERSION 3.16)
@@ -12,6 +15,17 @@ project(vtile LANGUAGES C CXX)
 get_filename_component(VTILE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." REALPATH)
 
 option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests" ON)
+option(VTILE_BUILD_OPENMESH "Build the OpenMesh adapter, its tests and its example" ON)
+
+# The version, from the generated C header (which a Rust test keeps equal to
+# Cargo.toml's).
+file(STRINGS "${VTILE_ROOT}/include/vtile.h" _vtile_version_lines
+     REGEX "^#define VT_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*#define VT_VERSION_${part} ([0-9]+).*" "\\1" VTILE_VERSION_${part}
+         "${_vtile_version_lines}")
+endforeach()
+set(VTILE_VERSION "${VTILE_VERSION_MAJOR}.${VTILE_VERSION_MINOR}.${VTILE_VERSION_PATCH}")
 
 # ---------------------------------------------------------------------------
 # The Rust library (vtile::vtile) and the command line (VTILE_CLI), built by
@@ -19,9 +33,47 @@ option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests" ON)
 include("${VTILE_ROOT}/cmake/VtileRust.cmake")
 
 # ---------------------------------------------------------------------------
-# The OpenMesh adapter (C++ over the C API) goes here: its library target and,
-# in the tests section below, its GoogleTest tests (find_package(GTest),
-# gtest_discover_tests). See /work/shared/recipes/meshlab-and-openmesh.md.
+# The OpenMesh adapter (C++ over the C API): vtile::openmesh, header-only.
+if(VTILE_BUILD_OPENMESH)
+  # Debian's OpenMesh 9.0 ships no version file: no version here.
+  find_package(OpenMesh REQUIRED CONFIG)
+  add_library(vtile_openmesh INTERFACE)
+  target_include_directories(vtile_openmesh INTERFACE
+    "${CMAKE_CURRENT_SOURCE_DIR}/include")
+  target_link_libraries(vtile_openmesh INTERFACE vtile::vtile OpenMeshCore)
+  target_compile_features(vtile_openmesh INTERFACE cxx_std_17)
+  add_library(vtile::openmesh ALIAS vtile_openmesh)
+endif()
+
+# ---------------------------------------------------------------------------
+# Installation: the static library, the headers, the `vtile` command line
+# and a CMake package (find_package(vtile) gives vtile::vtile and
+# vtile::openmesh). vtile::vtile is an imported target (cargo builds it), so
+# the package's config file defines the targets itself.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(VTILE_INSTALL_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+set(VTILE_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+set(VTILE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/vtile")
+get_filename_component(VTILE_STATICLIB_NAME "${VTILE_STATICLIB}" NAME)
+set(VTILE_SYSTEM_LIBS ${CMAKE_DL_LIBS} m rt util)  # as vtile::vtile in VtileRust.cmake
+
+# Everything in the component "vtile" (the install test installs only that).
+install(FILES "${VTILE_STATICLIB}" DESTINATION "${VTILE_INSTALL_LIBDIR}" COMPONENT vtile)
+install(FILES "${VTILE_ROOT}/include/vtile.h" DESTINATION "${VTILE_INSTALL_INCLUDEDIR}"
+        COMPONENT vtile)
+install(PROGRAMS "${VTILE_CLI}" DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT vtile)
+install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/include/vtile/openmesh.hpp"
+        DESTINATION "${VTILE_INSTALL_INCLUDEDIR}/vtile" COMPONENT vtile)
+configure_package_config_file(cmake/vtileConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/vtileConfig.cmake"
+  INSTALL_DESTINATION "${VTILE_INSTALL_CMAKEDIR}")
+# 0.x: a minor version may break the API, so only the same minor matches.
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/vtileConfigVersion.cmake"
+  VERSION "${VTILE_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/vtileConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/vtileConfigVersion.cmake"
+        DESTINATION "${VTILE_INSTALL_CMAKEDIR}" COMPONENT vtile)
 
 # ---------------------------------------------------------------------------
 # The MeshLab plugin goes here.
@@ -33,6 +85,11 @@ if(VTILE_BUILD_TESTS)
   enable_testing()
 
   set(VTILE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+  # OpenMesh's VectorT has an uninitialising default constructor that its
+  # Property.hh copies (PropertyT<T>::push_back); GCC 12 reports that, when
+  # inlined at -O2, as maybe-uninitialized in libstdc++'s headers despite
+  # SYSTEM includes. Only for the targets that include OpenMesh.
+  set(VTILE_OPENMESH_WARNINGS ${VTILE_WARNINGS} -Wno-maybe-uninitialized)
   set(VTILE_SANITIZERS -fsanitize=address,undefined -fno-omit-frame-pointer
       -fno-sanitize-recover=all)
 
@@ -72,5 +129,57 @@ if(VTILE_BUILD_TESTS)
   add_test(NAME header.cxx COMMAND vt_header_cxx)
   set_tests_properties(header.c header.cxx PROPERTIES LABELS header)
 
-  # The OpenMesh adapter's GoogleTest tests go here.
+  # The OpenMesh adapter's GoogleTest tests, plain and under ASan/UBSan, one
+  # ctest test per GoogleTest test; and the example, built in the tree.
+  if(VTILE_BUILD_OPENMESH)
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+    # The shared test meshes; the tests that need them skip when absent.
+    set(VTILE_SHARED_MESHES "${VTILE_ROOT}/../shared/meshes"
+        CACHE PATH "Folder of the shared test meshes (../shared/meshes from the repository root)")
+    foreach(variant "" _asan)
+      set(t vt_openmesh_test${variant})
+      add_executable(${t} tests/openmesh_test.cpp)
+      target_link_libraries(${t} PRIVATE vtile::openmesh GTest::gtest GTest::gtest_main)
+      target_compile_options(${t} PRIVATE ${VTILE_OPENMESH_WARNINGS})
+      target_compile_definitions(${t} PRIVATE
+        "VTILE_CLI_PATH=\"${VTILE_CLI}\""
+        "VTILE_SHARED_MESHES_DIR=\"${VTILE_SHARED_MESHES}\"")
+      if(variant STREQUAL "_asan")
+        # -O0: with the sanitizers GCC 12 needs about 2 minutes for this file
+        # from -O1 up, 40 s at -O0 (the Rust side is optimised anyway).
+        target_compile_options(${t} PRIVATE ${VTILE_SANITIZERS} -O0)
+        target_link_options(${t} PRIVATE ${VTILE_SANITIZERS})
+        set(properties [=[LABELS "openmesh;sanitizers" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"]=])
+      else()
+        set(properties [=[LABELS openmesh]=])
+      endif()
+      gtest_discover_tests(${t} TEST_PREFIX openmesh${variant}. DISCOVERY_TIMEOUT 60
+        NO_PRETTY_VALUES)  # the parameter is in the name already
+      # gtest_discover_tests(PROPERTIES) splits list values ("a;b") in CMake
+      # 3.25, so the properties are set by a script ctest runs after it has
+      # read the discovered tests (in ${t}_TESTS).
+      file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${t}_properties.cmake"
+        "if(${t}_TESTS)\n  set_tests_properties(\${${t}_TESTS} PROPERTIES ${properties})\nendif()\n")
+      set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+        "${CMAKE_CURRENT_BINARY_DIR}/${t}_properties.cmake")
+    endforeach()
+
+    add_executable(vt_openmesh_example examples/tile_mesh.cpp)
+    target_link_libraries(vt_openmesh_example PRIVATE vtile::openmesh)
+    target_compile_options(vt_openmesh_example PRIVATE ${VTILE_OPENMESH_WARNINGS})
+
+    # Install into a temporary prefix, build cpp/examples against it as an
+    # outside project (find_package(vtile) only), run it.
+    add_test(NAME install.example COMMAND "${CMAKE_COMMAND}"
+      "-DBUILD_DIR=${CMAKE_BINARY_DIR}" "-DCONFIG=$<CONFIG>"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test"
+      "-DEXAMPLE_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/examples"
+      "-DVTILE_CLI=${VTILE_CLI}"
+      "-DSHARED_MESH=${VTILE_SHARED_MESHES}/gc_cat_head.obj"
+      "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DGENERATOR=${CMAKE_GENERATOR}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/InstallTest.cmake")
+    set_tests_properties(install.example PROPERTIES LABELS install TIMEOUT 600)
+  endif()
 endif()

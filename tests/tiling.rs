@@ -391,7 +391,10 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
         ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
         ("genus(3,2)", shapes::genus(3, 2)),
         ("klein(30,16)", shapes::klein_bottle(30, 16)),
-        ("jittered icosphere(3)", shapes::jitter(&shapes::icosphere(3), 0.3, 4)),
+        (
+            "jittered icosphere(3)",
+            shapes::jitter(&shapes::icosphere(3), 0.3, 4),
+        ),
         ("disc_with_holes(5)", shapes::disc_with_holes(5)),
     ];
     for (name, m) in meshes {
@@ -417,7 +420,11 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
                 }
             }
         }
-        assert_eq!(inc.seeds(), &seeds[..], "{name}: the restarts chose other seeds");
+        assert_eq!(
+            inc.seeds(),
+            &seeds[..],
+            "{name}: the restarts chose other seeds"
+        );
         assert!(seeds.len() >= 2, "{name}: too easy a case");
     }
 }
