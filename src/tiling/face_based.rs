@@ -136,11 +136,9 @@ impl<'a> FaceTiler<'a> {
     /// opposite corner not in the tile).
     fn keeps_disk(&self, f: FaceId, t: TileId) -> bool {
         let fe = self.conn.face_edges(f);
+        let in_tile = |g: FaceId| g.is_valid() && self.tile[g.idx()] == t;
         let shared: Vec<usize> = (0..3)
-            .filter(|&i| {
-                self.other_face(f, fe[i])
-                    .is_valid_and(|g| self.tile[g.idx()] == t)
-            })
+            .filter(|&i| in_tile(self.other_face(f, fe[i])))
             .collect();
         match shared.len() {
             2 => true,
@@ -376,15 +374,6 @@ impl<'a> FaceTiler<'a> {
                 "the face-based method cannot repair tiles {tiles:?}: every face of their component is a seed already"
             ))
         })
-    }
-}
-
-trait ValidAnd {
-    fn is_valid_and(self, p: impl FnOnce(FaceId) -> bool) -> bool;
-}
-impl ValidAnd for FaceId {
-    fn is_valid_and(self, p: impl FnOnce(FaceId) -> bool) -> bool {
-        self.is_valid() && p(self)
     }
 }
 
