@@ -134,7 +134,7 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
         for v in 0..nv {
             let t = tiling.vertex_tile[v];
             let unref = conn_in.is_unreferenced(VertexId::from(v));
-            if unref != !t.is_valid() || (t.is_valid() && t.idx() >= nt) {
+            if unref == t.is_valid() || (t.is_valid() && t.idx() >= nt) {
                 r.fail(format!(
                     "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
                 ));
@@ -374,7 +374,7 @@ fn check_tiles(
     }
 
     // Cuts: per pair, connected pieces of its border edges; each an arc.
-    cut_edges.sort_unstable_by(|x, y| x.0.cmp(&y.0));
+    cut_edges.sort_unstable_by_key(|x| x.0);
     let mut cut_of_edge: HashMap<(u32, u32), usize> = HashMap::new();
     let mut cut_len: Vec<f64> = Vec::new();
     let mut cut_tiles: Vec<[TileId; 2]> = Vec::new();
