@@ -122,8 +122,18 @@ fn the_papers_failure_case_at_an_interior_vertex() {
     let failures: Vec<u64> = (0..20)
         .filter(|&s| matches!(tile(&ico, &face(s)), Err(Error::MethodFailed(m)) if m.contains("condition (3)")))
         .collect();
-    assert!(!failures.is_empty(), "the face-based method never failed on the icosahedron");
+    assert!(
+        !failures.is_empty(),
+        "the face-based method never failed on the icosahedron"
+    );
     for seed in 0..20 {
-        check("icosahedron, vertex-based", &ico, &Options { seed, ..Default::default() });
+        check(
+            "icosahedron, vertex-based",
+            &ico,
+            &Options {
+                seed,
+                ..Default::default()
+            },
+        );
     }
 }
