@@ -90,7 +90,8 @@ pub enum MeshError {
         /// Number of offending triangles.
         count: usize,
     },
-    /// A vertex has a NaN or infinite coordinate.
+    /// A vertex has a NaN or infinite coordinate, or one beyond
+    /// [`MAX_COORDINATE`] in magnitude.
     NonFiniteCoordinate {
         /// First offending vertex.
         vertex: VertexId,
@@ -146,7 +147,7 @@ impl std::fmt::Display for MeshError {
             ),
             MeshError::NonFiniteCoordinate { vertex, count } => write!(
                 f,
-                "vertex {vertex} has a non-finite coordinate ({count} such vertices)"
+                "vertex {vertex} has a non-finite coordinate, or one beyond 1e150 in magnitude ({count} such vertices)"
             ),
             MeshError::RepeatedIndex { triangle, count } => write!(
                 f,
@@ -170,6 +171,10 @@ impl std::fmt::Display for MeshError {
 }
 
 impl std::error::Error for MeshError {}
+
+/// The largest coordinate magnitude accepted: beyond it, squared edge lengths
+/// would overflow to infinity.
+pub const MAX_COORDINATE: f64 = 1e150;
 
 /// Validates `mesh` and builds its connectivity. Checks, in this order: empty
 /// mesh, index out of range, non-finite coordinate, repeated index, duplicate
@@ -201,7 +206,7 @@ pub fn validate(mesh: &TriMesh) -> Result<crate::connectivity::Connectivity, Mes
         .positions
         .iter()
         .enumerate()
-        .filter(|(_, p)| !p.is_finite());
+        .filter(|(_, p)| !(p.is_finite() && p.abs().max_element() <= MAX_COORDINATE));
     if let Some((v, _)) = nonfinite.next() {
         return Err(MeshError::NonFiniteCoordinate {
             vertex: VertexId::from(v),

@@ -192,6 +192,9 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
             return r;
         }
     };
+    if !face_based {
+        check_subdivision(&mut r, mesh, tiling);
+    }
     let ftile = &tiling.retriangulated_face_tile;
     for (f, t) in retri.triangles.iter().enumerate() {
         for &v in t {
@@ -640,5 +643,107 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
                 "base triangle {i} is not the triple point at vertex {v}"
             ));
         }
+    }
+}
+
+/// The retriangulated mesh is exactly a subdivision of the input, orientation
+/// kept: every new vertex sits where its source (an input edge's midpoint or
+/// an input face's centroid) says; every triangle lies in its source face,
+/// with corners among that face's corners, edge midpoints and centroid; and
+/// in barycentric coordinates of the source face (exact integers, sixths) the
+/// triangles of a face have positive area summing to the face's: they cover
+/// it once, without overlap, oriented like it.
+fn check_subdivision(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
+    use crate::tiling::NewVertex;
+    let nv = mesh.positions.len();
+    let nf = mesh.triangles.len();
+    let retri = &tiling.retriangulated;
+    if retri.positions.len() != nv + tiling.new_vertex_source.len()
+        || tiling.retriangulated_face_source.len() != retri.triangles.len()
+    {
+        r.fail("the retriangulated mesh's vertex or face sources are missing".into());
+        return;
+    }
+    let pos = &mesh.positions;
+    for (i, src) in tiling.new_vertex_source.iter().enumerate() {
+        let want = match *src {
+            NewVertex::EdgeMidpoint(a, b) if a.idx() < nv && b.idx() < nv => {
+                (pos[a.idx()] + pos[b.idx()]) * 0.5
+            }
+            NewVertex::FaceCentroid(f) if f.idx() < nf => {
+                let t = mesh.triangles[f.idx()];
+                (pos[t[0] as usize] + pos[t[1] as usize] + pos[t[2] as usize]) / 3.0
+            }
+            _ => {
+                r.fail(format!(
+                    "new vertex {} has a source outside the input",
+                    nv + i
+                ));
+                continue;
+            }
+        };
+        let got = retri.positions[nv + i];
+        if (got - want).length() > 1e-12 * (1.0 + want.length()) {
+            r.fail(format!(
+                "new vertex {} is not at its source {src:?}",
+                nv + i
+            ));
+        }
+    }
+    // Barycentric coordinates (in sixths) of a retriangulated vertex in face f.
+    let bary = |f: usize, v: u32| -> Option<[i64; 3]> {
+        let t = mesh.triangles[f];
+        let corner = |x: u32| t.iter().position(|&c| c == x);
+        if (v as usize) < nv {
+            let k = corner(v)?;
+            let mut b = [0; 3];
+            b[k] = 6;
+            return Some(b);
+        }
+        match tiling.new_vertex_source[v as usize - nv] {
+            NewVertex::EdgeMidpoint(a, c) => {
+                let (i, j) = (corner(a.0)?, corner(c.0)?);
+                let mut b = [0; 3];
+                b[i] = 3;
+                b[j] = 3;
+                Some(b)
+            }
+            NewVertex::FaceCentroid(g) if g.idx() == f => Some([2, 2, 2]),
+            NewVertex::FaceCentroid(_) => None,
+        }
+    };
+    let mut area = vec![0i64; nf];
+    for (k, (tri, src)) in retri
+        .triangles
+        .iter()
+        .zip(&tiling.retriangulated_face_source)
+        .enumerate()
+    {
+        let f = src.idx();
+        if f >= nf {
+            r.fail(format!("retriangulated triangle {k} has no source face"));
+            continue;
+        }
+        let b: Option<Vec<[i64; 3]>> = tri.iter().map(|&v| bary(f, v)).collect();
+        let Some(b) = b else {
+            r.fail(format!(
+                "retriangulated triangle {k} has a corner outside its source face {f}"
+            ));
+            continue;
+        };
+        // Twice the signed area in the (b0, b1) plane.
+        let a2 =
+            (b[1][0] - b[0][0]) * (b[2][1] - b[0][1]) - (b[2][0] - b[0][0]) * (b[1][1] - b[0][1]);
+        if a2 <= 0 {
+            r.fail(format!(
+                "retriangulated triangle {k} is flipped or flat in its source face {f}"
+            ));
+        }
+        area[f] += a2;
+    }
+    if let Some(f) = (0..nf).find(|&f| area[f] != 36) {
+        r.fail(format!(
+            "the retriangulated triangles of input face {f} do not cover it exactly once"
+        ));
     }
 }

@@ -428,3 +428,27 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
         assert!(seeds.len() >= 2, "{name}: too easy a case");
     }
 }
+
+/// Coordinates so large that squared lengths overflow are refused clearly;
+/// large and tiny ones that stay finite tile as usual.
+#[test]
+fn huge_coordinates_are_refused_and_extreme_scales_work() {
+    for (scale, ok) in [
+        (1e154, false),
+        (1e300, false),
+        (1e140, true),
+        (1e-300, true),
+    ] {
+        let mut m = shapes::eck_failure();
+        m.positions.iter_mut().for_each(|p| *p *= scale);
+        match tile(&m, &Options::default()) {
+            Ok(_) if ok => {
+                check("scaled", &m, &Options::default());
+            }
+            Err(Error::InvalidMesh(MeshError::NonFiniteCoordinate { count, .. })) if !ok => {
+                assert!(count > 0);
+            }
+            other => panic!("scale {scale}: {:?}", other.map(|t| t.tile_count())),
+        }
+    }
+}

@@ -90,3 +90,28 @@ fn interior_seed_on_boundary_tile_is_caught() {
     t.base.positions[0] = m.positions[v];
     fails(&m, &t, "a boundary tile with an interior seed");
 }
+
+#[test]
+fn a_retriangulation_that_is_not_a_subdivision_is_caught() {
+    let (m, t) = good();
+    let nv = m.positions.len();
+    let mut flipped = t.clone();
+    flipped.retriangulated.triangles[0].swap(0, 1);
+    let mut sources = t.clone();
+    sources
+        .retriangulated_face_source
+        .iter_mut()
+        .for_each(|f| *f = vtile::FaceId(0));
+    let mut moved = t.clone();
+    moved.retriangulated.positions[nv].x += 1e9;
+    for (what, bad) in [
+        ("a flipped triangle", flipped),
+        ("wrong face sources", sources),
+        ("a moved midpoint", moved),
+    ] {
+        assert!(
+            !verify(&m, &bad, 0.0).is_ok(),
+            "the verifier accepted {what}"
+        );
+    }
+}
