@@ -653,6 +653,35 @@ TEST(Adapter, LibraryMatchesHeader) {
     EXPECT_EQ(want, vt_version());
 }
 
+TEST(Adapter, ProgressIsReported) {
+    Mesh m = torus(40, 16);
+    std::vector<float> seen;
+    vtile::Options o;
+    o.progress = [&](float f, const char* stage) {
+        EXPECT_NE(stage, nullptr);
+        seen.push_back(f);
+    };
+    vtile::tile(m, o);
+    ASSERT_FALSE(seen.empty());
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+        EXPECT_GE(seen[i], 0.0f);
+        EXPECT_LE(seen[i], 1.0f);
+        if (i > 0) {
+            EXPECT_GE(seen[i], seen[i - 1]);
+        }
+    }
+    EXPECT_EQ(seen.back(), 1.0f);
+}
+
+TEST(Adapter, ProgressExceptionIsRethrownAfterTheCall) {
+    Mesh m = torus(40, 16);
+    vtile::Options o;
+    o.progress = [](float, const char*) { throw std::logic_error("stop"); };
+    EXPECT_THROW(vtile::tile(m, o), std::logic_error);
+    const bool has = OpenMesh::hasProperty<OpenMesh::VertexHandle, int>(m, vtile::property::tile);
+    EXPECT_FALSE(has) << "the input was changed although tiling failed";
+}
+
 // ---------------------------------------------------------------------------
 // Generated meshes.
 

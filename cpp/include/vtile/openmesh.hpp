@@ -33,6 +33,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -64,6 +66,10 @@ struct Options {
     double cut_ratio = 0.1;
     /// The algorithm. Default: Method::Vertex.
     Method method = Method::Vertex;
+    /// Called now and then with the fraction done (0 to 1) and the stage's
+    /// name, for long runs. An exception it throws stops nothing but is
+    /// rethrown by vtile::tile once the C call has returned. Default: none.
+    std::function<void(float fraction, const char* stage)> progress;
 };
 
 /// Statistics of the run (vt_run_stats: tiles, restarts, seeds added for
@@ -255,6 +261,22 @@ std::vector<std::uint32_t> input_triangles(const Mesh& mesh) {
     return indices;
 }
 
+/// Passes the C progress callback to Options::progress; no exception may
+/// cross the C ABI, so the first one is kept and rethrown afterwards.
+struct Progress {
+    const std::function<void(float, const char*)>* fn;
+    std::exception_ptr error;
+    static void call(void* self, float fraction, const char* stage) {
+        auto* p = static_cast<Progress*>(self);
+        if (p->error) return;
+        try {
+            (*p->fn)(fraction, stage);
+        } catch (...) {
+            p->error = std::current_exception();
+        }
+    }
+};
+
 template <class Mesh>
 ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::uint32_t>& indices) {
     vt_options o = vt_options_default();
@@ -270,13 +292,15 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
     const std::size_t n = mesh.n_vertices();
     vt_result* raw = nullptr;
     vt_status status;
+    Progress progress{&options.progress, nullptr};
+    const vt_progress_fn cb = options.progress ? &Progress::call : nullptr;
+    void* const ud = options.progress ? &progress : nullptr;
     if constexpr (std::is_same_v<S, float>) {
         status = vt_tile(&o, n ? &mesh.point(OpenMesh::VertexHandle(0))[0] : nullptr, n,
-                         sizeof(Point), indices.data(), indices.size(), nullptr, nullptr, &raw);
+                         sizeof(Point), indices.data(), indices.size(), cb, ud, &raw);
     } else if constexpr (std::is_same_v<S, double>) {
         status = vt_tile_f64(&o, n ? &mesh.point(OpenMesh::VertexHandle(0))[0] : nullptr, n,
-                             sizeof(Point), indices.data(), indices.size(), nullptr, nullptr,
-                             &raw);
+                             sizeof(Point), indices.data(), indices.size(), cb, ud, &raw);
     } else {
         std::vector<double> xyz;
         xyz.reserve(3 * n);
@@ -284,10 +308,10 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
             const Point& p = mesh.point(OpenMesh::VertexHandle(static_cast<int>(i)));
             for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<double>(p[k]));
         }
-        status = vt_tile_f64(&o, xyz.data(), n, 0, indices.data(), indices.size(), nullptr,
-                             nullptr, &raw);
+        status = vt_tile_f64(&o, xyz.data(), n, 0, indices.data(), indices.size(), cb, ud, &raw);
     }
     ResultPtr result(raw);  // owns the handle before anything else can throw
+    if (progress.error) std::rethrow_exception(progress.error);
     check(status);
     if (!result) throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_tile returned VT_OK but no result");
     return result;
