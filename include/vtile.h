@@ -276,6 +276,11 @@ typedef struct vt_run_stats {
      */
     uint32_t seeds_boundary_seed;
     /**
+     * Seeds added because more than three tiles met at a vertex (3); only
+     * the face-based method needs them.
+     */
+    uint32_t seeds_meeting;
+    /**
      * Seeds added for condition (4).
      */
     uint32_t seeds_cuts;

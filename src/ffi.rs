@@ -178,6 +178,9 @@ pub struct vt_run_stats {
     pub seeds_disk: u32,
     /// Seeds added because a boundary vertex was nearest to an interior-seeded tile (2).
     pub seeds_boundary_seed: u32,
+    /// Seeds added because more than three tiles met at a vertex (3); only
+    /// the face-based method needs them.
+    pub seeds_meeting: u32,
     /// Seeds added for condition (4).
     pub seeds_cuts: u32,
     /// Seeds added so that the base mesh is a simplicial surface.
@@ -1287,6 +1290,7 @@ fn run_stats(s: &RunStats, verified: bool) -> vt_run_stats {
         seeds_target: s.seeds_target,
         seeds_disk: s.seeds_disk,
         seeds_boundary_seed: s.seeds_boundary_seed,
+        seeds_meeting: s.seeds_meeting,
         seeds_cuts: s.seeds_cuts,
         seeds_simplicial: s.seeds_simplicial,
         seeds_cut_ratio: s.seeds_cut_ratio,

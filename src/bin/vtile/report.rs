@@ -74,7 +74,7 @@ pub fn json(i: &Inputs) -> String {
   "triangles_per_tile": {{ "min": {min}, "max": {max}, "mean": {mean:.3} }},
   "restarts": {restarts},
   "seeds_added": {{
-    "initial": {si}, "target": {st}, "condition_1_disk": {sd}, "condition_2_boundary_seed": {sb},
+    "initial": {si}, "target": {st}, "condition_1_disk": {sd}, "condition_2_boundary_seed": {sb}, "condition_3_meeting": {s3},
     "condition_4_cuts": {sc}, "simplicial_base_mesh": {ss}, "condition_5_cut_ratio": {s5}
   }},
   "condition_5_violations": {c5},
@@ -109,6 +109,7 @@ pub fn json(i: &Inputs) -> String {
         st = s.seeds_target,
         sd = s.seeds_disk,
         sb = s.seeds_boundary_seed,
+        s3 = s.seeds_meeting,
         sc = s.seeds_cuts,
         ss = s.seeds_simplicial,
         s5 = s.seeds_cut_ratio,
