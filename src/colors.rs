@@ -5,6 +5,10 @@
 
 use crate::tiling::Tiling;
 
+/// The colour of vertices and faces in no tile (unreferenced vertices, faces
+/// split between tiles): a neutral grey that no tile colour uses.
+pub const NO_TILE_COLOR: [u8; 3] = [128, 128, 128];
+
 /// A palette of well-separated colours.
 const PALETTE: [[u8; 3]; 12] = [
     [230, 25, 75],

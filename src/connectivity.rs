@@ -447,10 +447,6 @@ impl Connectivity {
     pub fn edge_count(&self) -> usize {
         self.edges.len()
     }
-    /// The triangles this was built from.
-    pub fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
-    }
     /// Corners of face `f`.
     #[inline]
     pub fn face(&self, f: FaceId) -> [VertexId; 3] {

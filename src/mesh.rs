@@ -147,7 +147,7 @@ impl std::fmt::Display for MeshError {
             ),
             MeshError::NonFiniteCoordinate { vertex, count } => write!(
                 f,
-                "vertex {vertex} has a non-finite coordinate ({count} such vertices); coordinates must be finite and at most 1e150 in magnitude"
+                "vertex {vertex} has a coordinate that is NaN, infinite or beyond 1e150 in magnitude ({count} such vertices); coordinates must be finite and at most 1e150 in magnitude"
             ),
             MeshError::RepeatedIndex { triangle, count } => write!(
                 f,

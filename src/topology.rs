@@ -123,3 +123,9 @@ pub fn summary(conn: &Connectivity) -> Summary {
         orientable: comps.iter().all(|c| c.orientable),
     }
 }
+
+/// Validates `mesh` and returns its invariants: what the tiling must keep
+/// (the base mesh is homeomorphic to the input).
+pub fn summarize(mesh: &crate::mesh::TriMesh) -> Result<Summary, crate::mesh::MeshError> {
+    Ok(summary(&crate::mesh::validate(mesh)?))
+}

@@ -80,9 +80,17 @@ impl UnionFind {
     }
 }
 
-/// Checks `tiling` of `mesh`. `cut_ratio` is the condition (5) threshold the
-/// tiling was made with (0: not checked).
-pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
+/// Checks `tiling` of `mesh` from the outputs alone, condition (5) at the
+/// cut ratio the tiling was made with (`tiling.options.cut_ratio`).
+pub fn verify(mesh: &TriMesh, tiling: &Tiling) -> Report {
+    verify_at_cut_ratio(mesh, tiling, tiling.options.cut_ratio)
+}
+
+/// [`verify`], with condition (5) checked at `cut_ratio` (0: not checked).
+/// At the tiling's own cut ratio the failures found must be those the tiling
+/// reports (`stats.cut_ratio_violations`: the repairs could not remove them);
+/// at another ratio every failure found is a failure of the check.
+pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     let mut r = Report {
         tiles: tiling.tile_count(),
         ..Default::default()
@@ -513,7 +521,14 @@ fn check_tiles(
             }
         }
         let reported = tiling.stats.cut_ratio_violations as usize;
-        if reported < r.cut_ratio_violations
+        if cut_ratio != tiling.options.cut_ratio {
+            if r.cut_ratio_violations > 0 {
+                r.fail(format!(
+                    "{} condition (5) failures at cut_ratio {cut_ratio} (the tiling was made with cut_ratio {})",
+                    r.cut_ratio_violations, tiling.options.cut_ratio
+                ));
+            }
+        } else if reported < r.cut_ratio_violations
             || reported > r.cut_ratio_violations + r.cut_ratio_borderline
         {
             r.fail(format!(

@@ -2,14 +2,13 @@
 //! and it fails where the paper says it does, cleanly.
 mod common;
 use common::{check, random_mesh, Rng};
-use vtile::{shapes, tile, Error, Method, Options, TileId};
+use vtile::{tile, Error, Method, Options, TileId};
+use vtile_shapes as shapes;
 
 fn face(seed: u64) -> Options {
-    Options {
-        method: Method::FaceBased,
-        seed,
-        ..Default::default()
-    }
+    Options::default()
+        .with_method(Method::FaceBased)
+        .with_seed(seed)
 }
 
 #[test]
@@ -44,14 +43,12 @@ fn face_based_verifies_or_fails_cleanly() {
     let (mut ok, mut failed) = (0, 0);
     for case in 0..200 {
         let (name, m) = random_mesh(&mut rng);
-        let o = Options {
-            target_tiles: rng.range(0, 12),
-            cut_ratio: [0.0, 0.1][rng.below(2) as usize],
-            ..face(rng.next())
-        };
+        let o = face(rng.next())
+            .with_target_tiles(rng.range(0, 12))
+            .with_cut_ratio([0.0, 0.1][rng.below(2) as usize]);
         match tile(&m, &o) {
             Ok(t) => {
-                let r = vtile::verify::verify(&m, &t, o.cut_ratio);
+                let r = vtile::verify(&m, &t);
                 assert!(r.is_ok(), "case {case}: {name}: {r}");
                 ok += 1;
             }
@@ -89,10 +86,7 @@ fn the_papers_failure_case() {
         check(
             "strip, vertex-based",
             &strip,
-            &Options {
-                seed,
-                ..Default::default()
-            },
+            &Options::default().with_seed(seed),
         );
     }
 }
@@ -130,10 +124,7 @@ fn the_papers_failure_case_at_an_interior_vertex() {
         check(
             "icosahedron, vertex-based",
             &ico,
-            &Options {
-                seed,
-                ..Default::default()
-            },
+            &Options::default().with_seed(seed),
         );
     }
 }

@@ -1,9 +1,8 @@
 //! The tiler on generated meshes; every result goes through the verifier.
 mod common;
 use common::{check, random_mesh, same_output, Rng};
-use vtile::tiling::growth::Growth;
-use vtile::tiling::ring_weights;
-use vtile::{mesh::validate, shapes, tile, Error, MeshError, Options, TileId, TriMesh, VertexId};
+use vtile::{tile, Error, MeshError, Options, TileId, TriMesh, VertexId};
+use vtile_shapes as shapes;
 
 fn families() -> Vec<(&'static str, TriMesh)> {
     let mut several = shapes::torus(24, 10, 1.0, 0.3);
@@ -39,14 +38,7 @@ fn families() -> Vec<(&'static str, TriMesh)> {
 fn every_family_verifies_with_and_without_condition_5() {
     for (name, m) in families() {
         for cut_ratio in [0.0, 0.1] {
-            let t = check(
-                name,
-                &m,
-                &Options {
-                    cut_ratio,
-                    ..Default::default()
-                },
-            );
+            let t = check(name, &m, &Options::default().with_cut_ratio(cut_ratio));
             assert!(t.stats.tiles >= 3, "{name}: {} tiles", t.stats.tiles);
         }
     }
@@ -66,16 +58,14 @@ fn random_meshes_seeds_targets_and_jitter() {
     let mut rng = Rng::new(start);
     for case in 0..cases {
         let (name, m) = random_mesh(&mut rng);
-        let opts = Options {
-            seed: rng.next(),
-            target_tiles: if rng.below(2) == 0 {
+        let opts = Options::default()
+            .with_seed(rng.next())
+            .with_target_tiles(if rng.below(2) == 0 {
                 0
             } else {
                 rng.range(1, 40)
-            },
-            cut_ratio: [0.0, 0.1, 0.2][rng.below(3) as usize],
-            ..Default::default()
-        };
+            })
+            .with_cut_ratio([0.0, 0.1, 0.2][rng.below(3) as usize]);
         let t = check(&format!("case {case}: {name}"), &m, &opts);
         let referenced = (0..m.positions.len())
             .filter(|&v| t.vertex_tile[v].is_valid())
@@ -91,63 +81,17 @@ fn random_meshes_seeds_targets_and_jitter() {
 fn same_seed_same_output_and_other_seeds_differ() {
     let m = shapes::genus(2, 3);
     for seed in [0u64, 1, 77] {
-        let o = Options {
-            seed,
-            ..Default::default()
-        };
+        let o = Options::default().with_seed(seed);
         let a = check("genus", &m, &o);
         let b = check("genus", &m, &o);
         assert!(same_output(&a, &b), "seed {seed}: two runs differ");
     }
-    let a = check(
-        "genus",
-        &m,
-        &Options {
-            seed: 1,
-            ..Default::default()
-        },
-    );
-    let b = check(
-        "genus",
-        &m,
-        &Options {
-            seed: 2,
-            ..Default::default()
-        },
-    );
+    let a = check("genus", &m, &Options::default().with_seed(1));
+    let b = check("genus", &m, &Options::default().with_seed(2));
     assert_ne!(
         a.vertex_tile, b.vertex_tile,
         "the seed should matter on a closed surface"
     );
-}
-
-/// The incremental restarts leave exactly the labelling that one growth from
-/// scratch with the final seeds gives: the restarts are the paper's, only cheaper.
-#[test]
-fn incremental_growth_equals_growth_from_scratch() {
-    let mut rng = Rng::new(99);
-    for case in 0..80 {
-        let (name, m) = random_mesh(&mut rng);
-        let opts = Options {
-            seed: rng.next(),
-            target_tiles: rng.range(0, 20),
-            ..Default::default()
-        };
-        let t = check(&name, &m, &opts);
-        let conn = validate(&m).unwrap();
-        let w = ring_weights(&conn, &m.positions);
-        let mut g = Growth::new(&conn, &w);
-        g.add_seeds(&t.tile_seed);
-        assert!(
-            g.first_violation().is_none(),
-            "case {case}: {name}: from scratch a vertex violates (1) or (2)"
-        );
-        assert_eq!(
-            g.labels(),
-            &t.vertex_tile[..],
-            "case {case}: {name}: labels differ from scratch"
-        );
-    }
 }
 
 /// When every vertex is a seed the base mesh is the input itself.
@@ -166,11 +110,7 @@ fn every_vertex_a_seed_gives_the_input_as_base_mesh() {
         let t = check(
             name,
             &m,
-            &Options {
-                target_tiles: n,
-                cut_ratio: 0.0,
-                ..Default::default()
-            },
+            &Options::default().with_target_tiles(n).with_cut_ratio(0.0),
         );
         assert_eq!(t.stats.tiles, n, "{name}");
         let mut base: Vec<[u32; 3]> = t
@@ -201,11 +141,7 @@ fn eck_failure_case_is_tiled() {
             check(
                 "eck_failure",
                 &m,
-                &Options {
-                    seed,
-                    cut_ratio,
-                    ..Default::default()
-                },
+                &Options::default().with_seed(seed).with_cut_ratio(cut_ratio),
             );
         }
     }
@@ -219,11 +155,7 @@ fn unsatisfiable_condition_5_terminates_and_is_reported() {
     let t = check(
         "uv_sphere(6,64)",
         &m,
-        &Options {
-            cut_ratio: 0.3,
-            target_tiles: 30,
-            ..Default::default()
-        },
+        &Options::default().with_cut_ratio(0.3).with_target_tiles(30),
     );
     assert!(t.stats.seeds_cut_ratio <= t.stats.tiles);
 }
@@ -370,62 +302,9 @@ fn options_out_of_range_are_refused() {
     let m = shapes::tetrahedron();
     for r in [-0.1, 1.0, f64::NAN] {
         assert!(matches!(
-            tile(
-                &m,
-                &Options {
-                    cut_ratio: r,
-                    ..Default::default()
-                }
-            ),
+            tile(&m, &Options::default().with_cut_ratio(r)),
             Err(Error::InvalidOption(_))
         ));
-    }
-}
-
-/// The paper's restart, literally: regrow from scratch after every new seed
-/// and stop at the first violation. The incremental, lazy growth must choose
-/// the very same seeds in the same order, so its tile counts are the paper's.
-#[test]
-fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
-    let meshes = [
-        ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
-        ("genus(3,2)", shapes::genus(3, 2)),
-        ("klein(30,16)", shapes::klein_bottle(30, 16)),
-        (
-            "jittered icosphere(3)",
-            shapes::jitter(&shapes::icosphere(3), 0.3, 4),
-        ),
-        ("disc_with_holes(5)", shapes::disc_with_holes(5)),
-    ];
-    for (name, m) in meshes {
-        let conn = validate(&m).unwrap();
-        let w = ring_weights(&conn, &m.positions);
-        let first = vec![VertexId(0)];
-        // Incremental.
-        let mut inc = Growth::new(&conn, &w);
-        inc.add_seeds(&first);
-        while let Some((v, _)) = inc.first_violation() {
-            inc.add_seeds(&[v]);
-        }
-        // From scratch every time.
-        let mut seeds = first.clone();
-        loop {
-            let mut g = Growth::new(&conn, &w);
-            g.add_seeds(&seeds);
-            match g.first_violation() {
-                Some((v, _)) => seeds.push(v),
-                None => {
-                    assert_eq!(g.labels(), inc.labels(), "{name}");
-                    break;
-                }
-            }
-        }
-        assert_eq!(
-            inc.seeds(),
-            &seeds[..],
-            "{name}: the restarts chose other seeds"
-        );
-        assert!(seeds.len() >= 2, "{name}: too easy a case");
     }
 }
 

@@ -1,7 +1,8 @@
 //! The verifier must catch broken results: each test breaks one output.
 mod common;
 use common::check;
-use vtile::{shapes, verify::verify, Options, TileId};
+use vtile::{verify, Options, TileId};
+use vtile_shapes as shapes;
 
 fn good() -> (vtile::TriMesh, vtile::Tiling) {
     let m = shapes::torus(32, 12, 1.0, 0.4);
@@ -10,7 +11,7 @@ fn good() -> (vtile::TriMesh, vtile::Tiling) {
 }
 
 fn fails(m: &vtile::TriMesh, t: &vtile::Tiling, what: &str) {
-    let r = verify(m, t, 0.1);
+    let r = verify(m, t);
     assert!(!r.is_ok(), "the verifier accepted a result with {what}");
 }
 
@@ -82,9 +83,9 @@ fn interior_seed_on_boundary_tile_is_caught() {
     let m = shapes::disc(6, 24);
     let mut t = check("disc", &m, &Options::default());
     // Claim an interior vertex of tile 0 as its seed.
-    let conn = vtile::mesh::validate(&m).unwrap();
+    let boundary = common::boundary_vertices(&m);
     let v = (0..m.positions.len())
-        .find(|&v| t.vertex_tile[v].0 == 0 && !conn.is_boundary_vertex(vtile::VertexId(v as u32)))
+        .find(|&v| t.vertex_tile[v].0 == 0 && !boundary[v])
         .unwrap();
     t.tile_seed[0] = vtile::VertexId(v as u32);
     t.base.positions[0] = m.positions[v];
@@ -110,7 +111,7 @@ fn a_retriangulation_that_is_not_a_subdivision_is_caught() {
         ("a moved midpoint", moved),
     ] {
         assert!(
-            !verify(&m, &bad, 0.0).is_ok(),
+            !vtile::verify_at_cut_ratio(&m, &bad, 0.0).is_ok(),
             "the verifier accepted {what}"
         );
     }

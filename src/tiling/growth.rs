@@ -91,21 +91,6 @@ fn dijkstra_from(
     }
 }
 
-/// One plain multi-source Dijkstra pass over the vertices (the benchmark
-/// yardstick): distances to the nearest of `sources`.
-pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId]) -> Vec<f64> {
-    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
-    dijkstra_from(
-        conn,
-        weights,
-        &mut dist,
-        sources,
-        &mut BinaryHeap::new(),
-        |_, _| {},
-    );
-    dist
-}
-
 /// Farthest-point seeding for `target_tiles`: distances only, kept up to date
 /// as seeds are added, with a lazy max-heap of (distance, vertex).
 pub fn farthest_points(
@@ -506,3 +491,7 @@ impl<'a> Growth<'a> {
         }
     }
 }
+
+#[cfg(test)]
+#[path = "growth_tests.rs"]
+mod tests;

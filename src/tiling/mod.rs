@@ -80,12 +80,7 @@ pub fn tile_with_progress(
     options: &Options,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
-    if !(options.cut_ratio.is_finite() && (0.0..1.0).contains(&options.cut_ratio)) {
-        return Err(Error::InvalidOption(format!(
-            "cut_ratio must be in [0, 1), got {}",
-            options.cut_ratio
-        )));
-    }
+    options.check()?;
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::mesh::validate(mesh)?;
@@ -146,6 +141,7 @@ pub fn tile_with_progress(
         .collect();
     progress(1.0, "done");
     Ok(Tiling {
+        options: options.clone(),
         method: Method::VertexBased,
         vertex_tile: labels,
         face_tile,
@@ -207,6 +203,7 @@ fn tile_face_based(
     stats.tiles = ft.seeds.len() as u32;
     progress(1.0, "done");
     Ok(Tiling {
+        options: options.clone(),
         method: Method::FaceBased,
         vertex_tile: vec![TileId::INVALID; mesh.positions.len()],
         face_tile: ft.face_tile.clone(),

@@ -15,8 +15,11 @@ pub enum Method {
     FaceBased,
 }
 
-/// Options of [`crate::tile`].
+/// Options of [`crate::tile`]. Build them from [`Options::default`] with the
+/// `with_*` methods: the struct is `#[non_exhaustive]` so that options can be
+/// added without breaking callers.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Options {
     /// Add farthest-point seeds until at least this many tiles exist; 0 gives
     /// as few tiles as the conditions allow. Default: 0.
@@ -34,12 +37,55 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options {
-            target_tiles: 0,
-            seed: 0,
-            cut_ratio: 0.1,
-            method: Method::VertexBased,
+        Options::DEFAULT
+    }
+}
+
+impl Options {
+    /// The defaults, as documented on each field.
+    pub const DEFAULT: Options = Options {
+        target_tiles: 0,
+        seed: 0,
+        cut_ratio: 0.1,
+        method: Method::VertexBased,
+    };
+
+    /// The range `cut_ratio` must lie in: `[0, 1)`.
+    pub const CUT_RATIO_RANGE: std::ops::Range<f64> = 0.0..1.0;
+
+    /// These options with [`Options::target_tiles`] set.
+    pub const fn with_target_tiles(mut self, target_tiles: u32) -> Self {
+        self.target_tiles = target_tiles;
+        self
+    }
+
+    /// These options with [`Options::seed`] set.
+    pub const fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// These options with [`Options::cut_ratio`] set (checked by [`crate::tile`]).
+    pub const fn with_cut_ratio(mut self, cut_ratio: f64) -> Self {
+        self.cut_ratio = cut_ratio;
+        self
+    }
+
+    /// These options with [`Options::method`] set.
+    pub const fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// Checks every option's range; the message names the option and its range.
+    pub fn check(&self) -> Result<(), Error> {
+        if !(self.cut_ratio.is_finite() && Self::CUT_RATIO_RANGE.contains(&self.cut_ratio)) {
+            return Err(Error::InvalidOption(format!(
+                "cut_ratio must be in [0, 1), got {}",
+                self.cut_ratio
+            )));
         }
+        Ok(())
     }
 }
 
@@ -114,7 +160,10 @@ pub struct RunStats {
 /// The result of [`crate::tile`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tiling {
-    /// The method that made it.
+    /// The options that made it (the verifier checks condition (5) at their
+    /// `cut_ratio`).
+    pub options: Options,
+    /// The method that made it (the same as `options.method`).
     pub method: Method,
     /// Tile of every input vertex; `INVALID` for vertices in no triangle, and
     /// for every vertex with the face-based method (its tiles are sets of faces).
@@ -161,8 +210,6 @@ pub enum Error {
     InvalidMesh(MeshError),
     /// An option has a value out of its range.
     InvalidOption(String),
-    /// The requested feature is not available.
-    Unsupported(String),
     /// The method cannot tile this mesh (the face-based method's known
     /// failure: condition (3) at a vertex whose faces are all seeds).
     MethodFailed(String),
@@ -175,7 +222,6 @@ impl std::fmt::Display for Error {
         match self {
             Error::InvalidMesh(e) => write!(f, "invalid mesh: {e}"),
             Error::InvalidOption(m) => write!(f, "invalid option: {m}"),
-            Error::Unsupported(m) => write!(f, "unsupported: {m}"),
             Error::MethodFailed(m) => write!(f, "{m}"),
             Error::Internal(m) => write!(f, "internal error (a bug in vtile): {m}"),
         }

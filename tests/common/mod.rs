@@ -1,12 +1,13 @@
 //! Shared by the integration tests: tile, then verify from the outputs alone.
 #![allow(dead_code)]
 
-use vtile::{rng::SplitMix64, shapes, tile, verify, Options, Tiling, TriMesh};
+use vtile::{tile, verify, Options, SplitMix64, Tiling, TriMesh};
+use vtile_shapes as shapes;
 
 /// Tiles `mesh` with `options` and asserts that the verifier accepts the result.
 pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
     let t = tile(mesh, options).unwrap_or_else(|e| panic!("{name}: tiling failed: {e}"));
-    let report = verify::verify(mesh, &t, options.cut_ratio);
+    let report = verify(mesh, &t);
     assert!(report.is_ok(), "{name} ({options:?}): {report}");
     assert_eq!(t.stats.tiles as usize, t.tile_count());
     t
@@ -43,7 +44,10 @@ impl Rng {
 
 /// Runs the `vtile` command line: (exit code, stdout, stderr).
 pub fn vtile_cli(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vtile"))
+    // Set for the tests of the crate that builds the executable (vtile-cli).
+    let exe =
+        option_env!("CARGO_BIN_EXE_vtile").expect("only vtile-cli's tests run the command line");
+    let out = std::process::Command::new(exe)
         .args(args)
         .output()
         .expect("run vtile");
@@ -129,4 +133,24 @@ pub fn random_mesh(rng: &mut Rng) -> (String, TriMesh) {
     } else {
         (name, m)
     }
+}
+
+/// Whether each vertex is on the boundary (on an edge of one triangle only),
+/// from the triangles alone.
+pub fn boundary_vertices(mesh: &TriMesh) -> Vec<bool> {
+    let mut edges: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+        .collect();
+    edges.sort_unstable();
+    let mut boundary = vec![false; mesh.positions.len()];
+    for (i, e) in edges.iter().enumerate() {
+        let twin = (i > 0 && edges[i - 1] == *e) || edges.get(i + 1) == Some(e);
+        if !twin {
+            boundary[e.0 as usize] = true;
+            boundary[e.1 as usize] = true;
+        }
+    }
+    boundary
 }

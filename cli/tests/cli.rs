@@ -1,4 +1,5 @@
 //! The `vtile` command line: outputs, exit codes, determinism.
+#[path = "../../tests/common/mod.rs"]
 mod common;
 use common::vtile_cli as vtile;
 

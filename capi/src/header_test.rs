@@ -1,14 +1,23 @@
 //! The committed C header, `include/vtile.h`, is what cbindgen makes of
-//! `src/ffi.rs` with `cbindgen.toml`, and its version macros match Cargo.toml.
+//! `capi/src/lib.rs` with `capi/cbindgen.toml`, and its version macros match
+//! Cargo.toml.
 //!
-//! `VTILE_BLESS=1 cargo test --test header` rewrites the header.
+//! `VTILE_BLESS=1 cargo test -p vtile-capi header` rewrites the header.
 
 use std::path::{Path, PathBuf};
 
-const BLESS: &str = "VTILE_BLESS=1 cargo test --test header";
+const BLESS: &str = "VTILE_BLESS=1 cargo test -p vtile-capi header";
 
-fn root() -> &'static Path {
+/// The capi crate's folder.
+fn crate_dir() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The repository root, where `include/` is.
+fn root() -> &'static Path {
+    crate_dir()
+        .parent()
+        .expect("capi/ lies in the repository root")
 }
 
 fn header_path() -> PathBuf {
@@ -17,13 +26,13 @@ fn header_path() -> PathBuf {
 
 /// The header as cbindgen generates it now.
 fn generate() -> String {
-    let config = cbindgen::Config::from_file(root().join("cbindgen.toml"))
+    let config = cbindgen::Config::from_file(crate_dir().join("cbindgen.toml"))
         .unwrap_or_else(|e| panic!("cbindgen.toml: {e}"));
     let bindings = cbindgen::Builder::new()
         .with_config(config)
-        .with_src(root().join("src").join("ffi.rs"))
+        .with_src(crate_dir().join("src").join("lib.rs"))
         .generate()
-        .unwrap_or_else(|e| panic!("cbindgen failed on src/ffi.rs: {e}"));
+        .unwrap_or_else(|e| panic!("cbindgen failed on capi/src/lib.rs: {e}"));
     let mut out = Vec::new();
     bindings.write(&mut out);
     String::from_utf8(out).expect("cbindgen wrote UTF-8")
@@ -91,9 +100,9 @@ fn version_macros_match_cargo_toml() {
     .map(|s| s.parse().unwrap())
     .collect();
     let rust: Vec<u64> = [
-        vtile::ffi::VT_VERSION_MAJOR,
-        vtile::ffi::VT_VERSION_MINOR,
-        vtile::ffi::VT_VERSION_PATCH,
+        crate::VT_VERSION_MAJOR,
+        crate::VT_VERSION_MINOR,
+        crate::VT_VERSION_PATCH,
     ]
     .iter()
     .map(|&v| v as u64)
@@ -101,7 +110,7 @@ fn version_macros_match_cargo_toml() {
     assert_eq!(
         rust,
         cargo,
-        "VT_VERSION_* in src/ffi.rs differ from Cargo.toml's version {}: update them, then run `{BLESS}`",
+        "VT_VERSION_* in capi/src/lib.rs differ from Cargo.toml's version {}: update them, then run `{BLESS}`",
         env!("CARGO_PKG_VERSION")
     );
     // The header as generated now (the committed one is compared with it above).
@@ -111,7 +120,7 @@ fn version_macros_match_cargo_toml() {
         .map(|m| define(&header, m))
         .collect();
     assert_eq!(macros, cargo, "version macros in the generated header");
-    // `vt_version()` itself is checked in src/ffi.rs's unit tests.
+    // `vt_version()` itself is checked in capi/src/lib.rs's unit tests.
 }
 
 #[test]

@@ -3,22 +3,19 @@
 //!
 //! `cargo run --release --example bench [-- MESH_SCALE]` prints, per mesh,
 //! the time of each and their ratio.
-#[path = "../src/bin/vtile/meshio.rs"]
-#[allow(dead_code)]
-mod meshio;
+use vtile_cli::meshio;
 
 use std::time::Instant;
-use vtile::tiling::{growth::bare_dijkstra, ring_weights};
-use vtile::{mesh::validate, shapes, tile, Options, TriMesh, VertexId};
+use vtile::{tile, Options, TriMesh};
+use vtile_shapes::{self as shapes, dijkstra::Graph};
 
 fn bench(name: &str, m: &TriMesh, opts: &Options) {
-    let conn = validate(m).unwrap();
-    let w = ring_weights(&conn, &m.positions);
+    let graph = Graph::new(m);
     // The yardstick: the best of three bare passes from one source.
     let mut bare = f64::INFINITY;
     for _ in 0..3 {
         let t = Instant::now();
-        let d = bare_dijkstra(&conn, &w, &[VertexId(0)]);
+        let d = graph.distances(&[0], |_| true);
         std::hint::black_box(d);
         bare = bare.min(t.elapsed().as_secs_f64());
     }
@@ -51,16 +48,13 @@ fn main() {
     bench(
         "torus, 500 tiles",
         &torus,
-        &Options {
-            target_tiles: 500,
-            ..Default::default()
-        },
+        &Options::default().with_target_tiles(500),
     );
     let g = shapes::jitter(&shapes::genus(4, 60 * scale), 0.2, 1);
     bench("genus 4 (jittered)", &g, &Options::default());
     // A real mesh made large: the horse of ../shared/meshes, subdivided 4-to-1 twice.
     let horse = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/meshes/cyberware_horse.ply");
+        .join("../../shared/meshes/cyberware_horse.ply");
     match meshio::read_mesh(&horse) {
         Ok(l) => {
             let big = shapes::subdivide_midpoint(&shapes::subdivide_midpoint(&l.mesh));
@@ -68,10 +62,7 @@ fn main() {
             bench(
                 "horse, subdivided twice, 200 tiles",
                 &big,
-                &Options {
-                    target_tiles: 200,
-                    ..Default::default()
-                },
+                &Options::default().with_target_tiles(200),
             );
         }
         Err(e) => println!("horse skipped: {e}"),

@@ -5,15 +5,14 @@
 //! error, 3 invalid mesh, 4 I/O or parse error, 5 the method cannot tile the
 //! mesh (the face-based method's known failure).
 
-mod meshio;
-mod report;
-
-use meshio::{read_mesh, write_ply, PlyOut};
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
-use vtile::{colors, shapes, verify, Error, Method, Options, TriMesh};
+use vtile::{Error, Method, Options, TriMesh};
+use vtile_cli::meshio::{self, read_mesh, write_ply, PlyOut};
+use vtile_cli::report;
+use vtile_shapes as shapes;
 
 const USAGE: &str = "\
 usage: vtile [INPUT] [-o OUTDIR] [--tiles N] [--seed S] [--cut-ratio R] [--method vertex|face] [--ascii] [--quiet]
@@ -103,7 +102,7 @@ fn parse_args() -> Parsed {
             "--seed" => a.options.seed = num!("--seed", u64),
             "--cut-ratio" => {
                 let r = num!("--cut-ratio", f64);
-                if !(r.is_finite() && (0.0..1.0).contains(&r)) {
+                if !Options::CUT_RATIO_RANGE.contains(&r) {
                     return usage_error(&format!("--cut-ratio must be in [0, 1), got {r}"));
                 }
                 a.options.cut_ratio = r;
@@ -215,14 +214,14 @@ fn run(args: &Args) -> ExitCode {
             eprintln!("vtile: {name}: {e}");
             return ExitCode::from(match e {
                 Error::InvalidMesh(_) => 3,
-                Error::InvalidOption(_) | Error::Unsupported(_) => 2,
+                Error::InvalidOption(_) => 2,
                 Error::MethodFailed(_) => 5,
                 Error::Internal(_) => 1,
             });
         }
     };
     let t_verify = Instant::now();
-    let verdict = verify::verify(&mesh, &tiling, args.options.cut_ratio);
+    let verdict = vtile::verify(&mesh, &tiling);
     let ms_verify = t_verify.elapsed().as_secs_f64() * 1e3;
 
     let t_write = Instant::now();
@@ -231,8 +230,7 @@ fn run(args: &Args) -> ExitCode {
         return ExitCode::from(4);
     }
     let ms_write = t_write.elapsed().as_secs_f64() * 1e3;
-    let conn = vtile::mesh::validate(&mesh).expect("validated by tile()");
-    let summary = vtile::topology::summary(&conn);
+    let summary = vtile::summarize(&mesh).expect("validated by tile()");
     let json = report::json(&report::Inputs {
         name: &name,
         mesh: &mesh,
@@ -276,7 +274,7 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
         path: args.out.clone(),
         source,
     })?;
-    let tile_color = colors::tile_colors(t);
+    let tile_color = vtile::tile_colors(t);
     let vtile_ids: Vec<i32> = t
         .vertex_tile
         .iter()
@@ -297,7 +295,7 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
             if x.is_valid() {
                 tile_color[x.idx()]
             } else {
-                [128, 128, 128]
+                vtile::NO_TILE_COLOR
             }
         })
         .collect();
@@ -313,7 +311,7 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
             if x.is_valid() {
                 tile_color[x.idx()]
             } else {
-                [128, 128, 128]
+                vtile::NO_TILE_COLOR
             }
         })
         .collect();

@@ -9,9 +9,7 @@
 //! a triangle into six equal-area parts, two per corner), so a vertex-based
 //! tile holds (corners of faces in it) / 3 faces.
 
-#[path = "../src/bin/vtile/meshio.rs"]
-#[allow(dead_code)]
-mod meshio;
+use vtile_cli::meshio;
 
 use std::fmt::Write;
 use std::path::Path;
@@ -115,15 +113,13 @@ fn run(mesh: &vtile::TriMesh, method: Method) -> Summary {
     let (mut mins, mut maxs, mut means, mut tiles) = (vec![], vec![], vec![], vec![]);
     let mut failures = 0;
     for seed in 0..SEEDS {
-        let o = Options {
-            method,
-            seed,
-            cut_ratio: 0.1,
-            ..Default::default()
-        };
+        let o = Options::default()
+            .with_method(method)
+            .with_seed(seed)
+            .with_cut_ratio(0.1);
         match tile(mesh, &o) {
             Ok(t) => {
-                let report = vtile::verify::verify(mesh, &t, o.cut_ratio);
+                let report = vtile::verify(mesh, &t);
                 assert!(report.is_ok(), "{method:?} seed {seed}: {report}");
                 let (a, b, c) = faces_per_tile(mesh, &t);
                 mins.push(a);
@@ -152,7 +148,7 @@ fn run(mesh: &vtile::TriMesh, method: Method) -> Summary {
 }
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let shared = root.join("../shared/meshes");
     if !shared.is_dir() {
         eprintln!("table1: {} not found; nothing to do", shared.display());

@@ -2,12 +2,13 @@
 //! the `vtile` command line (which verifies every result): the valid ones must
 //! tile and verify with and without condition (5); the broken ones must be
 //! refused with exit code 3 and the right error.
+#[path = "../../tests/common/mod.rs"]
 mod common;
 use common::vtile_cli as vtile;
 use std::path::{Path, PathBuf};
 
 fn shared() -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes");
     if d.is_dir() {
         Some(d)
     } else {

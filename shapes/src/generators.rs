@@ -2,7 +2,7 @@
 //!
 //! Every generator is deterministic (the same arguments give the same mesh,
 //! bit for bit, on every run) and returns a manifold simplicial surface that
-//! [`Connectivity::build`](crate::connectivity::Connectivity::build) accepts,
+//! vtile's validation accepts,
 //! with the one documented exception of [`grid_with_holes`] given holes that
 //! touch. Orientable results are consistently oriented (closed ones with
 //! outward normals, flat ones facing `+z`); unreferenced vertices are never
@@ -21,11 +21,10 @@
 //! | [`klein_bottle`] | 0 | 0 | no |
 //! | [`demo`] | −5 (genus 3) | 1 | yes |
 
-use crate::mesh::TriMesh;
-use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
+use vtile::{SplitMix64, TriMesh};
 
 /// Joins two closed rings of vertices by a strip of triangles.
 ///
@@ -472,7 +471,7 @@ pub fn annulus(rings: u32, segments: u32, inner: f64, outer: f64) -> TriMesh {
 /// edge or a corner (their columns or rows differ by at least 2). This is
 /// not checked: holes that touch diagonally make bow-tie vertices (a
 /// non-manifold mesh, refused by
-/// [`Connectivity::build`](crate::connectivity::Connectivity::build)), and
+/// vtile's validation), and
 /// holes that share an edge or reach the border merge; the mesh is returned
 /// anyway. Vertices left in no triangle are dropped.
 pub fn grid_with_holes(nx: u32, ny: u32, holes: &[(u32, u32)]) -> TriMesh {

@@ -1,10 +1,10 @@
 //! The mesh generators of `vtile::shapes`: each builds a manifold with the
 //! expected topology.
 
+use crate::connectivity::Connectivity;
+use crate::shapes;
+use crate::TriMesh;
 use std::collections::{HashMap, VecDeque};
-use vtile::connectivity::Connectivity;
-use vtile::shapes;
-use vtile::TriMesh;
 
 /// What a mesh is, topologically.
 #[derive(Debug, PartialEq, Eq)]
@@ -23,7 +23,7 @@ fn build(mesh: &TriMesh) -> Connectivity {
 fn topology(mesh: &TriMesh) -> Topology {
     let c = build(mesh);
     let referenced = (0..mesh.vertex_count())
-        .filter(|&v| !c.is_unreferenced(vtile::VertexId::from(v)))
+        .filter(|&v| !c.is_unreferenced(crate::VertexId::from(v)))
         .count();
     assert_eq!(referenced, mesh.vertex_count(), "unreferenced vertices");
     Topology {
@@ -139,8 +139,8 @@ fn uv_sphere() {
         assert!(orientable(&m, true));
         assert!(signed_volume6(&m) > 0.0);
         let c = build(&m);
-        let last = vtile::VertexId::from(m.vertex_count() - 1);
-        assert_eq!(c.ring(vtile::VertexId(0)).len(), s as usize);
+        let last = crate::VertexId::from(m.vertex_count() - 1);
+        assert_eq!(c.ring(crate::VertexId(0)).len(), s as usize);
         assert_eq!(c.ring(last).len(), s as usize);
     }
 }
@@ -294,11 +294,11 @@ fn eck_failure() {
     assert!(signed_volume6(&m) > 0.0);
     let c = build(&m);
     let max_valence = (0..m.vertex_count())
-        .map(|v| c.ring(vtile::VertexId::from(v)).len())
+        .map(|v| c.ring(crate::VertexId::from(v)).len())
         .max()
         .unwrap();
     assert!(max_valence >= 12);
-    assert_eq!(c.ring(vtile::VertexId(0)).len(), 16);
+    assert_eq!(c.ring(crate::VertexId(0)).len(), 16);
     assert_eq!((m.vertex_count(), m.triangle_count()), (40, 76));
 }
 

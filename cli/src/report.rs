@@ -1,7 +1,7 @@
 //! `report.json`, written by hand: a flat, stable set of fields.
 
 use std::fmt::Write;
-use vtile::{topology::Summary, verify::Report, Options, Tiling, TriMesh};
+use vtile::{Options, Report, Summary, Tiling, TriMesh};
 
 pub struct Inputs<'a> {
     pub name: &'a str,

@@ -1,9 +1,11 @@
-//! The C ABI: a thin, panic-safe layer over [`crate::tile`] and
-//! [`crate::verify::verify`]. Nothing is computed here that the Rust API does
-//! not compute; this module only checks arguments, converts, and copies.
+//! The C ABI of vtile: a thin, panic-safe layer over [`vtile_core::tile`] and
+//! [`vtile_core::verify`]. Nothing is computed here that the Rust API does
+//! not compute; this crate only checks arguments, converts, and copies. It is
+//! the only crate of vtile with `unsafe` code: each block says why it holds.
 //!
 //! `include/vtile.h` is generated from this file by cbindgen (see
-//! `cbindgen.toml`; `tests/header.rs` fails when the committed header is stale).
+//! `capi/cbindgen.toml`; `capi/tests/header.rs` fails when the committed
+//! header is stale).
 //! The doc comments below are the header's documentation, so they speak C.
 //!
 //! Conventions (those of rustls-ffi):
@@ -19,15 +21,15 @@
 //!   failure, naming the offending element and the count of offenders.
 #![allow(non_camel_case_types)]
 
-use crate::ids::TileId;
-use crate::mesh::{MeshError, TriMesh};
-use crate::tiling::{Error, Method, NewVertex, Options, RunStats, TileStats, Tiling};
 use glam::DVec3;
 use std::any::Any;
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{self, AssertUnwindSafe};
 use std::ptr;
+use vtile_core::{
+    Error, MeshError, Method, NewVertex, Options, RunStats, TileId, TileStats, Tiling, TriMesh,
+};
 
 /// Major version of the library this header belongs to (as in Cargo.toml).
 pub const VT_VERSION_MAJOR: u32 = 0;
@@ -38,6 +40,12 @@ pub const VT_VERSION_PATCH: u32 = 0;
 
 /// The tile of a vertex that lies in no triangle (`vt_result_vertex_tiles`).
 pub const VT_NO_TILE: u32 = 0xFFFF_FFFF_u32;
+/// The grey level (red = green = blue) every layer shows for a vertex or face
+/// in no tile; no tile colour of `vt_result_tile_colors` is this grey.
+pub const VT_NO_TILE_GREY: u8 = 128;
+/// The largest coordinate magnitude `vt_tile` accepts (1e150): beyond it,
+/// squared edge lengths would overflow.
+pub const VT_MAX_COORDINATE: f64 = 1e150;
 /// "No element": the unused `b` of a face-centroid `vt_new_vertex`.
 pub const VT_NO_INDEX: u32 = 0xFFFF_FFFF_u32;
 /// `vt_new_vertex.kind` of an edge midpoint: `a` and `b` are the edge's two
@@ -66,7 +74,8 @@ pub enum vt_status {
     VT_ERR_EMPTY_MESH = 4,
     /// A triangle refers to a vertex that does not exist.
     VT_ERR_INDEX_OUT_OF_RANGE = 5,
-    /// A vertex has a NaN or infinite coordinate.
+    /// A vertex has a coordinate that is NaN, infinite, or beyond 1e150 in
+    /// magnitude (`VT_MAX_COORDINATE`: squared lengths would overflow).
     VT_ERR_NON_FINITE_COORDINATE = 6,
     /// A triangle uses the same vertex twice.
     VT_ERR_REPEATED_INDEX = 7,
@@ -82,7 +91,8 @@ pub enum vt_status {
     VT_ERR_INTERNAL = 12,
     /// vtile panicked (a bug); the panic was caught at the boundary.
     VT_ERR_PANIC = 13,
-    /// `vt_result_verify` found the result broken; the last error lists why.
+    /// The verifier rejected the result (`vt_tile`: a bug in vtile, no result
+    /// is returned; `vt_result_verify`: a check failed); the last error lists why.
     VT_ERR_VERIFICATION_FAILED = 14,
     /// The method cannot tile this mesh: the face-based method's known
     /// failure (condition (3) at a vertex whose faces are all seeds); the
@@ -111,8 +121,10 @@ pub struct vt_options {
     /// Seed of the random generator; the same seed gives the same result on
     /// every run and machine. Default: 0.
     pub seed: u64,
-    /// Two adjacent cuts of a tile must together be longer than this fraction
-    /// of the tile's perimeter; 0 disables the condition. Default: 0.1.
+    /// Condition (5): two adjacent cuts of a tile must together be longer
+    /// than this fraction of the tile's perimeter. Range [0, 1) (anything else,
+    /// NaN included, gives `VT_ERR_INVALID_ARGUMENT`); 0 disables the
+    /// condition. Default: 0.1.
     pub cut_ratio: f64,
     /// The algorithm. Default: `VT_METHOD_VERTEX`.
     pub method: vt_method,
@@ -189,8 +201,8 @@ pub struct vt_run_stats {
     pub seeds_cut_ratio: u32,
     /// Pairs (tile, triple point) still failing condition (5) at the end.
     pub cut_ratio_violations: u32,
-    /// 1 if the verifier accepted the result (with the options' `cut_ratio`),
-    /// else 0; `vt_result_verify` tells why.
+    /// 1: the verifier accepted the result (with the options' `cut_ratio`).
+    /// Always 1, since `vt_tile` returns no result the verifier rejects.
     pub verified: u32,
     /// Milliseconds spent validating and building connectivity.
     pub ms_connectivity: f64,
@@ -208,7 +220,6 @@ pub struct vt_run_stats {
 pub struct vt_result {
     input: TriMesh,
     tiling: Tiling,
-    verified: bool,
 }
 
 // ---------------------------------------------------------------------------
@@ -447,12 +458,11 @@ unsafe fn read_options(opts: *const vt_options) -> Result<Options, Failure> {
             )
         }
     };
-    Ok(Options {
-        target_tiles,
-        seed,
-        cut_ratio,
-        method,
-    })
+    Ok(Options::default()
+        .with_target_tiles(target_tiles)
+        .with_seed(seed)
+        .with_cut_ratio(cut_ratio)
+        .with_method(method))
 }
 
 // ---------------------------------------------------------------------------
@@ -474,7 +484,6 @@ fn error_status(e: &Error) -> vt_status {
     match e {
         Error::InvalidMesh(m) => mesh_status(m),
         Error::InvalidOption(_) => vt_status::VT_ERR_INVALID_ARGUMENT,
-        Error::Unsupported(_) => vt_status::VT_ERR_UNSUPPORTED,
         Error::MethodFailed(_) => vt_status::VT_ERR_METHOD_FAILED,
         Error::Internal(_) => vt_status::VT_ERR_INTERNAL,
     }
@@ -625,14 +634,18 @@ unsafe fn tile_impl<T: Coordinate>(
             unsafe { callback(userdata, fraction, stage.1.as_ptr()) };
         }
     };
-    let tiling = crate::tile_with_progress(&input, &options, &mut report)
+    let tiling = vtile_core::tile_with_progress(&input, &options, &mut report)
         .map_err(|e| (error_status(&e), e.to_string()))?;
-    let verified = crate::verify::verify(&input, &tiling, options.cut_ratio).is_ok();
-    let handle = Box::into_raw(Box::new(vt_result {
-        input,
-        tiling,
-        verified,
-    }));
+    // Every layer fails the same way on a result the verifier rejects (the
+    // command line exits 1, the plugin refuses): no handle is returned.
+    let report = vtile_core::verify(&input, &tiling);
+    if !report.is_ok() {
+        return fail(
+            vt_status::VT_ERR_VERIFICATION_FAILED,
+            format!("the result fails verification (a bug in vtile; please report it with the mesh): {report}"),
+        );
+    }
+    let handle = Box::into_raw(Box::new(vt_result { input, tiling }));
     // SAFETY: `out` is not NULL and by the caller's contract writable.
     unsafe { out.write_unaligned(handle) };
     Ok(())
@@ -654,8 +667,10 @@ unsafe fn tile_impl<T: Coordinate>(
 ///
 /// Counts must fit 32-bit indices. An invalid mesh gives the status of its
 /// first problem (`VT_ERR_EMPTY_MESH` ... `VT_ERR_NON_MANIFOLD_VERTEX`), and
-/// `vt_last_error` names the element. The result is checked by the verifier;
-/// `vt_run_stats.verified` holds the outcome.
+/// `vt_last_error` names the element. The result is checked by the verifier
+/// before it is returned: a result it rejects (a bug in vtile) gives
+/// `VT_ERR_VERIFICATION_FAILED` and no handle, so `vt_run_stats.verified` of
+/// a returned result is always 1.
 ///
 /// # Safety
 /// Each non-NULL pointer must be valid for the counts given, and `progress`
@@ -1013,7 +1028,7 @@ pub unsafe extern "C" fn vt_result_tile_colors(
             out_len,
             "the tile colours",
             |r| {
-                let c = crate::colors::tile_colors(&r.tiling);
+                let c = vtile_core::tile_colors(&r.tiling);
                 (3 * c.len(), c.into_iter().flatten())
             },
         )
@@ -1279,7 +1294,7 @@ pub unsafe extern "C" fn vt_result_tile_stats(
     }
 }
 
-fn run_stats(s: &RunStats, verified: bool) -> vt_run_stats {
+fn run_stats(s: &RunStats) -> vt_run_stats {
     vt_run_stats {
         tiles: s.tiles,
         restarts: s.restarts,
@@ -1295,7 +1310,7 @@ fn run_stats(s: &RunStats, verified: bool) -> vt_run_stats {
         seeds_simplicial: s.seeds_simplicial,
         seeds_cut_ratio: s.seeds_cut_ratio,
         cut_ratio_violations: s.cut_ratio_violations,
-        verified: verified as u32,
+        verified: 1,
         ms_connectivity: s.ms_connectivity,
         ms_tiling: s.ms_tiling,
         ms_base_mesh: s.ms_base_mesh,
@@ -1317,16 +1332,19 @@ pub unsafe extern "C" fn vt_result_run_stats(
         let r = unsafe { result_ref(result) }?;
         require(out, "out")?;
         // SAFETY: `out` is not NULL and writable by the caller's contract.
-        unsafe { out.write_unaligned(run_stats(&r.tiling.stats, r.verified)) };
+        unsafe { out.write_unaligned(run_stats(&r.tiling.stats)) };
         Ok(())
     })
 }
 
 /// Runs the verifier on the result, against the input it was made from, with
-/// condition (5) at `cut_ratio` (0 skips it; pass the options' `cut_ratio` to
-/// check what `vt_tile` promised). `VT_OK` when every check passes, else
-/// `VT_ERR_VERIFICATION_FAILED` with the failures in `vt_last_error`;
-/// `VT_ERR_INVALID_ARGUMENT` for a negative or non-finite `cut_ratio`.
+/// condition (5) at `cut_ratio` in [0, 1) (0 skips it). At the options'
+/// `cut_ratio` this checks what `vt_tile` promised (the condition (5) failures
+/// found are those `vt_run_stats.cut_ratio_violations` reports); at another
+/// ratio every condition (5) failure found at that ratio is a failure. `VT_OK`
+/// when every check passes, else `VT_ERR_VERIFICATION_FAILED` with the
+/// failures in `vt_last_error`; `VT_ERR_INVALID_ARGUMENT` for a `cut_ratio`
+/// outside [0, 1) or NaN.
 ///
 /// # Safety
 /// `result` is NULL or a live handle from `vt_tile`.
@@ -1335,13 +1353,13 @@ pub unsafe extern "C" fn vt_result_verify(result: *const vt_result, cut_ratio: f
     boundary("vt_result_verify", || {
         // SAFETY: the caller's contract is `result_ref`'s.
         let r = unsafe { result_ref(result) }?;
-        if !(cut_ratio.is_finite() && cut_ratio >= 0.0) {
+        if !(cut_ratio.is_finite() && Options::CUT_RATIO_RANGE.contains(&cut_ratio)) {
             return fail(
                 vt_status::VT_ERR_INVALID_ARGUMENT,
-                format!("cut_ratio {cut_ratio} is not a finite number >= 0"),
+                format!("cut_ratio must be in [0, 1), got {cut_ratio}"),
             );
         }
-        let report = crate::verify::verify(&r.input, &r.tiling, cut_ratio);
+        let report = vtile_core::verify_at_cut_ratio(&r.input, &r.tiling, cut_ratio);
         if report.is_ok() {
             Ok(())
         } else {
@@ -1356,6 +1374,13 @@ pub unsafe extern "C" fn vt_result_verify(result: *const vt_result, cut_ratio: f
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn header_constants_are_the_core_s() {
+        assert_eq!(vtile_core::NO_TILE_COLOR, [VT_NO_TILE_GREY; 3]);
+        assert_eq!(VT_MAX_COORDINATE, vtile_core::MAX_COORDINATE);
+        assert_eq!(VT_NO_TILE, TileId::INVALID.0);
+    }
 
     fn last_error() -> String {
         // SAFETY: `vt_last_error` returns a NUL-terminated string, valid until
@@ -1537,3 +1562,6 @@ mod tests {
         assert_eq!(mesh.triangles, vec![[2, 0, 1]]);
     }
 }
+
+#[cfg(test)]
+mod header_test;

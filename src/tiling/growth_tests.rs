@@ -1,0 +1,86 @@
+//! The growth's restarts against the paper's literal restart: regrowing from
+//! scratch after every new seed.
+
+use super::Growth;
+use crate::ids::VertexId;
+use crate::mesh::{validate, TriMesh};
+use crate::shapes;
+use crate::tiling::{ring_weights, tile, Options};
+
+fn meshes() -> Vec<(&'static str, TriMesh)> {
+    vec![
+        ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("klein(30,16)", shapes::klein_bottle(30, 16)),
+        (
+            "jittered icosphere(3)",
+            shapes::jitter(&shapes::icosphere(3), 0.3, 4),
+        ),
+        ("disc_with_holes(5)", shapes::disc_with_holes(5)),
+        ("moebius(40,3)", shapes::moebius(40, 3)),
+        ("cylinder(24,10)", shapes::cylinder(24, 10)),
+        ("eck_failure", shapes::eck_failure()),
+    ]
+}
+
+/// The incremental, lazy growth chooses the very same seeds in the same
+/// order as regrowing from scratch after every new seed and stopping at the
+/// first violation, so its tile counts are the paper's.
+#[test]
+fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
+    for (name, m) in meshes() {
+        let conn = validate(&m).unwrap();
+        let w = ring_weights(&conn, &m.positions);
+        let first = vec![VertexId(0)];
+        let mut inc = Growth::new(&conn, &w);
+        inc.add_seeds(&first);
+        while let Some((v, _)) = inc.first_violation() {
+            inc.add_seeds(&[v]);
+        }
+        let mut seeds = first.clone();
+        loop {
+            let mut g = Growth::new(&conn, &w);
+            g.add_seeds(&seeds);
+            match g.first_violation() {
+                Some((v, _)) => seeds.push(v),
+                None => {
+                    assert_eq!(g.labels(), inc.labels(), "{name}");
+                    break;
+                }
+            }
+        }
+        assert_eq!(
+            inc.seeds(),
+            &seeds[..],
+            "{name}: the restarts chose other seeds"
+        );
+    }
+}
+
+/// The whole tiler's incremental restarts (with the repairs and the
+/// farthest-point seeds) leave exactly the labelling that one growth from
+/// scratch with the final seeds gives.
+#[test]
+fn incremental_growth_equals_growth_from_scratch() {
+    for (name, m) in meshes() {
+        for (seed, target_tiles) in [(0, 0), (7, 5), (123, 17)] {
+            let opts = Options::default()
+                .with_seed(seed)
+                .with_target_tiles(target_tiles);
+            let t = tile(&m, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let conn = validate(&m).unwrap();
+            let w = ring_weights(&conn, &m.positions);
+            let mut g = Growth::new(&conn, &w);
+            g.add_seeds(&t.tile_seed);
+            assert!(
+                g.first_violation().is_none(),
+                "{name} {opts:?}: from scratch a vertex violates (1) or (2)"
+            );
+            assert_eq!(
+                g.labels(),
+                &t.vertex_tile[..],
+                "{name} {opts:?}: labels differ"
+            );
+        }
+    }
+}
