@@ -636,8 +636,16 @@ unsafe fn tile_impl<T: Coordinate>(
     };
     let tiling = vtile_core::tile_with_progress(&input, &options, &mut report)
         .map_err(|e| (error_status(&e), e.to_string()))?;
-    // Every layer fails the same way on a result the verifier rejects (the
-    // command line exits 1, the plugin refuses): no handle is returned.
+    let handle = Box::into_raw(Box::new(verified_result(input, tiling)?));
+    // SAFETY: `out` is not NULL and by the caller's contract writable.
+    unsafe { out.write_unaligned(handle) };
+    Ok(())
+}
+
+/// The handle of a result the verifier accepts. Every layer fails the same
+/// way on a result it rejects (the command line exits 1, the plugin refuses):
+/// no handle then.
+fn verified_result(input: TriMesh, tiling: Tiling) -> Result<vt_result, Failure> {
     let report = vtile_core::verify(&input, &tiling);
     if !report.is_ok() {
         return fail(
@@ -645,10 +653,7 @@ unsafe fn tile_impl<T: Coordinate>(
             format!("the result fails verification (a bug in vtile; please report it with the mesh): {report}"),
         );
     }
-    let handle = Box::into_raw(Box::new(vt_result { input, tiling }));
-    // SAFETY: `out` is not NULL and by the caller's contract writable.
-    unsafe { out.write_unaligned(handle) };
-    Ok(())
+    Ok(vt_result { input, tiling })
 }
 
 /// Tiles a triangle mesh with `float` positions.
@@ -1526,6 +1531,15 @@ mod tests {
             last_error().starts_with("vt_result_verify: the result fails verification: "),
             "{}",
             last_error()
+        );
+        // The same broken result never leaves vt_tile: it fails as the
+        // command line and the plugin do.
+        // SAFETY: `out` is a live handle, read only here.
+        let broken = unsafe { &*out };
+        let gate = verified_result(broken.input.clone(), broken.tiling.clone());
+        assert!(
+            matches!(gate, Err((vt_status::VT_ERR_VERIFICATION_FAILED, ref m))
+            if m.starts_with("the result fails verification (a bug in vtile"))
         );
         // SAFETY: a live handle, freed once.
         unsafe { vt_result_free(out) };

@@ -742,8 +742,21 @@ static void check_outputs(const vt_result *r, const mesh *m, const outputs *o,
     CHECK(vt_last_error()[0] == '\0');
     CHECK_STATUS(vt_result_verify(r, 0.0), VT_OK);
     CHECK_STATUS(vt_result_verify(r, NAN), VT_ERR_INVALID_ARGUMENT);
-    CHECK_MESSAGE("cut_ratio NaN");
+    CHECK_MESSAGE("cut_ratio must be in [0, 1), got NaN");
     CHECK_STATUS(vt_result_verify(r, -1.0), VT_ERR_INVALID_ARGUMENT);
+    /* The ratios vt_tile refuses, vt_result_verify refuses too. */
+    CHECK_STATUS(vt_result_verify(r, 1.0), VT_ERR_INVALID_ARGUMENT);
+    CHECK_STATUS(vt_result_verify(r, 5.0), VT_ERR_INVALID_ARGUMENT);
+    CHECK_MESSAGE("cut_ratio must be in [0, 1), got 5");
+    /* At another ratio than the one it was made with, the failures at that
+       ratio are failures, said as such. */
+    {
+        vt_status s = vt_result_verify(r, 0.9);
+        CHECK(s == VT_OK || s == VT_ERR_VERIFICATION_FAILED);
+        if (s == VT_ERR_VERIFICATION_FAILED) {
+            CHECK_MESSAGE("at cut_ratio 0.9 (the tiling was made with cut_ratio");
+        }
+    }
     free(used);
 }
 
