@@ -6,10 +6,18 @@
 //! the centroids (by triangle). Orientation of each input triangle is kept.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{FaceId, TileId};
+use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
-use crate::tiling::NewVertex;
 use glam::DVec3;
+
+/// Where a vertex of the retriangulated mesh that is not an input vertex comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NewVertex {
+    /// Midpoint of the input edge joining these two vertices (smaller first).
+    EdgeMidpoint(VertexId, VertexId),
+    /// Centroid of this input triangle.
+    FaceCentroid(FaceId),
+}
 
 /// The retriangulated mesh with its maps.
 pub struct Retriangulated {

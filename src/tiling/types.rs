@@ -2,6 +2,7 @@
 
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::{MeshError, TriMesh};
+pub use crate::retriangulate::NewVertex;
 
 /// Which tiling algorithm to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -87,15 +88,6 @@ impl Options {
         }
         Ok(())
     }
-}
-
-/// Where a vertex of the retriangulated mesh that is not an input vertex comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum NewVertex {
-    /// Midpoint of the input edge joining these two vertices (smaller first).
-    EdgeMidpoint(VertexId, VertexId),
-    /// Centroid of this input triangle.
-    FaceCentroid(FaceId),
 }
 
 /// Statistics of one tile.
