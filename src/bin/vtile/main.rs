@@ -10,13 +10,13 @@ mod report;
 
 use meshio::{read_mesh, write_ply, PlyOut};
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 use vtile::{colors, shapes, verify, Error, Method, Options, TriMesh};
 
 const USAGE: &str = "\
-usage: vtile [INPUT] [-o OUTDIR] [--tiles N] [--seed S] [--cut-ratio R] [--method vertex|face] [--ascii] [--quiet]
+usage: vtile [INPUT] [-o OUTDIR] [--tiles N] [--seed S] [--cut-ratio R] [--method vertex|face] [--f32] [--ascii] [--quiet] [--] [INPUT]
 
 Tiles a triangle mesh (PLY, OBJ, OFF or STL) into Voronoi tiles grown from
 vertices, and writes into OUTDIR (default ./vtile-out):
@@ -25,6 +25,9 @@ vertices, and writes into OUTDIR (default ./vtile-out):
   base.ply            the Delaunay base mesh, vertex property `seed`
   report.json         statistics and the verification result
 With no INPUT, runs on a built-in demo mesh (genus 3, one boundary loop).
+Each output is written atomically; the four files of an earlier run in OUTDIR
+are removed first, so a failed run leaves none of them behind. OUTDIR must not
+hold the input under one of those names.
 
 options:
   -o, --output DIR    output folder (created if missing)
@@ -34,10 +37,14 @@ options:
   --method M          vertex (default) or face (Eck et al.'s face-based tiling:
                       tiles are sets of faces; tiles.ply then has a face
                       property `tile`, base.ply's `seed` is a face index)
+  --f32               round every coordinate to 32-bit float first, as MeshLab,
+                      OpenMesh and the C API's vt_tile do: the same tiling
+                      as theirs for the same file and seed
   --ascii             write ASCII PLY instead of binary little-endian
   --quiet             print only errors
   -h, --help          this help
-  -V, --version       the version";
+  -V, --version       the version
+  --                  the end of the options (an INPUT may then start with -)";
 
 struct Args {
     input: Option<PathBuf>,
@@ -45,6 +52,7 @@ struct Args {
     options: Options,
     ascii: bool,
     quiet: bool,
+    f32: bool,
 }
 
 enum Parsed {
@@ -64,10 +72,23 @@ fn parse_args() -> Parsed {
         options: Options::default(),
         ascii: false,
         quiet: false,
+        f32: false,
     };
     let mut it = std::env::args_os().skip(1);
+    let mut options_done = false;
     while let Some(arg) = it.next() {
         let s = arg.to_string_lossy().into_owned();
+        if options_done || s == "--" {
+            if !options_done {
+                options_done = true;
+                continue;
+            }
+            if a.input.is_some() {
+                return usage_error("only one INPUT mesh is allowed");
+            }
+            a.input = Some(PathBuf::from(arg));
+            continue;
+        }
         let mut value = |name: &str| -> Result<String, Parsed> {
             it.next()
                 .map(|v| v.to_string_lossy().into_owned())
@@ -96,6 +117,9 @@ fn parse_args() -> Parsed {
                 return Parsed::Exit(ExitCode::SUCCESS);
             }
             "-o" | "--output" => match value(&s) {
+                Ok(v) if v.is_empty() => {
+                    return usage_error(&format!("{s} needs a folder name, got an empty string"))
+                }
                 Ok(v) => a.out = PathBuf::from(v),
                 Err(p) => return p,
             },
@@ -115,6 +139,7 @@ fn parse_args() -> Parsed {
                 Err(_) => return usage_error("--method needs a value"),
             },
             "--ascii" => a.ascii = true,
+            "--f32" => a.f32 = true,
             "--quiet" | "-q" => a.quiet = true,
             _ if s.starts_with('-') && s.len() > 1 => {
                 return usage_error(&format!("unknown option {s}"))
@@ -178,19 +203,62 @@ fn main() -> ExitCode {
     }
 }
 
+/// The files a run writes into the output folder.
+const OUTPUTS: [&str; 4] = ["tiles.ply", "retriangulated.ply", "base.ply", "report.json"];
+
+/// The output that would replace `input`, if any: same canonical path, or
+/// the same file (a hard link, a symbolic link to it).
+fn output_over_input(input: &Path, out: &Path) -> Option<PathBuf> {
+    use std::os::unix::fs::MetadataExt;
+    let canonical = std::fs::canonicalize(input).ok()?;
+    let dir = std::fs::canonicalize(out).ok()?;
+    let meta = std::fs::metadata(input).ok()?;
+    OUTPUTS.iter().map(|f| dir.join(f)).find(|p| {
+        *p == canonical
+            || std::fs::metadata(p).is_ok_and(|m| m.dev() == meta.dev() && m.ino() == meta.ino())
+    })
+}
+
+/// Removes the outputs of an earlier run, so that a failed run leaves none
+/// behind for a script to read.
+fn remove_old_outputs(out: &Path) -> Result<(), String> {
+    for f in OUTPUTS {
+        let p = out.join(f);
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.is_dir() => {
+                return Err(format!("{} is a folder, where vtile writes a file", p.display()))
+            }
+            Ok(_) => std::fs::remove_file(&p)
+                .map_err(|e| format!("cannot remove the earlier output {}: {e}", p.display()))?,
+            Err(_) => {}
+        }
+    }
+    Ok(())
+}
+
 fn run(args: &Args) -> ExitCode {
+    if let Some(input) = &args.input {
+        if let Some(p) = output_over_input(input, &args.out) {
+            eprintln!(
+                "vtile: the output folder {} would overwrite the input {} (as {}): choose another -o",
+                args.out.display(),
+                input.display(),
+                p.file_name().map_or_else(Default::default, |n| n.to_string_lossy())
+            );
+            return ExitCode::from(2);
+        }
+    }
+    if let Err(e) = remove_old_outputs(&args.out) {
+        eprintln!("vtile: {e}");
+        return ExitCode::from(4);
+    }
     let t_read = Instant::now();
-    let (name, mesh, polygons_split, format) = match &args.input {
-        None => (
-            "built-in demo mesh".to_string(),
-            shapes::demo(),
-            0,
-            "generated",
-        ),
+    let (name, mut mesh, loaded) = match &args.input {
+        None => ("built-in demo mesh".to_string(), shapes::demo(), None),
         Some(p) => match read_mesh(p) {
-            Ok(l) => {
-                let _ = l.polygon_triangles_added;
-                (p.display().to_string(), l.mesh, l.polygons_split, l.format)
+            Ok(mut l) => {
+                let mesh = std::mem::take(&mut l.mesh);
+                (p.display().to_string(), mesh, Some(l))
             }
             Err(e) => {
                 eprintln!("vtile: {e}");
@@ -198,9 +266,40 @@ fn run(args: &Args) -> ExitCode {
             }
         },
     };
+    let (polygons_split, format) = loaded
+        .as_ref()
+        .map_or((0, "generated"), |l| (l.polygons_split, l.format));
+    let mut warnings: Vec<String> = loaded.as_ref().map_or_else(Vec::new, |l| l.notes.clone());
+    if !args.quiet {
+        for n in &warnings {
+            eprintln!("vtile: {name}: {n}");
+        }
+    }
+    // A face with a repeated corner is the file's fault, in the file's terms
+    // (the library would see only the triangles of its fan split).
+    if let Some(l) = &loaded {
+        if let Some(msg) = l.repeated_corner_in(&mesh) {
+            eprintln!("vtile: {name}: invalid mesh: {msg}");
+            return ExitCode::from(3);
+        }
+    }
+    if args.f32 {
+        let r = match &loaded {
+            Some(l) => l.round_to_f32(&mut mesh),
+            None => meshio::round_to_f32(&mut mesh).map_err(|v| format!("vertex {v}")),
+        };
+        if let Err(msg) = r {
+            eprintln!("vtile: {name}: invalid mesh: {msg}");
+            return ExitCode::from(3);
+        }
+    }
     let ms_read = t_read.elapsed().as_secs_f64() * 1e3;
     if polygons_split > 0 && !args.quiet {
-        eprintln!("vtile: {name}: {polygons_split} polygons with more than 3 corners were split into triangles");
+        if polygons_split == 1 {
+            eprintln!("vtile: {name}: 1 polygon with more than 3 corners was split into triangles");
+        } else {
+            eprintln!("vtile: {name}: {polygons_split} polygons with more than 3 corners were split into triangles");
+        }
     }
     let mut bar = Progress {
         on: !args.quiet && std::io::stderr().is_terminal(),
@@ -212,7 +311,12 @@ fn run(args: &Args) -> ExitCode {
     let tiling = match result {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("vtile: {name}: {e}");
+            match (&e, &loaded) {
+                (Error::InvalidMesh(m), Some(l)) => {
+                    eprintln!("vtile: {name}: invalid mesh: {}", l.explain_in(&mesh, m))
+                }
+                _ => eprintln!("vtile: {name}: {e}"),
+            }
             return ExitCode::from(match e {
                 Error::InvalidMesh(_) => 3,
                 Error::InvalidOption(_) | Error::Unsupported(_) => 2,
@@ -225,14 +329,32 @@ fn run(args: &Args) -> ExitCode {
     let verdict = verify::verify(&mesh, &tiling, args.options.cut_ratio);
     let ms_verify = t_verify.elapsed().as_secs_f64() * 1e3;
 
+    let conn = vtile::mesh::validate(&mesh).expect("validated by tile()");
+    let summary = vtile::topology::summary(&conn);
+    let asked = args.options.target_tiles;
+    if tiling.stats.tiles < asked {
+        let (n, what) = match args.options.method {
+            Method::VertexBased => (summary.vertices, "vertex"),
+            Method::FaceBased => (mesh.triangles.len(), "triangle"),
+        };
+        let w = format!(
+            "--tiles {asked}: got {} tiles, fewer than asked: each tile grows from one {what}, and the mesh has {} {what}{}",
+            tiling.stats.tiles,
+            n,
+            if what == "vertex" { "es with faces" } else { "s" },
+        );
+        let w = w.replace("vertexes", "vertices");
+        eprintln!("vtile: {name}: {w}");
+        warnings.push(w);
+    }
+
     let t_write = Instant::now();
     if let Err(e) = write_outputs(args, &mesh, &tiling) {
         eprintln!("vtile: {e}");
+        let _ = remove_old_outputs(&args.out);
         return ExitCode::from(4);
     }
     let ms_write = t_write.elapsed().as_secs_f64() * 1e3;
-    let conn = vtile::mesh::validate(&mesh).expect("validated by tile()");
-    let summary = vtile::topology::summary(&conn);
     let json = report::json(&report::Inputs {
         name: &name,
         mesh: &mesh,
@@ -240,6 +362,8 @@ fn run(args: &Args) -> ExitCode {
         polygons_split,
         format,
         options: &args.options,
+        f32: args.f32,
+        warnings: &warnings,
         tiling: &tiling,
         verdict: &verdict,
         ms_read,
@@ -247,8 +371,9 @@ fn run(args: &Args) -> ExitCode {
         ms_write,
     });
     let rpath = args.out.join("report.json");
-    if let Err(e) = std::fs::write(&rpath, json) {
-        eprintln!("vtile: cannot write {}: {e}", rpath.display());
+    if let Err(e) = meshio::write_atomic(&rpath, |w| w.write_all(json.as_bytes())) {
+        eprintln!("vtile: {e}");
+        let _ = remove_old_outputs(&args.out);
         return ExitCode::from(4);
     }
     if !verdict.is_ok() {

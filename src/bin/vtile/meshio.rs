@@ -6,21 +6,26 @@
 //! vertices, where exactly equal positions are welded (see [`read_mesh`]).
 //! Faces with more than three corners are fan-split, `(c0, ci, ci+1)`, and
 //! counted in [`Loaded`]. Vertex indices that are out of range are passed
-//! through unchanged: the library validates the mesh and reports them.
+//! through unchanged: the library validates the mesh, and
+//! [`Loaded::explain`] turns its message back into the file's numbering.
 //!
-//! Error messages name the file and a 1-based line (text formats) or a
-//! 0-based element such as `face 12` (binary formats).
+//! Numbering: messages name elements as the file numbers them, OBJ vertices
+//! and faces from 1, OFF, PLY and STL from 0, with the 1-based line for text
+//! formats (`line 12: face 7: ...`).
 //!
-//! Crates: PLY reading uses `ply-rs-bw`; OBJ, OFF and STL are parsed here.
-//! `tobj` renumbers each model's vertices in first-use order and drops
-//! unreferenced ones even with `single_index: false` (and reads `f32`
-//! without its `use_f64` feature). `stl_io` can take a binary file whose
-//! header starts with `solid ` for ASCII, fails on an ASCII file whose first
-//! line is just `solid`, reads ASCII coordinates as `f32` and reports no
-//! line numbers. PLY is written here, streaming, without building a `Ply`.
+//! Limits, so that memory stays proportional to the mesh: a line is at most
+//! [`MAX_LINE`] bytes, echoed tokens are cut to 40 characters (`'abc…'`), and
+//! counts in headers (OFF, PLY, binary STL) are checked against the file's
+//! size before anything is allocated for them.
+//!
+//! All four readers are written here (PLY ASCII and binary little and big
+//! endian too): `ply-rs-bw` let a property declared twice misalign the
+//! columns, refused property names with a colon (`vtile:tile`, which the
+//! OpenMesh adapter writes) and leaked debug text into its messages; `tobj`
+//! renumbers vertices; `stl_io` guesses ASCII from a `solid` header.
 
 use std::borrow::Cow;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::fmt;
 use std::fs::File;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -28,11 +33,40 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
-use ply_rs_bw::parser::{ParseError as PlyParseError, Parser as PlyParser, Reader as PlyReader};
-use ply_rs_bw::ply::{
-    BeginList, ElementDef, Encoding, Header, PropertyAccess, PropertyAccessResult, PropertyType,
-    ScalarType,
-};
+use vtile::MeshError;
+
+/// The longest line the text readers accept, in bytes (1 MiB).
+pub const MAX_LINE: usize = 1 << 20;
+
+/// Echoed tokens are cut to this many characters.
+const MAX_ECHO: usize = 40;
+
+/// A mesh file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Stanford PLY, ASCII or binary.
+    Ply,
+    /// Wavefront OBJ.
+    Obj,
+    /// Object File Format (ASCII).
+    Off,
+    /// STL, ASCII or binary.
+    Stl,
+}
+
+impl Format {
+    /// The format for a file name's extension (case-insensitive).
+    pub fn from_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "ply" => Some(Format::Ply),
+            "obj" => Some(Format::Obj),
+            "off" => Some(Format::Off),
+            "stl" => Some(Format::Stl),
+            _ => None,
+        }
+    }
+}
 
 /// A mesh read from a file.
 pub struct Loaded {
@@ -43,7 +77,37 @@ pub struct Loaded {
     /// Input faces with more than three corners, fan-split into triangles.
     pub polygons_split: usize,
     /// Triangles produced by those splits (a quad gives 2, a pentagon 3).
+    #[allow(dead_code)] // for tests and the fuzzers
     pub polygon_triangles_added: usize,
+    /// Things the user should know about how the file was read (a binary
+    /// STL whose count was 0, padding after the last triangle).
+    pub notes: Vec<String>,
+    /// The file's own numbering, for messages.
+    pub numbering: Numbering,
+}
+
+/// How the file numbers its elements: maps the mesh's triangles and
+/// vertices back to the file's faces, vertices and lines.
+#[derive(Default)]
+pub struct Numbering {
+    /// 1 for OBJ (vertices and faces count from 1), else 0.
+    base: u64,
+    /// `"face"`, or `"facet"` for STL.
+    face_word: &'static str,
+    /// The file's face of each triangle.
+    tri_face: Vec<u32>,
+    /// The line of each file face (text formats; empty for binary ones).
+    face_line: Vec<u32>,
+    /// The line of each vertex (OBJ, OFF, ASCII PLY; empty otherwise).
+    vertex_line: Vec<u32>,
+    /// STL: the first facet that uses each (welded) vertex.
+    vertex_facet: Vec<u32>,
+    /// The first face with a repeated corner, that corner, and the number
+    /// of such faces.
+    repeated: Option<(u32, u32)>,
+    repeated_faces: usize,
+    /// Number of faces in the file.
+    faces: usize,
 }
 
 /// Failure to read or write a mesh file.
@@ -108,18 +172,38 @@ impl std::error::Error for IoError {
 /// seen is kept). Faces with fewer than three corners are a
 /// [`IoError::Parse`] error; faces with more are fan-split and counted.
 pub fn read_mesh(path: &Path) -> Result<Loaded, IoError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(|e| e.to_ascii_lowercase());
-    let result = match ext.as_deref() {
-        Some("ply") => open(path).and_then(parse_ply),
-        Some("obj") => open(path).and_then(|r| parse_obj(r).map(|b| b.finish("obj"))),
-        Some("off") => open(path).and_then(|r| parse_off(r).map(|b| b.finish("off"))),
-        Some("stl") => read_stl(path),
-        _ => return Err(IoError::UnknownFormat { path: path.into() }),
+    let Some(format) = Format::from_path(path) else {
+        return Err(IoError::UnknownFormat { path: path.into() });
     };
-    result.map_err(|e| e.at(path))
+    let io = |source| IoError::Io {
+        path: path.into(),
+        source,
+    };
+    let file = File::open(path).map_err(io)?;
+    let meta = file.metadata().map_err(io)?;
+    if meta.is_dir() {
+        return Err(io(io::Error::other("is a directory")));
+    }
+    // Only a regular file's size is known in advance (not a pipe's or a
+    // device's).
+    let len = meta.is_file().then(|| meta.len());
+    parse(format, BufReader::with_capacity(1 << 16, file), len).map_err(|e| e.at(path))
+}
+
+/// Reads a mesh from bytes (the fuzzers' entry point); `name` stands for
+/// the file in messages.
+#[allow(dead_code)] // for tests and the fuzzers
+pub fn read_bytes(format: Format, bytes: &[u8], name: &Path) -> Result<Loaded, IoError> {
+    parse(format, bytes, Some(bytes.len() as u64)).map_err(|e| e.at(name))
+}
+
+fn parse<R: BufRead>(format: Format, r: R, len: Option<u64>) -> Result<Loaded, Fail> {
+    match format {
+        Format::Ply => parse_ply(r, len),
+        Format::Obj => parse_obj(r).map(|b| b.finish("obj")),
+        Format::Off => parse_off(r, len).map(|b| b.finish("off")),
+        Format::Stl => parse_stl(r, len),
+    }
 }
 
 /// Data for [`write_ply`]. All per-vertex slices have `positions.len()`
@@ -147,6 +231,9 @@ pub struct PlyOut<'a> {
 /// properties, then colours). ASCII coordinates are printed in Rust's
 /// shortest round-trip form, so both encodings reproduce positions exactly.
 ///
+/// The file is written atomically: into a temporary file in the same
+/// folder, renamed to `path` once complete (a failed write removes it).
+///
 /// # Panics
 ///
 /// If a property slice's length does not match its element count, a
@@ -154,15 +241,34 @@ pub struct PlyOut<'a> {
 /// `i32::MAX` vertices.
 pub fn write_ply(path: &Path, data: &PlyOut, ascii: bool) -> Result<(), IoError> {
     check_ply_out(data);
+    write_atomic(path, |w| write_ply_to(w, data, ascii))
+}
+
+/// Writes `path` through a temporary file in its folder, then renames it:
+/// a reader never sees a half-written file, and a failure leaves no file.
+pub fn write_atomic(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
+) -> Result<(), IoError> {
+    let name = path.file_name().map_or_else(Default::default, |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     let io_err = |source| IoError::Io {
         path: path.into(),
         source,
     };
-    let file = File::create(path).map_err(io_err)?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    write_ply_to(&mut w, data, ascii).map_err(io_err)?;
-    w.into_inner().map_err(|e| io_err(e.into_error()))?;
-    Ok(())
+    let result = (|| {
+        let file = File::create(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 20, file);
+        body(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(io_err)
 }
 
 // ---------------------------------------------------------------------------
@@ -201,23 +307,86 @@ fn parse_fail<T>(message: String) -> Result<T, Fail> {
     Err(Fail::Parse(message))
 }
 
-fn open(path: &Path) -> Result<BufReader<File>, Fail> {
-    Ok(BufReader::with_capacity(1 << 16, File::open(path)?))
+/// `'tok'`, cut to [`MAX_ECHO`] characters with an ellipsis, control
+/// characters escaped: a message never echoes a whole line or binary junk.
+fn q(tok: &str) -> String {
+    let mut s = String::with_capacity(tok.len().min(4 * MAX_ECHO) + 4);
+    s.push('\'');
+    for (i, c) in tok.chars().enumerate() {
+        if i == MAX_ECHO {
+            s.push('…');
+            break;
+        }
+        if c.is_control() {
+            s.extend(c.escape_default());
+        } else {
+            s.push(c);
+        }
+    }
+    s.push('\'');
+    s
 }
 
-/// Collects vertices and faces; fan-splits polygons.
+/// `n word` or `n words`.
+fn plural(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("1 {word}")
+    } else if let Some(stem) = word.strip_suffix("ex") {
+        format!("{n} {stem}ices")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+fn line32(line: u64) -> u32 {
+    u32::try_from(line).unwrap_or(u32::MAX)
+}
+
+/// Collects vertices and faces; fan-splits polygons and remembers which
+/// file face and line each triangle comes from.
 #[derive(Default)]
 struct Builder {
     positions: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     polygons_split: usize,
     polygon_triangles_added: usize,
+    n: Numbering,
+    notes: Vec<String>,
 }
 
 impl Builder {
-    /// Adds a face of at least three corners.
-    fn add_face(&mut self, c: &[u32]) {
+    fn new(base: u64, face_word: &'static str) -> Self {
+        let mut b = Builder::default();
+        b.n.base = base;
+        b.n.face_word = face_word;
+        b
+    }
+
+    /// Adds a vertex read on `line` (text formats).
+    fn vertex(&mut self, p: DVec3, line: Option<u64>) -> Result<(), Fail> {
+        if self.positions.len() > u32::MAX as usize {
+            return parse_fail(format!("more than {} vertices", u32::MAX));
+        }
+        self.positions.push(p);
+        if let Some(l) = line {
+            self.n.vertex_line.push(line32(l));
+        }
+        Ok(())
+    }
+
+    /// Adds a face of at least three corners, read on `line` (text formats).
+    fn face(&mut self, c: &[u32], line: Option<u64>) -> Result<(), Fail> {
         debug_assert!(c.len() >= 3);
+        let f = self.n.faces;
+        if f >= u32::MAX as usize || self.triangles.len() + c.len() > u32::MAX as usize {
+            return parse_fail(format!("more than {} faces or triangles", u32::MAX));
+        }
+        if let Some(v) = repeated_corner(c) {
+            if self.n.repeated.is_none() {
+                self.n.repeated = Some((f as u32, v));
+            }
+            self.n.repeated_faces += 1;
+        }
         if c.len() == 3 {
             self.triangles.push([c[0], c[1], c[2]]);
         } else {
@@ -226,6 +395,19 @@ impl Builder {
             self.triangles
                 .extend(c[1..].windows(2).map(|w| [c[0], w[0], w[1]]));
         }
+        self.n
+            .tri_face
+            .resize(self.triangles.len(), f as u32);
+        if let Some(l) = line {
+            self.n.face_line.push(line32(l));
+        }
+        self.n.faces += 1;
+        Ok(())
+    }
+
+    /// The file's number for the next face (for messages while reading).
+    fn next_face(&self) -> u64 {
+        self.n.faces as u64 + self.n.base
     }
 
     fn finish(self, format: &'static str) -> Loaded {
@@ -237,16 +419,40 @@ impl Builder {
             format,
             polygons_split: self.polygons_split,
             polygon_triangles_added: self.polygon_triangles_added,
+            notes: self.notes,
+            numbering: self.n,
         }
     }
 }
 
-/// Line reader that tolerates non-UTF-8 bytes (they are replaced, so they
-/// can only matter inside a token, where they make it invalid).
+/// A corner that appears twice in a face, if any.
+fn repeated_corner(c: &[u32]) -> Option<u32> {
+    if c.len() <= 16 {
+        for (i, &a) in c.iter().enumerate() {
+            if c[i + 1..].contains(&a) {
+                return Some(a);
+            }
+        }
+        None
+    } else {
+        let mut seen = HashSet::with_capacity(c.len());
+        c.iter().copied().find(|&a| !seen.insert(a))
+    }
+}
+
+/// Line reader: `\n`, `\r\n` and a lone `\r` all end a line; a UTF-8
+/// byte-order mark at the start of the file is skipped; a line longer than
+/// [`MAX_LINE`] is an error (so a file without line breaks cannot grow a
+/// line without bound); non-UTF-8 bytes are replaced, so they can only
+/// matter inside a token, where they make it invalid.
 struct Lines<R> {
     reader: R,
     buf: Vec<u8>,
-    line: usize,
+    line: u64,
+    /// Bytes consumed so far (line ends and the byte-order mark included).
+    consumed: u64,
+    /// The last line ended with `\r`: a `\n` right after it belongs to it.
+    pending_cr: bool,
 }
 
 impl<R: BufRead> Lines<R> {
@@ -255,17 +461,84 @@ impl<R: BufRead> Lines<R> {
             reader,
             buf: Vec::with_capacity(256),
             line: 0,
+            consumed: 0,
+            pending_cr: false,
         }
+    }
+
+    /// Consumes the `\n` of a `\r\n` whose `\r` ended the last line.
+    fn settle_cr(&mut self) -> io::Result<()> {
+        if self.pending_cr {
+            let avail = self.reader.fill_buf()?;
+            if avail.first() == Some(&b'\n') {
+                self.reader.consume(1);
+                self.consumed += 1;
+            }
+            self.pending_cr = false;
+        }
+        Ok(())
+    }
+
+    /// The next line's raw bytes into `self.buf`; false at the end of file.
+    fn next_raw(&mut self) -> Result<bool, Fail> {
+        self.buf.clear();
+        self.settle_cr()?;
+        let mut any = false;
+        loop {
+            let avail = match self.reader.fill_buf() {
+                Ok(a) => a,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(e.into()),
+            };
+            if avail.is_empty() {
+                break;
+            }
+            any = true;
+            match avail.iter().position(|&c| c == b'\n' || c == b'\r') {
+                Some(i) => {
+                    self.buf.extend_from_slice(&avail[..i]);
+                    self.pending_cr = avail[i] == b'\r';
+                    self.reader.consume(i + 1);
+                    self.consumed += i as u64 + 1;
+                    break;
+                }
+                None => {
+                    let n = avail.len();
+                    let room = (MAX_LINE + 1).saturating_sub(self.buf.len());
+                    self.buf.extend_from_slice(&avail[..n.min(room)]);
+                    self.reader.consume(n);
+                    self.consumed += n as u64;
+                }
+            }
+            if self.buf.len() > MAX_LINE {
+                return parse_fail(format!(
+                    "line {} is longer than {MAX_LINE} bytes (1 MiB), the most vtile reads in one line (is this a text file?)",
+                    self.line + 1
+                ));
+            }
+        }
+        if !any {
+            return Ok(false);
+        }
+        if self.buf.len() > MAX_LINE {
+            return parse_fail(format!(
+                "line {} is longer than {MAX_LINE} bytes (1 MiB), the most vtile reads in one line (is this a text file?)",
+                self.line + 1
+            ));
+        }
+        self.line += 1;
+        if self.line == 1 && self.buf.starts_with(b"\xEF\xBB\xBF") {
+            self.buf.drain(..3);
+        }
+        Ok(true)
     }
 
     /// The next line (1-based number, text without the comment after
     /// `comment`, if given), or `None` at the end of the file.
-    fn next(&mut self, comment: Option<char>) -> io::Result<Option<(usize, Cow<'_, str>)>> {
-        self.buf.clear();
-        if self.reader.read_until(b'\n', &mut self.buf)? == 0 {
+    fn next(&mut self, comment: Option<char>) -> Result<Option<(u64, Cow<'_, str>)>, Fail> {
+        if !self.next_raw()? {
             return Ok(None);
         }
-        self.line += 1;
         let mut text = String::from_utf8_lossy(&self.buf);
         if let Some(c) = comment {
             if let Some(i) = text.find(c) {
@@ -276,6 +549,13 @@ impl<R: BufRead> Lines<R> {
             }
         }
         Ok(Some((self.line, text)))
+    }
+
+    /// The reader, positioned right after the last line read (after a
+    /// `\r\n`'s `\n` too).
+    fn into_inner(mut self) -> io::Result<R> {
+        self.settle_cr()?;
+        Ok(self.reader)
     }
 }
 
@@ -288,7 +568,7 @@ fn parse_coord(tok: &str) -> Option<f64> {
 /// Parses three coordinates from `toks`.
 fn parse_xyz<'a>(
     toks: &mut impl Iterator<Item = &'a str>,
-    line: usize,
+    line: u64,
     what: &str,
 ) -> Result<DVec3, Fail> {
     let mut p = [0.0f64; 3];
@@ -300,7 +580,8 @@ fn parse_xyz<'a>(
         };
         let Some(v) = parse_coord(tok) else {
             return parse_fail(format!(
-                "line {line}: invalid coordinate '{tok}' for {what}"
+                "line {line}: invalid coordinate {} for {what}",
+                q(tok)
             ));
         };
         *c = v;
@@ -309,7 +590,7 @@ fn parse_xyz<'a>(
 }
 
 /// Parses a 0-based vertex index (OFF).
-fn parse_index(tok: &str, line: usize, face: usize) -> Result<u32, Fail> {
+fn parse_index(tok: &str, line: u64, face: u64) -> Result<u32, Fail> {
     match tok.parse::<u64>() {
         Ok(v) => u32::try_from(v).or_else(|_| {
             parse_fail(format!(
@@ -317,56 +598,388 @@ fn parse_index(tok: &str, line: usize, face: usize) -> Result<u32, Fail> {
             ))
         }),
         Err(_) => parse_fail(format!(
-            "line {line}: face {face}: invalid vertex index '{tok}'"
+            "line {line}: face {face}: invalid vertex index {}",
+            q(tok)
         )),
     }
 }
 
-fn too_few_corners<T>(line: usize, face: usize, n: usize) -> Result<T, Fail> {
+fn too_few_corners<T>(at: &str, n: usize) -> Result<T, Fail> {
     parse_fail(format!(
-        "line {line}: face {face} has {n} corner{}, a face needs at least 3",
-        if n == 1 { "" } else { "s" }
+        "{at} has {}, a face needs at least 3",
+        plural(n, "corner")
     ))
 }
 
 /// Capacity to reserve for a count read from a file, capped so that a bogus
 /// count cannot exhaust memory before the data runs out.
-fn capped(n: usize) -> usize {
-    n.min(1 << 22)
+fn capped(n: u64) -> usize {
+    n.min(1 << 22) as usize
+}
+
+// ---------------------------------------------------------------------------
+// Messages in the file's numbering
+// ---------------------------------------------------------------------------
+
+impl Loaded {
+    /// [`Loaded::explain`] for `mesh`, the loaded mesh taken out of `self`
+    /// (and perhaps rounded to `f32`).
+    pub fn explain_in(&self, mesh: &vtile::TriMesh, e: &MeshError) -> String {
+        Ctx { mesh, numbering: &self.numbering }.explain(e)
+    }
+
+    /// The library's message for `e`, with the file's face, vertex and line
+    /// numbers instead of the triangles and 0-based vertices of the mesh.
+    #[allow(dead_code)] // for tests and the fuzzers
+    pub fn explain(&self, e: &MeshError) -> String {
+        self.explain_in(&self.mesh, e)
+    }
+
+    /// [`Loaded::repeated_corner`] for `mesh`, taken out of `self`.
+    pub fn repeated_corner_in(&self, mesh: &vtile::TriMesh) -> Option<String> {
+        Ctx { mesh, numbering: &self.numbering }.repeated_corner()
+    }
+
+    /// A face with a repeated corner (`4 0 1 0 2`): the library would see
+    /// only the triangles of its fan split, so the reader says it in the
+    /// file's terms. `None` if there is no such face.
+    #[allow(dead_code)] // for tests and the fuzzers
+    pub fn repeated_corner(&self) -> Option<String> {
+        self.repeated_corner_in(&self.mesh)
+    }
+
+    /// Rounds every coordinate of `mesh` (taken out of `self`) to the
+    /// nearest `f32`, as readers that store floats do; a finite coordinate
+    /// beyond the `f32` range is an error naming the vertex.
+    pub fn round_to_f32(&self, mesh: &mut vtile::TriMesh) -> Result<(), String> {
+        round_to_f32(mesh).map_err(|v| {
+            let p = mesh.positions[v as usize];
+            let c = p
+                .to_array()
+                .into_iter()
+                .find(|c| c.is_finite() && !(*c as f32).is_finite())
+                .unwrap_or(p.x);
+            format!(
+                "{} has coordinate {} beyond the range of a 32-bit float (--f32)",
+                Ctx { mesh, numbering: &self.numbering }.vertex_ref(v),
+                show_f64(c)
+            )
+        })
+    }
+}
+
+/// Rounds every coordinate to the nearest `f32` (NaN and infinities stay);
+/// the first vertex with a finite coordinate beyond the `f32` range is an
+/// error (rounding would make it infinite), and nothing is changed.
+pub fn round_to_f32(mesh: &mut vtile::TriMesh) -> Result<(), u32> {
+    let overflow = |c: f64| c.is_finite() && !(c as f32).is_finite();
+    if let Some(v) = mesh
+        .positions
+        .iter()
+        .position(|p| p.to_array().into_iter().any(overflow))
+    {
+        return Err(v as u32);
+    }
+    for p in &mut mesh.positions {
+        *p = DVec3::from_array(p.to_array().map(|c| f64::from(c as f32)));
+    }
+    Ok(())
+}
+
+/// A mesh and the file's numbering of it.
+struct Ctx<'a> {
+    mesh: &'a vtile::TriMesh,
+    numbering: &'a Numbering,
+}
+
+impl Ctx<'_> {
+    fn repeated_corner(&self) -> Option<String> {
+        let (f, v) = self.numbering.repeated?;
+        Some(format!(
+            "{} uses {} twice ({})",
+            self.face_ref(f),
+            self.vertex_ref(v),
+            plural(self.numbering.repeated_faces, "such face")
+        ))
+    }
+
+    fn explain(&self, e: &MeshError) -> String {
+        let m = self.mesh;
+        let n = self.numbering;
+        let nv = m.positions.len();
+        match e {
+            MeshError::Empty { .. } => format!(
+                "empty mesh: {} and {} (need at least one face)",
+                plural(nv, "vertex"),
+                plural(n.faces, &format!("{}", n.face_word_or_face()))
+            ),
+            MeshError::IndexOutOfRange { triangle, index, .. } => {
+                let faces = self.faces_where(|t| t.iter().any(|&i| i as usize >= nv));
+                format!(
+                    "{} refers to vertex {}, but the file has {} ({} with an index out of range)",
+                    self.face_ref(self.face_of(triangle.idx())),
+                    u64::from(*index) + n.base,
+                    plural(nv, "vertex"),
+                    plural(faces, "face")
+                )
+            }
+            MeshError::NonFiniteCoordinate { vertex, count } => {
+                let p = m.positions[vertex.idx()];
+                let (axis, value) = ["x", "y", "z"]
+                    .into_iter()
+                    .zip(p.to_array())
+                    .find(|(_, c)| !(c.is_finite() && c.abs() <= vtile::mesh::MAX_COORDINATE))
+                    .unwrap_or(("x", p.x));
+                let kind = if value.is_finite() {
+                    "a coordinate beyond 1e150"
+                } else {
+                    "a non-finite coordinate"
+                };
+                format!(
+                    "{} has {kind}, {axis} = {} ({}); coordinates must be finite and at most 1e150 in magnitude",
+                    self.vertex_ref(vertex.0),
+                    show_f64(value),
+                    plural(*count, "such vertex")
+                )
+            }
+            MeshError::RepeatedIndex { triangle, .. } => {
+                let t = m.triangles[triangle.idx()];
+                let v = if t[0] == t[1] || t[0] == t[2] { t[0] } else { t[1] };
+                let faces = self.faces_where(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]);
+                format!(
+                    "{} uses {} twice ({})",
+                    self.face_ref(self.face_of(triangle.idx())),
+                    self.vertex_ref(v),
+                    plural(faces, "such face")
+                )
+            }
+            MeshError::DuplicateTriangle { triangle, first, .. } => {
+                let (fa, fb) = (self.face_of(triangle.idx()), self.face_of(first.idx()));
+                // Faces holding a triangle that an earlier face holds too.
+                let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(m.triangles.len());
+                let mut dup = vec![false; n.faces.max(1)];
+                for (i, t) in m.triangles.iter().enumerate() {
+                    let mut k = *t;
+                    k.sort_unstable();
+                    let f = self.face_of(i);
+                    match seen.get(&k) {
+                        Some(&g) if g != f => dup[f as usize] = true,
+                        Some(_) => {}
+                        None => {
+                            seen.insert(k, f);
+                        }
+                    }
+                }
+                let count = dup.iter().filter(|&&d| d).count().max(1);
+                let t = m.triangles[triangle.idx()];
+                let verts = t
+                    .iter()
+                    .map(|&v| self.vertex_number(v))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let whole = self.face_is_triangle(fa) && self.face_is_triangle(fb);
+                if whole {
+                    format!(
+                        "{} has the same three vertices ({verts}) as {} ({} repeating an earlier one)",
+                        self.face_ref(fa),
+                        self.face_ref(fb),
+                        plural(count, "face")
+                    )
+                } else {
+                    format!(
+                        "{}, split into triangles, has a triangle with the same three vertices ({verts}) as one of {} ({} repeating an earlier one)",
+                        self.face_ref(fa),
+                        self.face_ref(fb),
+                        plural(count, "face")
+                    )
+                }
+            }
+            MeshError::NonManifoldEdge { edge, count, .. } => {
+                let (a, b) = (edge.0 .0, edge.1 .0);
+                let mut faces: Vec<u32> = Vec::new();
+                for (i, t) in m.triangles.iter().enumerate() {
+                    let has = |x| t.contains(&x);
+                    if has(a) && has(b) {
+                        let f = self.face_of(i);
+                        if faces.last() != Some(&f) {
+                            faces.push(f);
+                        }
+                    }
+                }
+                let shown: Vec<String> = faces.iter().take(4).map(|&f| self.face_ref(f)).collect();
+                let more = if faces.len() > 4 { ", …" } else { "" };
+                format!(
+                    "non-manifold edge between {} and {} lies in {}: {}{more} ({})",
+                    self.vertex_ref(a),
+                    self.vertex_ref(b),
+                    plural(faces.len(), "face"),
+                    shown.join(", "),
+                    plural(*count, "non-manifold edge")
+                )
+            }
+            MeshError::NonManifoldVertex { vertex, fans, count } => format!(
+                "non-manifold {}: its faces form {fans} separate fans ({})",
+                self.vertex_ref(vertex.0),
+                plural(*count, "non-manifold vertex")
+            ),
+        }
+    }
+
+    fn face_of(&self, triangle: usize) -> u32 {
+        self.numbering
+            .tri_face
+            .get(triangle)
+            .copied()
+            .unwrap_or(triangle as u32)
+    }
+
+    fn face_is_triangle(&self, f: u32) -> bool {
+        let tf = &self.numbering.tri_face;
+        let k = tf.partition_point(|&x| x < f);
+        tf.get(k + 1) != Some(&f)
+    }
+
+    /// Number of file faces with a triangle that satisfies `bad`.
+    fn faces_where(&self, bad: impl Fn(&[u32; 3]) -> bool) -> usize {
+        let mut last = None;
+        let mut n = 0;
+        for (i, t) in self.mesh.triangles.iter().enumerate() {
+            if bad(t) {
+                let f = self.face_of(i);
+                if last != Some(f) {
+                    n += 1;
+                    last = Some(f);
+                }
+            }
+        }
+        n
+    }
+
+    /// `face 12 (line 40)`, `facet 3`, in the file's numbering.
+    fn face_ref(&self, f: u32) -> String {
+        let n = &self.numbering;
+        let mut s = format!("{} {}", n.face_word_or_face(), u64::from(f) + n.base);
+        if let Some(l) = n.face_line.get(f as usize) {
+            s += &format!(" (line {l})");
+        }
+        s
+    }
+
+    /// The file's number for vertex `v` (STL: its position).
+    fn vertex_number(&self, v: u32) -> String {
+        if !self.numbering.vertex_facet.is_empty() {
+            if let Some(p) = self.mesh.positions.get(v as usize) {
+                return format!("({}, {}, {})", show_f64(p.x), show_f64(p.y), show_f64(p.z));
+            }
+        }
+        (u64::from(v) + self.numbering.base).to_string()
+    }
+
+    /// `vertex 501 (line 503)`; for STL, whose vertices are welded corners,
+    /// `the vertex at (x, y, z) (first in facet 3, line 20)`.
+    fn vertex_ref(&self, v: u32) -> String {
+        let n = &self.numbering;
+        if let Some(&f) = n.vertex_facet.get(v as usize) {
+            let p = self.mesh.positions[v as usize];
+            let mut s = format!(
+                "the vertex at ({}, {}, {}) (first in facet {}",
+                show_f64(p.x),
+                show_f64(p.y),
+                show_f64(p.z),
+                f
+            );
+            if let Some(l) = n.face_line.get(f as usize) {
+                s += &format!(", line {l}");
+            }
+            s.push(')');
+            return s;
+        }
+        let mut s = format!("vertex {}", u64::from(v) + n.base);
+        if let Some(l) = n.vertex_line.get(v as usize) {
+            s += &format!(" (line {l})");
+        }
+        s
+    }
+}
+
+impl Numbering {
+    fn face_word_or_face(&self) -> &'static str {
+        if self.face_word.is_empty() {
+            "face"
+        } else {
+            self.face_word
+        }
+    }
+}
+
+/// A coordinate for a message: plain, or with an exponent when long.
+fn show_f64(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 // ---------------------------------------------------------------------------
 // OBJ
 // ---------------------------------------------------------------------------
 
-/// Parses `v` and `f` (also `fo`) statements; everything else (`vt`, `vn`,
-/// `l`, `o`, `g`, `usemtl`, ...) is ignored. Indices are global across the
+/// Parses `v` and `f` (also `fo`) statements; other statements (`vt`, `vn`,
+/// `l`, `o`, `g`, `usemtl`, ...) are ignored. Indices are global across the
 /// file, so all objects and groups end up in one mesh; `v/vt/vn`, `v//vn`
-/// and negative (relative) indices are accepted.
+/// and negative (relative) indices are accepted. A line that does not start
+/// with a statement keyword (letters, digits, `_`) is an error, and so is a
+/// file with no `v` or `f` statement but other text: a random or binary
+/// file is not read as an empty mesh.
 fn parse_obj<R: BufRead>(reader: R) -> Result<Builder, Fail> {
-    let mut b = Builder::default();
+    let mut b = Builder::new(1, "face");
     let mut corners: Vec<u32> = Vec::with_capacity(16);
-    let mut face = 0usize;
     let mut lines = Lines::new(reader);
+    let mut first_unknown: Option<(u64, String)> = None;
+    let mut statements = 0usize;
     while let Some((line, text)) = lines.next(Some('#'))? {
         let mut toks = text.split_ascii_whitespace();
-        match toks.next() {
-            Some("v") => {
+        let Some(kw) = toks.next() else {
+            continue;
+        };
+        match kw {
+            "v" => {
                 let p = parse_xyz(&mut toks, line, "vertex")?;
-                b.positions.push(p);
+                b.vertex(p, Some(line))?;
+                statements += 1;
             }
-            Some("f") | Some("fo") => {
+            "f" | "fo" => {
+                let face = b.next_face();
                 corners.clear();
                 for tok in toks {
                     corners.push(obj_corner(tok, b.positions.len(), line, face)?);
                 }
                 if corners.len() < 3 {
-                    return too_few_corners(line, face, corners.len());
+                    return too_few_corners(&format!("line {line}: face {face}"), corners.len());
                 }
-                b.add_face(&corners);
-                face += 1;
+                b.face(&corners, Some(line))?;
+                statements += 1;
             }
-            _ => {}
+            _ if kw.bytes().all(|c| c.is_ascii_alphanumeric() || c == b'_') => {
+                if first_unknown.is_none() {
+                    first_unknown = Some((line, kw.to_string()));
+                }
+            }
+            _ => {
+                return parse_fail(format!(
+                    "line {line}: {} is not an obj statement (is this an obj file?)",
+                    q(kw)
+                ))
+            }
+        }
+    }
+    if statements == 0 {
+        if let Some((line, kw)) = first_unknown {
+            return parse_fail(format!(
+                "no 'v' or 'f' statements; line {line} starts with {}, not an obj statement vtile reads (is this an obj file?)",
+                q(&kw)
+            ));
         }
     }
     Ok(b)
@@ -374,10 +987,11 @@ fn parse_obj<R: BufRead>(reader: R) -> Result<Builder, Fail> {
 
 /// One `f` corner: `v`, `v/vt`, `v//vn` or `v/vt/vn`; returns the 0-based
 /// vertex index. `n_vertices` is the number of `v` lines so far.
-fn obj_corner(tok: &str, n_vertices: usize, line: usize, face: usize) -> Result<u32, Fail> {
+fn obj_corner(tok: &str, n_vertices: usize, line: u64, face: u64) -> Result<u32, Fail> {
     let bad = |why: &str| {
         parse_fail(format!(
-            "line {line}: face {face}: invalid corner '{tok}': {why}"
+            "line {line}: face {face}: invalid corner {}: {why}",
+            q(tok)
         ))
     };
     let mut parts = tok.split('/');
@@ -422,7 +1036,10 @@ fn obj_corner(tok: &str, n_vertices: usize, line: usize, face: usize) -> Result<
 /// (also on the keyword's line), `nv` vertex lines `x y z ...` and `nf`
 /// face lines `n i1 .. in ...`. Extra values (normals, colours, texture
 /// coordinates) are ignored. `#` starts a comment; blank lines are skipped.
-fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
+/// Counts that need more bytes than the file has are refused before
+/// anything is allocated (each vertex and face takes a line, at least 2
+/// bytes).
+fn parse_off<R: BufRead>(reader: R, len: Option<u64>) -> Result<Builder, Fail> {
     #[derive(PartialEq)]
     enum Stage {
         Keyword,
@@ -431,14 +1048,18 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
         Faces,
         Done,
     }
-    let mut b = Builder::default();
+    let mut b = Builder::new(0, "face");
     let mut stage = Stage::Keyword;
-    let (mut nv, mut nf) = (0usize, 0usize);
-    let mut face = 0usize;
+    let (mut nv, mut nf) = (0u64, 0u64);
     let mut corners: Vec<u32> = Vec::with_capacity(16);
     let mut last_line = 0;
     let mut lines = Lines::new(reader);
-    while let Some((line, text)) = lines.next(Some('#'))? {
+    loop {
+        let consumed_before = lines.consumed;
+        let Some((line, text)) = lines.next(Some('#'))? else {
+            break;
+        };
+        let _ = consumed_before;
         last_line = line;
         let mut toks = text.split_ascii_whitespace().peekable();
         let Some(&first) = toks.peek() else {
@@ -446,7 +1067,7 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
         };
         if stage == Stage::Keyword {
             stage = Stage::Counts;
-            if first.parse::<usize>().is_err() {
+            if first.parse::<u64>().is_err() {
                 // A keyword line, possibly followed by the counts.
                 toks.next();
                 off_keyword(first, toks.peek().copied(), line)?;
@@ -459,6 +1080,24 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
             Stage::Keyword | Stage::Done => unreachable!(),
             Stage::Counts => {
                 (nv, nf) = off_counts(toks, line)?;
+                drop(text);
+                if let Some(len) = len {
+                    let left = len.saturating_sub(lines.consumed);
+                    let need = nv.saturating_add(nf).saturating_mul(2).saturating_sub(1);
+                    if nv + nf > 0 && need > left {
+                        return parse_fail(format!(
+                            "line {line}: the header announces {} and {}, which take at least {need} bytes, but only {left} bytes follow",
+                            plural(nv as usize, "vertex"),
+                            plural(nf as usize, "face")
+                        ));
+                    }
+                }
+                if nv > u64::from(u32::MAX) {
+                    return parse_fail(format!(
+                        "line {line}: {nv} vertices: more than {} are not supported",
+                        u32::MAX
+                    ));
+                }
                 b.positions.reserve(capped(nv));
                 b.triangles.reserve(capped(nf));
                 stage = if nv > 0 {
@@ -471,20 +1110,22 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
             }
             Stage::Vertices => {
                 let p = parse_xyz(&mut toks, line, "vertex")?;
-                b.positions.push(p);
-                if b.positions.len() == nv {
+                b.vertex(p, Some(line))?;
+                if b.positions.len() as u64 == nv {
                     stage = if nf > 0 { Stage::Faces } else { Stage::Done };
                 }
             }
             Stage::Faces => {
+                let face = b.next_face();
                 let Ok(n) = first.parse::<usize>() else {
                     return parse_fail(format!(
-                        "line {line}: face {face}: invalid corner count '{first}'"
+                        "line {line}: face {face}: invalid corner count {}",
+                        q(first)
                     ));
                 };
                 toks.next();
                 if n < 3 {
-                    return too_few_corners(line, face, n);
+                    return too_few_corners(&format!("line {line}: face {face}"), n);
                 }
                 corners.clear();
                 for k in 0..n {
@@ -495,9 +1136,8 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
                     };
                     corners.push(parse_index(tok, line, face)?);
                 }
-                b.add_face(&corners);
-                face += 1;
-                if face == nf {
+                b.face(&corners, Some(line))?;
+                if b.n.faces as u64 == nf {
                     stage = Stage::Done;
                 }
             }
@@ -517,26 +1157,29 @@ fn parse_off<R: BufRead>(reader: R) -> Result<Builder, Fail> {
             b.positions.len()
         )),
         Stage::Faces => parse_fail(format!(
-            "line {last_line}: unexpected end of file: expected {nf} faces, found {face}"
+            "line {last_line}: unexpected end of file: expected {nf} faces, found {}",
+            b.n.faces
         )),
     }
 }
 
 /// Checks an OFF keyword such as `OFF`, `COFF`, `NOFF`, `STOFF`.
-fn off_keyword(kw: &str, next: Option<&str>, line: usize) -> Result<(), Fail> {
+fn off_keyword(kw: &str, next: Option<&str>, line: u64) -> Result<(), Fail> {
     let Some(prefix) = kw.strip_suffix("OFF") else {
         return parse_fail(format!(
-            "line {line}: expected 'OFF' or the vertex and face counts, found '{kw}'"
+            "line {line}: expected 'OFF' or the vertex and face counts, found {}",
+            q(kw)
         ));
     };
     if prefix.contains('4') || prefix.contains('n') {
         return parse_fail(format!(
-            "line {line}: '{kw}' (not 3-dimensional) is not supported"
+            "line {line}: {} (not 3-dimensional) is not supported",
+            q(kw)
         ));
     }
     let known = ["", "C", "N", "NC", "CN", "ST", "STC", "STN", "STNC", "STCN"];
     if !known.contains(&prefix) {
-        return parse_fail(format!("line {line}: unknown OFF keyword '{kw}'"));
+        return parse_fail(format!("line {line}: unknown OFF keyword {}", q(kw)));
     }
     if next == Some("BINARY") {
         return parse_fail(format!("line {line}: binary OFF is not supported"));
@@ -545,396 +1188,726 @@ fn off_keyword(kw: &str, next: Option<&str>, line: usize) -> Result<(), Fail> {
 }
 
 /// Parses `nv nf [ne]`.
-fn off_counts<'a>(
-    mut toks: impl Iterator<Item = &'a str>,
-    line: usize,
-) -> Result<(usize, usize), Fail> {
-    let mut counts = [0usize; 2];
+fn off_counts<'a>(mut toks: impl Iterator<Item = &'a str>, line: u64) -> Result<(u64, u64), Fail> {
+    let mut counts = [0u64; 2];
     for (c, what) in counts.iter_mut().zip(["vertex", "face"]) {
         let Some(tok) = toks.next() else {
             return parse_fail(format!("line {line}: expected the {what} count"));
         };
-        let Ok(v) = tok.parse::<usize>() else {
-            return parse_fail(format!("line {line}: invalid {what} count '{tok}'"));
+        let Ok(v) = tok.parse::<u64>() else {
+            return parse_fail(format!("line {line}: invalid {what} count {}", q(tok)));
         };
         *c = v;
     }
     // The edge count, if present, is not used (many writers put 0 there).
     if let Some(tok) = toks.next() {
-        if tok.parse::<usize>().is_err() {
-            return parse_fail(format!("line {line}: invalid edge count '{tok}'"));
+        if tok.parse::<u64>().is_err() {
+            return parse_fail(format!("line {line}: invalid edge count {}", q(tok)));
         }
     }
     Ok((counts[0], counts[1]))
 }
 
 // ---------------------------------------------------------------------------
-// PLY reading
+// PLY
 // ---------------------------------------------------------------------------
 
-/// A `vertex` element: `x`, `y`, `z` of any scalar type, converted to `f64`
-/// (exactly, for every PLY type).
-#[derive(Default)]
-struct PlyVertex {
-    p: [f64; 3],
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
+    F32,
+    F64,
 }
 
-impl PlyVertex {
-    fn set(&mut self, name: &str, v: f64) -> PropertyAccessResult {
-        let k = match name {
-            "x" => 0,
-            "y" => 1,
-            "z" => 2,
-            _ => return PropertyAccessResult::Ignored,
-        };
-        self.p[k] = v;
-        PropertyAccessResult::Set
+impl Scalar {
+    fn parse(s: &str) -> Option<Scalar> {
+        Some(match s {
+            "char" | "int8" => Scalar::I8,
+            "uchar" | "uint8" => Scalar::U8,
+            "short" | "int16" => Scalar::I16,
+            "ushort" | "uint16" => Scalar::U16,
+            "int" | "int32" => Scalar::I32,
+            "uint" | "uint32" => Scalar::U32,
+            "float" | "float32" => Scalar::F32,
+            "double" | "float64" => Scalar::F64,
+            _ => return None,
+        })
     }
-}
-
-impl PropertyAccess for PlyVertex {
-    fn new() -> Self {
-        Self::default()
-    }
-    fn set_char(&mut self, n: &str, v: i8) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_uchar(&mut self, n: &str, v: u8) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_short(&mut self, n: &str, v: i16) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_ushort(&mut self, n: &str, v: u16) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_int(&mut self, n: &str, v: i32) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_uint(&mut self, n: &str, v: u32) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_float(&mut self, n: &str, v: f32) -> PropertyAccessResult {
-        self.set(n, v.into())
-    }
-    fn set_double(&mut self, n: &str, v: f64) -> PropertyAccessResult {
-        self.set(n, v)
-    }
-}
-
-fn is_index_property(name: &str) -> bool {
-    name == "vertex_indices" || name == "vertex_index"
-}
-
-/// A `face` element: the `vertex_indices` (or `vertex_index`) list, of any
-/// integer type. `int` and `uint` lists are filled in place (one allocation
-/// per face); the narrower types go through a temporary.
-#[derive(Default)]
-struct PlyFace {
-    unsigned: Vec<u32>,
-    signed: Vec<i32>,
-}
-
-impl PlyFace {
-    fn set_narrow<T: Copy + Into<i32>>(&mut self, n: &str, v: &[T]) -> PropertyAccessResult {
-        if !is_index_property(n) {
-            return PropertyAccessResult::Ignored;
+    fn size(self) -> u64 {
+        match self {
+            Scalar::I8 | Scalar::U8 => 1,
+            Scalar::I16 | Scalar::U16 => 2,
+            Scalar::I32 | Scalar::U32 | Scalar::F32 => 4,
+            Scalar::F64 => 8,
         }
-        self.signed.clear();
-        self.signed.extend(v.iter().map(|&x| x.into()));
-        PropertyAccessResult::Set
     }
-
-    /// The corners, or the first negative index. Converting an `int` list
-    /// reuses its allocation.
-    fn into_corners(self) -> Result<Vec<u32>, i32> {
-        if self.signed.is_empty() {
-            return Ok(self.unsigned);
+    fn is_float(self) -> bool {
+        matches!(self, Scalar::F32 | Scalar::F64)
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Scalar::I8 => "char",
+            Scalar::U8 => "uchar",
+            Scalar::I16 => "short",
+            Scalar::U16 => "ushort",
+            Scalar::I32 => "int",
+            Scalar::U32 => "uint",
+            Scalar::F32 => "float",
+            Scalar::F64 => "double",
         }
-        match self.signed.iter().find(|&&i| i < 0) {
-            Some(&neg) => Err(neg),
-            None => Ok(self.signed.into_iter().map(|i| i as u32).collect()),
+    }
+    fn range(self) -> (i64, i64) {
+        match self {
+            Scalar::I8 => (i8::MIN.into(), i8::MAX.into()),
+            Scalar::U8 => (0, u8::MAX.into()),
+            Scalar::I16 => (i16::MIN.into(), i16::MAX.into()),
+            Scalar::U16 => (0, u16::MAX.into()),
+            Scalar::I32 => (i32::MIN.into(), i32::MAX.into()),
+            Scalar::U32 => (0, u32::MAX.into()),
+            Scalar::F32 | Scalar::F64 => (i64::MIN, i64::MAX),
         }
     }
 }
 
-impl PropertyAccess for PlyFace {
-    fn new() -> Self {
-        Self::default()
-    }
-    fn set_list_char(&mut self, n: &str, v: Vec<i8>) -> PropertyAccessResult {
-        self.set_narrow(n, &v)
-    }
-    fn set_list_uchar(&mut self, n: &str, v: Vec<u8>) -> PropertyAccessResult {
-        self.set_narrow(n, &v)
-    }
-    fn set_list_short(&mut self, n: &str, v: Vec<i16>) -> PropertyAccessResult {
-        self.set_narrow(n, &v)
-    }
-    fn set_list_ushort(&mut self, n: &str, v: Vec<u16>) -> PropertyAccessResult {
-        self.set_narrow(n, &v)
-    }
-    fn begin_list_int(&mut self, n: &str, _len: usize) -> BeginList<'_, i32> {
-        if is_index_property(n) {
-            BeginList::Fill(&mut self.signed)
-        } else {
-            BeginList::UseSetter
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Enc {
+    Ascii,
+    Le,
+    Be,
+}
+
+#[derive(Clone, Copy)]
+enum Kind {
+    Scalar(Scalar),
+    List(Scalar, Scalar),
+}
+
+/// What a property is used for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Role {
+    Skip,
+    Coord(usize),
+    Corners,
+}
+
+struct Prop {
+    name: String,
+    kind: Kind,
+    role: Role,
+}
+
+struct Element {
+    name: String,
+    count: u64,
+    props: Vec<Prop>,
+    line: u64,
+}
+
+impl Element {
+    /// The fewest bytes one element can take: a line of at least 2 bytes
+    /// in ASCII, the sizes of its values in binary.
+    fn min_bytes(&self, enc: Enc) -> u64 {
+        if enc == Enc::Ascii {
+            return 2;
         }
-    }
-    fn begin_list_uint(&mut self, n: &str, _len: usize) -> BeginList<'_, u32> {
-        if is_index_property(n) {
-            BeginList::Fill(&mut self.unsigned)
-        } else {
-            BeginList::UseSetter
-        }
-    }
-}
-
-/// Any other element: read and dropped.
-struct PlySkip;
-
-impl PropertyAccess for PlySkip {
-    fn new() -> Self {
-        PlySkip
-    }
-}
-
-fn ply_format(e: Encoding) -> &'static str {
-    match e {
-        Encoding::Ascii => "ply (ascii)",
-        Encoding::BinaryLittleEndian => "ply (binary little endian)",
-        Encoding::BinaryBigEndian => "ply (binary big endian)",
-    }
-}
-
-fn parse_ply<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
-    let mut reader = PlyReader::new(reader);
-    let header = PlyParser::<PlySkip>::new()
-        .read_header(&mut reader)
-        .map_err(|e| ply_fail(e, "invalid ply header"))?;
-    check_ply_header(&header)?;
-    let enc = header.encoding;
-    // `line()` is the number of the next line, the first after `end_header`.
-    let mut line = reader.line().saturating_sub(1);
-    let r = reader.get_mut();
-    let mut text = Vec::with_capacity(256);
-    let vertex_parser = PlyParser::<PlyVertex>::new();
-    let face_parser = PlyParser::<PlyFace>::new();
-    let skip_parser = PlyParser::<PlySkip>::new();
-    let mut b = Builder::default();
-    for (name, def) in &header.elements {
-        match name.as_str() {
-            "vertex" => {
-                b.positions.reserve(capped(def.count));
-                for i in 0..def.count {
-                    let v = read_ply_element(&vertex_parser, r, enc, def, i, &mut line, &mut text)?;
-                    b.positions.push(DVec3::from_array(v.p));
+        self.props
+            .iter()
+            .map(|p| {
+                let corners = if p.role == Role::Corners { 3 } else { 0 };
+                match p.kind {
+                    Kind::Scalar(s) => s.size(),
+                    Kind::List(c, i) => c.size() + corners * i.size(),
                 }
+            })
+            .sum()
+    }
+}
+
+/// Reads a PLY header (`ply`, `format`, `comment`/`obj_info`, `element`,
+/// `property`, `end_header`), checks it, and reads the elements: `vertex`
+/// (`x`, `y`, `z` of any scalar type), `face` (the `vertex_indices` or
+/// `vertex_index` list of any integer type); others are skipped. Names
+/// are any word (`vtile:tile` included); an element or a property declared
+/// twice, or both corner lists, are refused.
+fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
+    let mut lines = Lines::new(reader);
+    let mut enc = None;
+    let mut elements: Vec<Element> = Vec::new();
+    let mut saw_end = false;
+    while let Some((line, text)) = lines.next(None)? {
+        let mut toks = text.split_ascii_whitespace();
+        let kw = toks.next().unwrap_or("");
+        if line == 1 {
+            if kw != "ply" || toks.next().is_some() {
+                return parse_fail(format!(
+                    "line 1: expected the magic word 'ply', found {} (is this a ply file?)",
+                    q(text.trim())
+                ));
             }
-            "face" => {
-                b.triangles.reserve(capped(def.count));
-                for i in 0..def.count {
-                    let f = read_ply_element(&face_parser, r, enc, def, i, &mut line, &mut text)?;
-                    let at = ply_location(enc, line, "face", i);
-                    match f.into_corners() {
-                        Err(neg) => {
-                            return parse_fail(format!("{at}: negative vertex index {neg}"));
-                        }
-                        Ok(c) if c.len() < 3 => {
-                            return parse_fail(format!(
-                                "{at} has {} corner{}, a face needs at least 3",
-                                c.len(),
-                                if c.len() == 1 { "" } else { "s" }
-                            ));
-                        }
-                        Ok(c) => b.add_face(&c),
-                    }
+            continue;
+        }
+        let hdr = |m: String| parse_fail::<()>(format!("line {line}: invalid ply header: {m}"));
+        match kw {
+            "format" => {
+                if enc.is_some() {
+                    hdr("a second 'format' line".into())?;
                 }
+                let e = match toks.next() {
+                    Some("ascii") => Enc::Ascii,
+                    Some("binary_little_endian") => Enc::Le,
+                    Some("binary_big_endian") => Enc::Be,
+                    other => {
+                        return parse_fail(format!(
+                            "line {line}: invalid ply header: unknown format {}, expected ascii, binary_little_endian or binary_big_endian",
+                            q(other.unwrap_or(""))
+                        ))
+                    }
+                };
+                match toks.next() {
+                    Some("1.0") | Some("1") => {}
+                    v => hdr(format!(
+                        "format version {}, expected 1.0",
+                        q(v.unwrap_or(""))
+                    ))?,
+                }
+                enc = Some(e);
+            }
+            "comment" | "obj_info" | "" => {}
+            "element" => {
+                let (Some(name), Some(count), None) = (toks.next(), toks.next(), toks.next())
+                else {
+                    return parse_fail(format!(
+                        "line {line}: invalid ply header: expected 'element NAME COUNT'"
+                    ));
+                };
+                let Ok(count) = count.parse::<u64>() else {
+                    return parse_fail(format!(
+                        "line {line}: invalid ply header: invalid element count {}",
+                        q(count)
+                    ));
+                };
+                if let Some(e) = elements.iter().find(|e| e.name == name) {
+                    return parse_fail(format!(
+                        "line {line}: invalid ply header: element {} is declared twice (first on line {})",
+                        q(name),
+                        e.line
+                    ));
+                }
+                elements.push(Element {
+                    name: name.to_string(),
+                    count,
+                    props: Vec::new(),
+                    line,
+                });
+            }
+            "property" => {
+                let Some(e) = elements.last_mut() else {
+                    return parse_fail(format!(
+                        "line {line}: invalid ply header: 'property' before any 'element'"
+                    ));
+                };
+                let words: Vec<&str> = toks.collect();
+                let scalar = |s: &str| {
+                    Scalar::parse(s).ok_or_else(|| {
+                        Fail::Parse(format!(
+                            "line {line}: invalid ply header: unknown property type {}",
+                            q(s)
+                        ))
+                    })
+                };
+                let (kind, name) = match words.as_slice() {
+                    ["list", c, i, name] => {
+                        let c = scalar(c)?;
+                        if c.is_float() {
+                            hdr(format!(
+                                "the count of list {} is a {}, expected an integer type",
+                                q(name),
+                                c.name()
+                            ))?;
+                        }
+                        (Kind::List(c, scalar(i)?), *name)
+                    }
+                    [t, name] if *t != "list" => (Kind::Scalar(scalar(t)?), *name),
+                    _ => {
+                        return parse_fail(format!(
+                            "line {line}: invalid ply header: expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'"
+                        ))
+                    }
+                };
+                if e.props.iter().any(|p| p.name == name) {
+                    return parse_fail(format!(
+                        "line {line}: invalid ply header: property {} of element {} is declared twice",
+                        q(name),
+                        q(&e.name)
+                    ));
+                }
+                e.props.push(Prop {
+                    name: name.to_string(),
+                    kind,
+                    role: Role::Skip,
+                });
+            }
+            "end_header" => {
+                saw_end = true;
+                break;
             }
             _ => {
-                for i in 0..def.count {
-                    read_ply_element(&skip_parser, r, enc, def, i, &mut line, &mut text)?;
-                }
+                return parse_fail(format!(
+                    "line {line}: invalid ply header: unknown keyword {}",
+                    q(kw)
+                ))
             }
         }
     }
-    Ok(b.finish(ply_format(enc)))
+    if lines.line == 0 {
+        return parse_fail("empty file: expected the magic word 'ply'".into());
+    }
+    if !saw_end {
+        return parse_fail(format!(
+            "line {}: unexpected end of file in the ply header (no 'end_header')",
+            lines.line
+        ));
+    }
+    let Some(enc) = enc else {
+        return parse_fail("invalid ply header: no 'format' line".into());
+    };
+    check_ply_header(&mut elements)?;
+    let header_line = lines.line;
+    if let Some(len) = len {
+        let left = len.saturating_sub(lines.consumed);
+        let mut need = 0u64;
+        for e in &elements {
+            need = need.saturating_add(e.count.saturating_mul(e.min_bytes(enc)));
+            let need_now = if enc == Enc::Ascii {
+                need.saturating_sub(1)
+            } else {
+                need
+            };
+            if need_now > left {
+                return parse_fail(format!(
+                    "line {}: the header announces {} {} elements, which with the elements before take at least {need_now} bytes, but only {left} bytes follow the header (the file is cut short, or the count is wrong)",
+                    e.line, e.count, q(&e.name)
+                ));
+            }
+        }
+    }
+    for e in &elements {
+        if e.count > 0 && e.props.is_empty() {
+            return parse_fail(format!(
+                "line {}: invalid ply header: element {} has {} but no properties",
+                e.line,
+                q(&e.name),
+                plural(e.count as usize, "element")
+            ));
+        }
+    }
+    let (nv, nf) = (
+        elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count),
+        elements.iter().find(|e| e.name == "face").map_or(0, |e| e.count),
+    );
+    if nv > u64::from(u32::MAX) || nf > u64::from(u32::MAX) {
+        return parse_fail(format!(
+            "the header announces {nv} vertices and {nf} faces: more than {} are not supported",
+            u32::MAX
+        ));
+    }
+    let mut b = Builder::new(0, "face");
+    b.positions.reserve(capped(nv));
+    b.triangles.reserve(capped(nf));
+    let format = match enc {
+        Enc::Ascii => "ply (ascii)",
+        Enc::Le => "ply (binary little endian)",
+        Enc::Be => "ply (binary big endian)",
+    };
+    if enc == Enc::Ascii {
+        ply_ascii_body(&mut lines, &elements, &mut b)?;
+    } else {
+        let _ = header_line;
+        let mut r = lines.into_inner()?;
+        ply_binary_body(&mut r, enc, &elements, &mut b)?;
+    }
+    Ok(b.finish(format))
 }
 
-/// Requires `vertex` with scalar `x`, `y`, `z` and `face` with an integer
-/// list `vertex_indices` or `vertex_index`.
-fn check_ply_header(h: &Header) -> Result<(), Fail> {
-    let Some(vertex) = h.elements.get("vertex") else {
+/// Requires `vertex` with scalar `x`, `y`, `z` and `face` with one integer
+/// list `vertex_indices` or `vertex_index`; marks their roles.
+fn check_ply_header(elements: &mut [Element]) -> Result<(), Fail> {
+    let Some(vertex) = elements.iter_mut().find(|e| e.name == "vertex") else {
         return parse_fail("ply header has no 'vertex' element".into());
     };
-    for c in ["x", "y", "z"] {
-        match vertex.properties.get(c).map(|p| &p.data_type) {
-            Some(PropertyType::Scalar(_)) => {}
-            Some(PropertyType::List(..)) => {
-                return parse_fail(format!("ply vertex property '{c}' is a list"));
-            }
+    for (k, c) in ["x", "y", "z"].into_iter().enumerate() {
+        match vertex.props.iter_mut().find(|p| p.name == c) {
+            Some(p) => match p.kind {
+                Kind::Scalar(_) => p.role = Role::Coord(k),
+                Kind::List(..) => {
+                    return parse_fail(format!("ply vertex property '{c}' is a list"))
+                }
+            },
             None => return parse_fail(format!("ply vertex element has no '{c}' property")),
         }
     }
-    let Some(face) = h.elements.get("face") else {
+    let Some(face) = elements.iter_mut().find(|e| e.name == "face") else {
         return parse_fail("ply header has no 'face' element (point clouds are not meshes)".into());
     };
-    let Some(p) = face
-        .properties
-        .values()
-        .find(|p| is_index_property(&p.name))
-    else {
-        return parse_fail(
+    let lists: Vec<usize> = (0..face.props.len())
+        .filter(|&i| matches!(face.props[i].name.as_str(), "vertex_indices" | "vertex_index"))
+        .collect();
+    match lists.as_slice() {
+        [] => parse_fail(
             "ply face element has no 'vertex_indices' or 'vertex_index' property".into(),
-        );
-    };
-    match &p.data_type {
-        PropertyType::List(_, ScalarType::Float | ScalarType::Double) => parse_fail(format!(
-            "ply face property '{}' is a list of floating-point numbers, expected integers",
-            p.name
-        )),
-        PropertyType::List(..) => Ok(()),
-        PropertyType::Scalar(_) => {
-            parse_fail(format!("ply face property '{}' is not a list", p.name))
+        ),
+        [_, _, ..] => parse_fail(
+            "ply face element has both 'vertex_indices' and 'vertex_index': which holds the corners is ambiguous".into(),
+        ),
+        [i] => {
+            let p = &mut face.props[*i];
+            match p.kind {
+                Kind::List(_, s) if s.is_float() => parse_fail(format!(
+                    "ply face property '{}' is a list of floating-point numbers, expected integers",
+                    p.name
+                )),
+                Kind::List(..) => {
+                    p.role = Role::Corners;
+                    Ok(())
+                }
+                Kind::Scalar(_) => {
+                    parse_fail(format!("ply face property '{}' is not a list", p.name))
+                }
+            }
         }
     }
 }
 
-fn ply_location(enc: Encoding, line: usize, element: &str, i: usize) -> String {
-    match enc {
-        Encoding::Ascii => format!("line {line}: {element} {i}"),
-        _ => format!("{element} {i}"),
+/// A value read from a PLY body.
+#[derive(Clone, Copy)]
+enum Val {
+    Int(i64),
+    Float(f64),
+}
+
+impl Val {
+    fn as_f64(self) -> f64 {
+        match self {
+            Val::Int(i) => i as f64,
+            Val::Float(f) => f,
+        }
     }
 }
 
-/// Reads element `i` of `def`. For ASCII, `line` is the last line read.
-fn read_ply_element<E: PropertyAccess, R: BufRead>(
-    parser: &PlyParser<E>,
-    r: &mut R,
-    enc: Encoding,
-    def: &ElementDef,
-    i: usize,
-    line: &mut usize,
-    text: &mut Vec<u8>,
-) -> Result<E, Fail> {
-    let name = &def.name;
-    let result = match enc {
-        Encoding::Ascii => {
-            text.clear();
-            if r.read_until(b'\n', text)? == 0 {
+/// Parses one ASCII value of type `s`; `float` values are rounded to `f32`
+/// as a binary file would store them.
+fn ascii_value(tok: &str, s: Scalar) -> Option<Val> {
+    if s.is_float() {
+        let v = tok.parse::<f64>().ok()?;
+        Some(Val::Float(if s == Scalar::F32 {
+            f64::from(tok.parse::<f32>().ok()?)
+        } else {
+            v
+        }))
+    } else {
+        let v = tok.parse::<i64>().ok()?;
+        let (lo, hi) = s.range();
+        (lo..=hi).contains(&v).then_some(Val::Int(v))
+    }
+}
+
+/// Collects one element's data for the builder.
+struct Rec {
+    p: [f64; 3],
+    corners: Vec<i64>,
+}
+
+fn finish_element(e: &Element, i: u64, rec: &mut Rec, at: &str, line: Option<u64>, b: &mut Builder) -> Result<(), Fail> {
+    match e.name.as_str() {
+        "vertex" => b.vertex(DVec3::from_array(rec.p), line),
+        "face" => {
+            if let Some(&neg) = rec.corners.iter().find(|&&c| c < 0) {
+                return parse_fail(format!("{at}: negative vertex index {neg}"));
+            }
+            if let Some(&big) = rec.corners.iter().find(|&&c| c > i64::from(u32::MAX)) {
+                return parse_fail(format!("{at}: vertex index {big} does not fit in 32 bits"));
+            }
+            if rec.corners.len() < 3 {
+                return too_few_corners(at, rec.corners.len());
+            }
+            let c: Vec<u32> = rec.corners.iter().map(|&c| c as u32).collect();
+            let _ = i;
+            b.face(&c, line)
+        }
+        _ => Ok(()),
+    }
+}
+
+fn ply_ascii_body<R: BufRead>(
+    lines: &mut Lines<R>,
+    elements: &[Element],
+    b: &mut Builder,
+) -> Result<(), Fail> {
+    let mut rec = Rec {
+        p: [0.0; 3],
+        corners: Vec::with_capacity(16),
+    };
+    for e in elements {
+        for i in 0..e.count {
+            // Blank lines between elements are skipped.
+            let (line, text) = loop {
+                match lines.next(None)? {
+                    None => {
+                        return parse_fail(format!(
+                            "line {}: unexpected end of file: expected {} {} elements, found {i}",
+                            lines.line,
+                            e.count,
+                            q(&e.name)
+                        ))
+                    }
+                    Some((l, t)) if !t.trim_ascii().is_empty() => break (l, t),
+                    Some(_) => {}
+                }
+            };
+            let at = format!("line {line}: {} {i}", e.name);
+            let mut toks = text.split_ascii_whitespace();
+            rec.corners.clear();
+            for p in &e.props {
+                let mut value = |s: Scalar, what: &str| -> Result<Val, Fail> {
+                    let Some(tok) = toks.next() else {
+                        return parse_fail(format!(
+                            "{at}: the line ends before {what} of property {}",
+                            q(&p.name)
+                        ));
+                    };
+                    ascii_value(tok, s).ok_or_else(|| {
+                        Fail::Parse(format!(
+                            "{at}: invalid {} value {} for property {}",
+                            s.name(),
+                            q(tok),
+                            q(&p.name)
+                        ))
+                    })
+                };
+                match p.kind {
+                    Kind::Scalar(s) => {
+                        let v = value(s, "the value")?;
+                        if let Role::Coord(k) = p.role {
+                            rec.p[k] = v.as_f64();
+                        }
+                    }
+                    Kind::List(c, s) => {
+                        let Val::Int(n) = value(c, "the list length")? else {
+                            unreachable!("list counts are integers")
+                        };
+                        if n < 0 {
+                            return parse_fail(format!(
+                                "{at}: negative list length {n} for property {}",
+                                q(&p.name)
+                            ));
+                        }
+                        for _ in 0..n {
+                            let v = value(s, "an entry")?;
+                            if p.role == Role::Corners {
+                                if let Val::Int(x) = v {
+                                    rec.corners.push(x);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if let Some(tok) = toks.next() {
                 return parse_fail(format!(
-                    "line {}: unexpected end of file: expected {} {name} elements, found {i}",
-                    *line, def.count
+                    "{at}: more values than the header declares ({} after the last property)",
+                    q(tok)
                 ));
             }
-            *line += 1;
-            let Ok(s) = std::str::from_utf8(text) else {
-                return parse_fail(format!("line {}: {name} {i}: not ascii text", *line));
-            };
-            parser.read_ascii_element(s, def)
+            drop(text);
+            finish_element(e, i, &mut rec, &at, Some(line), b)?;
         }
-        Encoding::BinaryLittleEndian => parser.read_little_endian_element(r, def),
-        Encoding::BinaryBigEndian => parser.read_big_endian_element(r, def),
-    };
-    result.map_err(|e| {
-        if e.kind() == io::ErrorKind::UnexpectedEof && enc != Encoding::Ascii {
-            return Fail::Parse(format!(
-                "unexpected end of file in {name} {i} (the header announces {})",
-                def.count
-            ));
-        }
-        ply_fail(e, &ply_location(enc, *line, name, i))
+    }
+    Ok(())
+}
+
+fn read_scalar<R: Read>(r: &mut R, s: Scalar, enc: Enc) -> io::Result<Val> {
+    let mut buf = [0u8; 8];
+    let n = s.size() as usize;
+    r.read_exact(&mut buf[..n])?;
+    if enc == Enc::Be {
+        buf[..n].reverse();
+    }
+    let b = buf;
+    Ok(match s {
+        Scalar::I8 => Val::Int((b[0] as i8).into()),
+        Scalar::U8 => Val::Int(b[0].into()),
+        Scalar::I16 => Val::Int(i16::from_le_bytes([b[0], b[1]]).into()),
+        Scalar::U16 => Val::Int(u16::from_le_bytes([b[0], b[1]]).into()),
+        Scalar::I32 => Val::Int(i32::from_le_bytes([b[0], b[1], b[2], b[3]]).into()),
+        Scalar::U32 => Val::Int(u32::from_le_bytes([b[0], b[1], b[2], b[3]]).into()),
+        Scalar::F32 => Val::Float(f32::from_le_bytes([b[0], b[1], b[2], b[3]]).into()),
+        Scalar::F64 => Val::Float(f64::from_le_bytes(b)),
     })
 }
 
-/// Turns a `ply-rs-bw` error into a one-line message after `at`.
-fn ply_fail(e: PlyParseError, at: &str) -> Fail {
-    use io::ErrorKind as K;
-    if !matches!(
-        e.kind(),
-        K::InvalidInput | K::InvalidData | K::UnexpectedEof
-    ) {
-        return Fail::Io(io::Error::new(e.kind(), e.to_string()));
-    }
-    let at = match e.line() {
-        Some(l) if !at.starts_with("line ") => format!("line {l}: {at}"),
-        _ => at.to_string(),
+fn ply_binary_body<R: BufRead>(
+    r: &mut R,
+    enc: Enc,
+    elements: &[Element],
+    b: &mut Builder,
+) -> Result<(), Fail> {
+    let mut rec = Rec {
+        p: [0.0; 3],
+        corners: Vec::with_capacity(16),
     };
-    Fail::Parse(format!("{at}: {}", ply_message(&e)))
-}
-
-/// The crate's messages look like "Line 4: Couldn't parse line.\n\tString:
-/// 'property floot x\n'\n\tError: ParseError { .. }": keep the first
-/// sentence and the quoted input, drop the parser's debug output.
-fn ply_message(e: &PlyParseError) -> String {
-    let full = e.to_string();
-    let text = match (e.line(), full.split_once(": ")) {
-        (Some(_), Some((prefix, rest))) if prefix.starts_with("Line ") => rest,
-        _ => &full[..],
-    };
-    let (first, rest) = text.split_once('\n').unwrap_or((text, ""));
-    let first = first.trim().trim_end_matches('.');
-    let mut msg = match first {
-        "Parse error" => "invalid value".to_string(),
-        _ => {
-            let mut m = first.to_string();
-            if let Some(c) = m.get(..1) {
-                let lower = c.to_ascii_lowercase();
-                m.replace_range(..1, &lower);
+    for e in elements {
+        for i in 0..e.count {
+            let eof = |e2: io::Error| -> Fail {
+                if e2.kind() == io::ErrorKind::UnexpectedEof {
+                    Fail::Parse(format!(
+                        "unexpected end of file in {} {i} (the header announces {})",
+                        e.name, e.count
+                    ))
+                } else {
+                    Fail::Io(e2)
+                }
+            };
+            rec.corners.clear();
+            for p in &e.props {
+                match p.kind {
+                    Kind::Scalar(s) => {
+                        let v = read_scalar(r, s, enc).map_err(eof)?;
+                        if let Role::Coord(k) = p.role {
+                            rec.p[k] = v.as_f64();
+                        }
+                    }
+                    Kind::List(c, s) => {
+                        let Val::Int(n) = read_scalar(r, c, enc).map_err(eof)? else {
+                            unreachable!("list counts are integers")
+                        };
+                        if n < 0 {
+                            return parse_fail(format!(
+                                "{} {i}: negative list length {n} for property {}",
+                                e.name,
+                                q(&p.name)
+                            ));
+                        }
+                        if p.role == Role::Corners {
+                            for _ in 0..n {
+                                if let Val::Int(x) = read_scalar(r, s, enc).map_err(eof)? {
+                                    rec.corners.push(x);
+                                }
+                            }
+                        } else {
+                            let bytes = n as u64 * s.size();
+                            let skipped = io::copy(&mut r.by_ref().take(bytes), &mut io::sink())?;
+                            if skipped < bytes {
+                                return Err(eof(io::ErrorKind::UnexpectedEof.into()));
+                            }
+                        }
+                    }
+                }
             }
-            m
-        }
-    };
-    for key in ["String: '", "Value: '"] {
-        if let Some(i) = rest.find(key) {
-            let after = &rest[i + key.len()..];
-            let end = after
-                .find("'\n")
-                .or_else(|| after.rfind('\''))
-                .unwrap_or(after.len());
-            let quoted = after[..end].trim_end();
-            match quoted.char_indices().nth(60) {
-                Some((cut, _)) => msg.push_str(&format!(": '{}...'", &quoted[..cut])),
-                None => msg.push_str(&format!(": '{quoted}'")),
-            }
-            break;
+            let at = format!("{} {i}", e.name);
+            finish_element(e, i, &mut rec, &at, None, b)?;
         }
     }
-    msg
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------
 // STL
 // ---------------------------------------------------------------------------
 
-/// Chooses binary when the size matches the triangle count in the header
-/// (binary files may start with `solid` too), else ASCII when the file
-/// starts with `solid`, else binary.
-fn read_stl(path: &Path) -> Result<Loaded, Fail> {
-    let mut file = File::open(path)?;
-    let len = file.metadata()?.len();
-    let mut head = Vec::with_capacity(84);
-    (&mut file).take(84).read_to_end(&mut head)?;
+/// Decides ASCII or binary, then reads.
+///
+/// The size is the strong signal: a file of exactly `84 + 50 n` bytes whose
+/// count field says `n` is binary, whatever its header says. Otherwise a
+/// file that starts with `solid` (after an optional byte-order mark and
+/// blanks) and whose first 512 bytes are text is ASCII. Everything else is
+/// binary, where the count field and the size must agree, with two
+/// exceptions that are read and reported in [`Loaded::notes`]: a count of 0
+/// (left by streaming writers) is replaced by the number of triangles the
+/// size holds, and fewer than 50 bytes after the last triangle (padding)
+/// are ignored. Any other disagreement is refused with both numbers: vtile
+/// does not guess whether the count or the size is wrong. A binary STL must
+/// be a regular file (its size decides).
+fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
+    let mut head = Vec::with_capacity(512);
+    r.by_ref().take(512).read_to_end(&mut head)?;
+    let text = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&head);
+    let trimmed = text.trim_ascii_start();
+    let solid = trimmed.len() >= 5 && trimmed[..5].eq_ignore_ascii_case(b"solid");
+    let texty = !text
+        .iter()
+        .any(|&c| c < 0x09 || (0x0e..0x20).contains(&c) || c == 0x7f);
     let count =
-        (head.len() == 84).then(|| u32::from_le_bytes([head[80], head[81], head[82], head[83]]));
-    let ascii = head.trim_ascii_start().len() >= 5
-        && head.trim_ascii_start()[..5].eq_ignore_ascii_case(b"solid");
-    match count {
-        Some(n) if len == 84 + 50 * u64::from(n) => {
-            parse_binary_stl(BufReader::with_capacity(1 << 16, file), n, len)
-        }
-        _ if ascii => {
-            drop(file);
-            parse_ascii_stl(open(path)?)
-        }
-        Some(n) => parse_binary_stl(BufReader::with_capacity(1 << 16, file), n, len),
-        None => parse_fail(
+        (head.len() >= 84).then(|| u32::from_le_bytes([head[80], head[81], head[82], head[83]]));
+    let exact = matches!((count, len), (Some(n), Some(l)) if l == 84 + 50 * u64::from(n));
+    let rest = io::Cursor::new(head).chain(r);
+    if !exact && solid && (texty || count.is_none()) {
+        return parse_ascii_stl(rest);
+    }
+    let Some(n) = count else {
+        return parse_fail(
             "file is shorter than a binary stl header (84 bytes) and does not start with 'solid'"
                 .into(),
-        ),
+        );
+    };
+    let Some(len) = len else {
+        return parse_fail(
+            "a binary stl is read only from a regular file: its size tells whether the triangle count is right".into(),
+        );
+    };
+    let but = if solid {
+        " (the file starts with 'solid' but holds binary data)"
+    } else {
+        ""
+    };
+    let need = 84 + 50 * u64::from(n);
+    let room = (len - 84) / 50;
+    let extra = (len - 84) % 50;
+    let mut notes = Vec::new();
+    let read = if len == need {
+        u64::from(n)
+    } else if n == 0 && room > 0 {
+        notes.push(format!(
+            "the binary stl header's triangle count is 0 (as streaming writers leave it); read the {} the file's size holds",
+            plural(room as usize, "triangle")
+        ));
+        room
+    } else if room == u64::from(n) {
+        u64::from(n)
+    } else if n == 0 {
+        0
+    } else if u64::from(n) > room {
+        return parse_fail(format!(
+            "binary stl header announces {} ({need} bytes), but the file has only {len} bytes, room for {}{but}",
+            plural(n as usize, "triangle"),
+            plural(room as usize, "triangle"),
+        ));
+    } else {
+        return parse_fail(format!(
+            "binary stl header announces {} ({need} bytes), but the file has {len} bytes, room for {}{but}: the count or the file is wrong, and vtile does not guess which",
+            plural(n as usize, "triangle"),
+            plural(room as usize, "triangle"),
+        ));
+    };
+    if extra > 0 && (read > 0 || n == 0) {
+        notes.push(format!(
+            "{} after the last triangle of the binary stl ignored (padding)",
+            plural(extra as usize, "byte")
+        ));
     }
+    if read > u64::from(u32::MAX) {
+        return parse_fail(format!("{read} triangles: more than {} are not supported", u32::MAX));
+    }
+    let mut rest = rest;
+    io::copy(&mut rest.by_ref().take(84), &mut io::sink())?;
+    let mut l = parse_binary_stl(rest, read)?;
+    l.notes.extend(notes);
+    Ok(l)
 }
-
 /// Exactly-equal positions share a vertex (`0.0 == -0.0`), numbered in
 /// order of first appearance.
 #[derive(Default)]
@@ -980,30 +1953,34 @@ impl Hasher for WeldHasher {
 }
 
 impl Welder {
+    /// The vertex at `p`, added (and noted as first used by the next facet)
+    /// if new.
     fn vertex(&mut self, b: &mut Builder, p: DVec3) -> u32 {
         let key = WeldKey(p.to_array().map(|c| if c == 0.0 { 0 } else { c.to_bits() }));
         *self.map.entry(key).or_insert_with(|| {
             b.positions.push(p);
+            b.n.vertex_facet.push(b.n.faces as u32);
             (b.positions.len() - 1) as u32
         })
     }
 }
 
 /// Reads `n` triangles from `r`, which is positioned after the 84-byte
-/// header of a file of `len` bytes.
-fn parse_binary_stl<R: Read>(mut r: R, n: u32, len: u64) -> Result<Loaded, Fail> {
-    let need = 84 + 50 * u64::from(n);
-    if len < need {
-        return parse_fail(format!(
-            "binary stl header announces {n} triangles ({need} bytes), but the file has {len} bytes"
-        ));
-    }
-    let mut b = Builder::default();
-    b.triangles.reserve(capped(n as usize));
+/// header (the caller checked that the file holds them).
+fn parse_binary_stl<R: Read>(mut r: R, n: u64) -> Result<Loaded, Fail> {
+    let mut b = Builder::new(0, "facet");
+    b.triangles.reserve(capped(n));
     let mut weld = Welder::default();
     let mut rec = [0u8; 50];
-    for _ in 0..n {
-        r.read_exact(&mut rec)?;
+    for i in 0..n {
+        if let Err(e) = r.read_exact(&mut rec) {
+            if e.kind() == io::ErrorKind::UnexpectedEof {
+                return parse_fail(format!(
+                    "unexpected end of file in facet {i} (the file was expected to hold {n})"
+                ));
+            }
+            return Err(e.into());
+        }
         let f = |o: usize| {
             f64::from(f32::from_le_bytes([
                 rec[o],
@@ -1018,7 +1995,7 @@ fn parse_binary_stl<R: Read>(mut r: R, n: u32, len: u64) -> Result<Loaded, Fail>
             let o = 12 + 12 * k;
             *c = weld.vertex(&mut b, DVec3::new(f(o), f(o + 4), f(o + 8)));
         }
-        b.triangles.push(t);
+        b.face(&t, None)?;
     }
     Ok(b.finish("stl (binary)"))
 }
@@ -1040,10 +2017,10 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
         Vertex(u8),
         AfterLoop,
     }
-    let mut b = Builder::default();
+    let mut b = Builder::new(0, "facet");
     let mut weld = Welder::default();
     let mut st = St::Outside;
-    let mut facet = 0usize;
+    let mut facet_line = 0u64;
     let mut pts: Vec<DVec3> = Vec::with_capacity(8);
     let mut xyz = [0.0f64; 3];
     let mut corners: Vec<u32> = Vec::with_capacity(8);
@@ -1051,6 +2028,7 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
     let mut lines = Lines::new(reader);
     while let Some((line, text)) = lines.next(None)? {
         last_line = line;
+        let facet = b.n.faces;
         for tok in text.split_ascii_whitespace() {
             let is = |kw: &str| tok.eq_ignore_ascii_case(kw);
             let expected = |what: &str| {
@@ -1058,7 +2036,7 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                     St::Outside | St::InSolid => String::new(),
                     _ => format!("facet {facet}: "),
                 };
-                parse_fail::<()>(format!("line {line}: {at}expected {what}, found '{tok}'"))
+                parse_fail::<()>(format!("line {line}: {at}expected {what}, found {}", q(tok)))
             };
             match st {
                 St::Outside if is("solid") => {
@@ -1066,7 +2044,10 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                     break; // the rest of the line is the solid's name
                 }
                 St::Outside => expected("'solid'")?,
-                St::InSolid if is("facet") => st = St::Facet,
+                St::InSolid if is("facet") => {
+                    st = St::Facet;
+                    facet_line = line;
+                }
                 St::InSolid if is("endsolid") => {
                     st = St::Outside;
                     break;
@@ -1094,11 +2075,17 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                 St::Vertex(k) => {
                     let Some(v) = parse_coord(tok) else {
                         return parse_fail(format!(
-                            "line {line}: facet {facet}: invalid coordinate '{tok}'"
+                            "line {line}: facet {facet}: invalid coordinate {}",
+                            q(tok)
                         ));
                     };
                     xyz[k as usize] = v;
                     st = if k == 2 {
+                        if pts.len() >= MAX_LINE {
+                            return parse_fail(format!(
+                                "line {line}: facet {facet} has more than {MAX_LINE} vertices"
+                            ));
+                        }
                         pts.push(DVec3::from_array(xyz));
                         St::InLoop
                     } else {
@@ -1107,15 +2094,14 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                 }
                 St::AfterLoop if is("endfacet") => {
                     if pts.len() < 3 {
-                        return too_few_corners(line, facet, pts.len());
+                        return too_few_corners(&format!("line {line}: facet {facet}"), pts.len());
                     }
                     corners.clear();
                     for &p in &pts {
                         corners.push(weld.vertex(&mut b, p));
                     }
                     pts.clear();
-                    b.add_face(&corners);
-                    facet += 1;
+                    b.face(&corners, Some(facet_line))?;
                     st = St::InSolid;
                 }
                 St::AfterLoop => expected("'endfacet'")?,
@@ -1131,7 +2117,8 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
         // A missing `endsolid` is tolerated.
         St::Outside | St::InSolid => Ok(b.finish("stl (ascii)")),
         _ => parse_fail(format!(
-            "line {last_line}: unexpected end of file inside facet {facet}"
+            "line {last_line}: unexpected end of file inside facet {}",
+            b.n.faces
         )),
     }
 }
@@ -1689,7 +2676,7 @@ mod tests {
             (
                 "garbage.obj",
                 b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n",
-                "line 4: face 0: invalid corner 'x': vertex index is not an integer",
+                "line 4: face 1: invalid corner 'x': vertex index is not an integer",
             ),
             (
                 "coord.obj",
@@ -1699,22 +2686,22 @@ mod tests {
             (
                 "line.obj",
                 b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n",
-                "line 5: face 1 has 2 corners, a face needs at least 3",
+                "line 5: face 2 has 2 corners, a face needs at least 3",
             ),
             (
                 "zero.obj",
                 b"v 0 0 0\nf 0 1 2\n",
-                "line 2: face 0: invalid corner '0': vertex index 0",
+                "line 2: face 1: invalid corner '0': vertex index 0 (obj indices start at 1)",
             ),
             (
                 "rel.obj",
                 b"v 0 0 0\nf -1 -2 -3\n",
-                "line 2: face 0: invalid corner '-2': relative index -2",
+                "line 2: face 1: invalid corner '-2': relative index -2",
             ),
             (
                 "vt.obj",
                 b"v 0 0 0\nf 1/a 1 1\n",
-                "line 2: face 0: invalid corner '1/a'",
+                "line 2: face 1: invalid corner '1/a'",
             ),
             (
                 "vertex.ply",
@@ -1728,14 +2715,14 @@ mod tests {
                 b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
                   property float y\nproperty float z\nelement face 1\n\
                   property list uchar int vertex_indices\nend_header\n0 0 0\n3 0 1.5 2\n",
-                "line 11: face 0: couldn't parse element at index 1",
+                "line 11: face 0: invalid int value '1.5' for property 'vertex_indices'",
             ),
             (
                 "count.ply",
                 b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
                   property float y\nproperty float z\nelement face 1\n\
                   property list uchar int vertex_indices\nend_header\n0 0 0\n3 0 1\n",
-                "line 11: face 0: expected 3 list elements, but found only 2",
+                "line 11: face 0: the line ends before an entry of property 'vertex_indices'",
             ),
             (
                 "neg.ply",
@@ -1758,7 +2745,7 @@ mod tests {
                 b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n\
                   property float y\nproperty float z\nelement face 0\n\
                   property list uchar int vertex_indices\nend_header\n0 0 0\n",
-                "line 10: unexpected end of file: expected 3 vertex elements, found 1",
+                "line 10: unexpected end of file: expected 3 'vertex' elements, found 1",
             ),
             (
                 "header.ply",
@@ -1768,7 +2755,7 @@ mod tests {
             (
                 "magic.ply",
                 b"OFF\n3 1 0\n",
-                "line 1: invalid ply header: expected magic number 'ply'",
+                "line 1: expected the magic word 'ply', found 'OFF'",
             ),
             (
                 "noface.ply",
@@ -1806,7 +2793,7 @@ mod tests {
                 "two.stl",
                 b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
                   endloop\nendfacet\nendsolid x\n",
-                "line 7: face 0 has 2 corners, a face needs at least 3",
+                "line 7: facet 0 has 2 corners, a face needs at least 3",
             ),
             (
                 "eof.stl",
@@ -1848,7 +2835,7 @@ mod tests {
         let n = bytes.len();
         let msg = parse_error("cut.ply", &bytes[..n - 3]);
         assert!(
-            msg.contains("unexpected end of file in face 1 (the header announces 2)"),
+            msg.contains("line 7: the header announces 2 'face' elements, which with the elements before take at least 98 bytes, but only 95 bytes follow"),
             "{msg}"
         );
 
@@ -1864,7 +2851,7 @@ mod tests {
         let msg = parse_error("cut.stl", &stl);
         assert!(
             msg.contains(
-                "binary stl header announces 2 triangles (184 bytes), but the file has 183"
+                "binary stl header announces 2 triangles (184 bytes), but the file has only 183 bytes, room for 1 triangle"
             ),
             "{msg}"
         );

@@ -10,6 +10,11 @@ pub struct Inputs<'a> {
     pub polygons_split: usize,
     pub format: &'a str,
     pub options: &'a Options,
+    /// `--f32`: coordinates rounded to `f32` before tiling.
+    pub f32: bool,
+    /// What the user should know: how the file was read, fewer tiles than
+    /// `--tiles` asked for.
+    pub warnings: &'a [String],
     pub tiling: &'a Tiling,
     pub verdict: &'a Report,
     pub ms_read: f64,
@@ -69,7 +74,8 @@ pub fn json(i: &Inputs) -> String {
     "orientable": {ori},
     "polygons_split": {ps}
   }},
-  "options": {{ "tiles": {tt}, "seed": {seed}, "cut_ratio": {cr}, "method": "{method}" }},
+  "options": {{ "tiles": {tt}, "seed": {seed}, "cut_ratio": {cr}, "method": "{method}", "f32": {f32} }},
+  "warnings": [{warn}],
   "tiles": {tiles},
   "triangles_per_tile": {{ "min": {min}, "max": {max}, "mean": {mean:.3} }},
   "restarts": {restarts},
@@ -101,6 +107,8 @@ pub fn json(i: &Inputs) -> String {
         ori = i.summary.orientable,
         ps = i.polygons_split,
         tt = i.options.target_tiles,
+        f32 = i.f32,
+        warn = i.warnings.iter().map(|w| esc(w)).collect::<Vec<_>>().join(", "),
         seed = i.options.seed,
         cr = i.options.cut_ratio,
         tiles = s.tiles,
