@@ -1,0 +1,37 @@
+// Shared by the reader targets: read `data` as `format`; whatever the bytes,
+// the reader returns a mesh or a short, clear error, never a panic; a mesh
+// read is consistent, and the library's verdict on it can be explained in the
+// file's numbering.
+#[allow(dead_code)]
+#[path = "../../src/bin/vtile/meshio.rs"]
+mod meshio;
+
+pub use meshio::Format;
+
+/// Messages stay short: tokens are cut, lines are never echoed whole.
+const MAX_MESSAGE: usize = 1000;
+
+pub fn check(format: Format, data: &[u8]) {
+    let name = std::path::Path::new("fuzz.input");
+    match meshio::read_bytes(format, data, name) {
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(msg.len() < MAX_MESSAGE, "message of {} bytes: {msg}", msg.len());
+            assert!(!msg.contains("{ "), "debug text in the message: {msg}");
+        }
+        Ok(l) => {
+            let nv = l.mesh.positions.len();
+            assert!(nv <= u32::MAX as usize);
+            if format != Format::Stl {
+                // Vertices are kept as stored: at most one per 2 bytes.
+                assert!(nv <= data.len(), "{nv} vertices from {} bytes", data.len());
+            }
+            if let Some(msg) = l.repeated_corner() {
+                assert!(msg.contains("twice"), "{msg}");
+            } else if let Err(e) = vtile::mesh::validate(&l.mesh) {
+                let msg = l.explain(&e);
+                assert!(!msg.is_empty() && msg.len() < MAX_MESSAGE, "{msg}");
+            }
+        }
+    }
+}
