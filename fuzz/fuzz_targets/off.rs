@@ -1,0 +1,6 @@
+//! The off reader on arbitrary bytes (see reader.rs for what is checked).
+#![no_main]
+
+mod reader;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| reader::check(reader::Format::Off, data));
