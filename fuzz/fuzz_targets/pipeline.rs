@@ -8,7 +8,7 @@
 use vtile_cli::meshio;
 
 use meshio::Format;
-use vtile::{Error, Method, Options};
+use vtile_core::{Error, Method, Options};
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let Some((&k, file)) = data.split_first() else {
@@ -33,9 +33,9 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
             l.mesh = m;
         }
     }
-    match vtile::tile(&l.mesh, &options) {
+    match vtile_core::tile(&l.mesh, &options) {
         Ok(t) => {
-            let report = vtile::verify(&l.mesh, &t);
+            let report = vtile_core::verify(&l.mesh, &t);
             assert!(report.is_ok(), "unverified result: {report}");
         }
         Err(Error::InvalidMesh(e)) => {

@@ -26,7 +26,7 @@ pub fn check(format: Format, data: &[u8]) {
             }
             if let Some(msg) = l.repeated_corner() {
                 assert!(msg.contains("twice"), "{msg}");
-            } else if let Err(e) = vtile::summarize(&l.mesh) {
+            } else if let Err(e) = vtile_core::summarize(&l.mesh) {
                 let msg = l.explain(&e);
                 assert!(!msg.is_empty() && msg.len() < MAX_MESSAGE, "{msg}");
             }
