@@ -1,5 +1,6 @@
-# vtile's MeshLab filter plugin, for the MeshLab 2020.09 that Debian 12 (and
-# the Ubuntu releases with the same package) installs with apt.
+# vtile's MeshLab filter plugin, for the MeshLab that Debian installs with apt:
+# 2020.09 (Debian 12) or 2022.02 (Debian 13). One source; the plugin interface
+# is chosen at configure time from the MeshLab headers found (meshlab_compat.h).
 #
 #   cmake -S meshlab-plugin -B build/meshlab && cmake --build build/meshlab -j2
 #   sudo cmake --install build/meshlab      # into /usr/lib/<arch>/meshlab/plugins
@@ -40,7 +41,7 @@ endif()
 get_filename_component(MESHLAB_LIB_DIR "${MESHLAB_COMMON_LIBRARY}" DIRECTORY)
 
 set(MESHLAB_SOURCE_DIR "" CACHE PATH
-    "An extracted MeshLab 2020.09 source tree (src/ and vcglib/); empty: fetch the installed meshlab's Debian source package into the build folder")
+    "An extracted MeshLab 2020.09 or 2022.02 source tree (with src/common); empty: fetch the installed meshlab's Debian source package into the build folder")
 if(MESHLAB_SOURCE_DIR)
   set(_meshlab_src "${MESHLAB_SOURCE_DIR}")
 else()
@@ -51,14 +52,36 @@ else()
       RESULT_VARIABLE _fetch_rc)
     if(NOT _fetch_rc EQUAL 0)
       message(FATAL_ERROR "fetching MeshLab's source failed (${_fetch_rc}); see above, "
-                          "or set MESHLAB_SOURCE_DIR to an extracted MeshLab 2020.09 tree")
+                          "or set MESHLAB_SOURCE_DIR to an extracted MeshLab source tree")
     endif()
   endif()
 endif()
-if(NOT EXISTS "${_meshlab_src}/src/common/interfaces.h" OR NOT EXISTS "${_meshlab_src}/vcglib/vcg")
-  message(FATAL_ERROR "${_meshlab_src} is not a MeshLab source tree (no src/common/interfaces.h, vcglib/)")
+# The plugin interface, from the headers: MeshLab 2022.02 has FilterPlugin in
+# src/common/plugins/interfaces/ and vcglib in src/; 2020.09 has
+# MeshFilterInterface in src/common/interfaces.h and vcglib at the top.
+if(EXISTS "${_meshlab_src}/src/common/plugins/interfaces/filter_plugin.h"
+   AND EXISTS "${_meshlab_src}/src/vcglib/vcg")
+  set(VTILE_MESHLAB_API 202202)
+  set(_vcglib "${_meshlab_src}/src/vcglib")
+  # Plugins load only if built for the same version as libmeshlab-common
+  # (MESHLAB_VERSION, from the tree's ML_VERSION file).
+  if(NOT EXISTS "${_meshlab_src}/ML_VERSION")
+    message(FATAL_ERROR "${_meshlab_src}/ML_VERSION not found: MeshLab 2022.02's plugins need "
+                        "the version they are built for")
+  endif()
+  file(STRINGS "${_meshlab_src}/ML_VERSION" MESHLAB_VERSION LIMIT_COUNT 1)
+  string(STRIP "${MESHLAB_VERSION}" MESHLAB_VERSION)
+elseif(EXISTS "${_meshlab_src}/src/common/interfaces.h" AND EXISTS "${_meshlab_src}/vcglib/vcg")
+  set(VTILE_MESHLAB_API 202009)
+  set(_vcglib "${_meshlab_src}/vcglib")
+  set(MESHLAB_VERSION 2020.09)
+else()
+  message(FATAL_ERROR "${_meshlab_src} is not a MeshLab 2020.09 or 2022.02 source tree "
+                      "(no src/common/interfaces.h and vcglib/, nor "
+                      "src/common/plugins/interfaces/filter_plugin.h and src/vcglib/)")
 endif()
-message(STATUS "MeshLab headers: ${_meshlab_src}; library: ${MESHLAB_COMMON_LIBRARY}")
+message(STATUS "MeshLab ${MESHLAB_VERSION} headers (plugin interface ${VTILE_MESHLAB_API}): "
+               "${_meshlab_src}; library: ${MESHLAB_COMMON_LIBRARY}")
 
 find_package(Qt5 REQUIRED COMPONENTS Core Gui Widgets OpenGL Xml)
 find_package(GLEW REQUIRED)
@@ -75,8 +98,9 @@ set_target_properties(meshlab_common PROPERTIES
 # so that their warnings do not drown ours. MESHLAB_SCALAR must be float, as
 # in Debian's build (with double the plugin loads, then crashes).
 target_include_directories(meshlab_common SYSTEM INTERFACE
-  "${_meshlab_src}/src" "${_meshlab_src}/vcglib")
-target_compile_definitions(meshlab_common INTERFACE MESHLAB_SCALAR=float)
+  "${_meshlab_src}/src" "${_vcglib}")
+target_compile_definitions(meshlab_common INTERFACE MESHLAB_SCALAR=float
+  MESHLAB_VERSION=${MESHLAB_VERSION} VTILE_MESHLAB_API=${VTILE_MESHLAB_API})
 target_link_libraries(meshlab_common INTERFACE
   Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml
   GLEW::GLEW OpenGL::GL Eigen3::Eigen)
@@ -91,7 +115,8 @@ include("${VTILE_ROOT}/cmake/VtileRust.cmake")
 set(CMAKE_AUTOMOC ON)
 add_library(filter_vtile MODULE
   filter_vtile.cpp filter_vtile.h
-  meshlab_tiling.cpp meshlab_tiling.h)
+  meshlab_tiling.cpp meshlab_tiling.h
+  meshlab_compat.h)
 set_target_properties(filter_vtile PROPERTIES
   CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

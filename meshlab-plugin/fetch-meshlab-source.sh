@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Fetches the source of the installed MeshLab (the headers the plugin is
-# compiled against) from the distribution's own archive, with apt-get source,
-# and extracts it into DEST/meshlab. Run by CMake at configure time:
+# Fetches the source of the installed MeshLab, 2020.09 or 2022.02 (the headers
+# the plugin is compiled against), from the distribution's own archive, with
+# apt-get source, and extracts it into DEST/meshlab. Run by CMake at configure
+# time:
 #
 #   fetch-meshlab-source.sh DEST
 #
@@ -36,9 +37,9 @@ version=$(dpkg-query -W -f='${Version}' meshlab 2>/dev/null) ||
 upstream=${version#*:}       # drop an epoch
 upstream=${upstream%-*}      # drop the Debian revision: 2020.09+dfsg1
 case $upstream in
-    2020.09*) ;;
+    2020.09* | 2022.02*) ;;
     *) echo "fetch-meshlab-source.sh: warning: installed MeshLab is $version;" \
-            "the plugin is written for MeshLab 2020.09's plugin interface" >&2 ;;
+            "the plugin is written for the plugin interfaces of MeshLab 2020.09 and 2022.02" >&2 ;;
 esac
 
 # A private apt state: the machine's sources as source entries.
@@ -74,18 +75,31 @@ apt-get "${apt_opts[@]}" -q update >"$aptdir/update.log" 2>&1 ||
     { cat "$aptdir/update.log" >&2; fail "apt-get update of the source index failed"; }
 download=$dest/download
 mkdir -p "$download"
+source_rc=0
 (cd "$download" && apt-get "${apt_opts[@]}" -q source --download-only "meshlab=$version") ||
-    fail "apt-get source meshlab=$version failed (no deb-src entry for this version?)"
+    source_rc=$?
 
 orig=$(ls "$download"/meshlab_*.orig.tar.* 2>/dev/null | head -n 1)
-[ -n "$orig" ] || fail "no meshlab_*.orig.tar.* in $download"
+[ -n "$orig" ] ||
+    fail "apt-get source meshlab=$version failed ($source_rc; no deb-src entry for this version?)"
+# Some mirrors serve the upstream tarball but not the .dsc or the Debian
+# patches (seen for trixie): the tarball holds all the headers a plugin needs.
+if [ "$source_rc" -ne 0 ]; then
+    echo "fetch-meshlab-source.sh: warning: apt-get source failed ($source_rc) but fetched" \
+         "$(basename "$orig"); using it (the headers are upstream's)" >&2
+fi
 
 # The orig tarball holds one top folder (meshlab-<commit>): strip it.
 rm -rf "$tree.partial"
 mkdir -p "$tree.partial"
 tar -C "$tree.partial" --strip-components=1 -xf "$orig"
-[ -f "$tree.partial/src/common/interfaces.h" ] && [ -d "$tree.partial/vcglib/vcg" ] ||
-    fail "$orig does not hold src/common/interfaces.h and vcglib/"
+# MeshLab 2020.09: src/common/interfaces.h, vcglib/; 2022.02:
+# src/common/plugins/interfaces/filter_plugin.h, src/vcglib/.
+{ [ -f "$tree.partial/src/common/interfaces.h" ] && [ -d "$tree.partial/vcglib/vcg" ]; } ||
+    { [ -f "$tree.partial/src/common/plugins/interfaces/filter_plugin.h" ] &&
+      [ -d "$tree.partial/src/vcglib/vcg" ]; } ||
+    fail "$orig holds neither MeshLab 2020.09's src/common/interfaces.h and vcglib/ nor" \
+         "2022.02's src/common/plugins/interfaces/filter_plugin.h and src/vcglib/"
 rm -rf "$tree"
 mv "$tree.partial" "$tree"
 echo "meshlab $version from $(basename "$orig")" >"$stamp"

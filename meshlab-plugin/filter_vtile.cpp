@@ -15,9 +15,9 @@ const QStringList kMethods = {"vertex-based", "face-based (Eck et al.)"};
 
 FilterVtilePlugin::FilterVtilePlugin()
 {
-	typeList << FP_VORONOI_TILING;
-	for (FilterIDType tt : types())
-		actionList << new QAction(filterName(tt), this);
+	typeList.push_back(FP_VORONOI_TILING);
+	for (FilterId tt : types())
+		actionList.push_back(new QAction(filterName(tt), this));
 }
 
 QString FilterVtilePlugin::pluginName() const
@@ -25,7 +25,7 @@ QString FilterVtilePlugin::pluginName() const
 	return "FilterVtile";
 }
 
-QString FilterVtilePlugin::filterName(FilterIDType filterId) const
+QString FilterVtilePlugin::filterName(FilterId filterId) const
 {
 	switch (filterId) {
 	case FP_VORONOI_TILING:
@@ -36,7 +36,7 @@ QString FilterVtilePlugin::filterName(FilterIDType filterId) const
 	}
 }
 
-QString FilterVtilePlugin::filterInfo(FilterIDType filterId) const
+QString FilterVtilePlugin::filterInfo(FilterId filterId) const
 {
 	switch (filterId) {
 	case FP_VORONOI_TILING:
@@ -68,34 +68,33 @@ QString FilterVtilePlugin::filterInfo(FilterIDType filterId) const
 	}
 }
 
-FilterVtilePlugin::FilterClass FilterVtilePlugin::getClass(QAction *a)
+FilterVtilePlugin::FilterClass FilterVtilePlugin::getClass(Action *a) VTILE_MESHLAB_GETCLASS_CONST
 {
 	switch (ID(a)) {
 	case FP_VORONOI_TILING:
-		return FilterClass(MeshFilterInterface::Remeshing | MeshFilterInterface::VertexColoring |
-		                   MeshFilterInterface::FaceColoring);
+		return FilterClass(Remeshing | VertexColoring | FaceColoring);
 	default:
 		assert(0);
-		return MeshFilterInterface::Generic;
+		return Generic;
 	}
 }
 
-MeshFilterInterface::FILTER_ARITY FilterVtilePlugin::filterArity(QAction *) const
+vtile_meshlab::compat::Arity FilterVtilePlugin::filterArity(Action *) const
 {
 	return SINGLE_MESH;
 }
 
-int FilterVtilePlugin::getRequirements(QAction *)
+int FilterVtilePlugin::getRequirements(Action *)
 {
 	return MeshModel::MM_NONE;
 }
 
-int FilterVtilePlugin::getPreConditions(QAction *) const
+int FilterVtilePlugin::getPreConditions(Action *) const
 {
 	return MeshModel::MM_FACENUMBER;
 }
 
-int FilterVtilePlugin::postCondition(QAction *) const
+int FilterVtilePlugin::postCondition(Action *) const
 {
 	// The input's colour and quality change. The filter also adds layers:
 	// declaring vertex and face numbers changed turns MeshLab's live preview
@@ -104,10 +103,24 @@ int FilterVtilePlugin::postCondition(QAction *) const
 	       MeshModel::MM_FACENUMBER;
 }
 
+#if VTILE_MESHLAB_API == 202202
+RichParameterList FilterVtilePlugin::initParameterList(const QAction *action, const MeshModel &)
+{
+	RichParameterList par;
+	addParameters(ID(action), par);
+	return par;
+}
+#else
 void FilterVtilePlugin::initParameterSet(QAction *action, MeshModel &, RichParameterList &par)
 {
+	addParameters(ID(action), par);
+}
+#endif
+
+void FilterVtilePlugin::addParameters(FilterId id, RichParameterList &par) const
+{
 	const vt_options d = vt_options_default();
-	switch (ID(action)) {
+	switch (id) {
 	case FP_VORONOI_TILING:
 		par.addParam(RichInt("TargetTiles", int(d.target_tiles), "Target tiles",
 			"Add farthest-point seeds until there are at least this many tiles.<br>"
@@ -142,37 +155,57 @@ void FilterVtilePlugin::initParameterSet(QAction *action, MeshModel &, RichParam
 	}
 }
 
+#if VTILE_MESHLAB_API == 202202
+std::map<std::string, QVariant> FilterVtilePlugin::applyFilter(const QAction *action,
+                                                               const RichParameterList &par,
+                                                               MeshDocument &md, unsigned int &,
+                                                               vcg::CallBackPos *cb)
+{
+	QString error;
+	if (!run(ID(action), md, par, cb, error))
+		throw MLException(error); // how MeshLab 2022.02 learns that a filter failed
+	return {};
+}
+#else
 bool FilterVtilePlugin::applyFilter(QAction *action, MeshDocument &md,
                                     const RichParameterList &par, vcg::CallBackPos *cb)
 {
 	errorMessage.clear();
+	return run(ID(action), md, par, cb, errorMessage);
+}
+#endif
+
+bool FilterVtilePlugin::run(FilterId id, MeshDocument &md, const RichParameterList &par,
+                            vcg::CallBackPos *cb, QString &error)
+{
+	error.clear();
 	bool ok = false;
 	try {
-		ok = ID(action) == FP_VORONOI_TILING && applyVoronoiTiling(md, par, cb);
-		if (!ok && errorMessage.isEmpty())
-			errorMessage = "Unknown filter.";
+		ok = id == FP_VORONOI_TILING && applyVoronoiTiling(md, par, cb, error);
+		if (!ok && error.isEmpty())
+			error = "Unknown filter.";
 	} catch (const std::exception &e) {
 		// A parameter missing from a script, for instance (MLException).
 		ok = false;
-		errorMessage = QString("Unexpected error: %1").arg(e.what());
+		error = QString("Unexpected error: %1").arg(e.what());
 	} catch (...) {
 		ok = false;
-		errorMessage = "Unexpected error.";
+		error = "Unexpected error.";
 	}
 	if (!ok) {
-		// meshlabserver prints the log but not errorMsg(): log it too.
-		Log(GLLogStream::WARNING,
-		    qUtf8Printable("Vertex-based Voronoi Tiling failed: " + errorMessage));
+		// meshlabserver prints the log but not the error message: log it too.
+		vtile_meshlab::compat::logLine(*this, GLLogStream::WARNING,
+		                               "Vertex-based Voronoi Tiling failed: " + error);
 	}
 	return ok;
 }
 
 bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameterList &par,
-                                           vcg::CallBackPos *cb)
+                                           vcg::CallBackPos *cb, QString &error)
 {
 	MeshModel *input = md.mm();
 	if (input == nullptr) {
-		errorMessage = "There is no mesh to tile: open one first.";
+		error = "There is no mesh to tile: open one first.";
 		return false;
 	}
 
@@ -181,18 +214,18 @@ bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameter
 	const int seed = par.getInt("Seed");
 	const int method = par.getEnum("Method");
 	if (targetTiles < 0) {
-		errorMessage = QString("Invalid parameter: Target tiles (TargetTiles) is %1; it must "
-		                       "be 0 or more.").arg(targetTiles);
+		error = QString("Invalid parameter: Target tiles (TargetTiles) is %1; it must "
+		                "be 0 or more.").arg(targetTiles);
 		return false;
 	}
 	if (seed < 0) {
-		errorMessage = QString("Invalid parameter: Random seed (Seed) is %1; it must be 0 or "
-		                       "more.").arg(seed);
+		error = QString("Invalid parameter: Random seed (Seed) is %1; it must be 0 or "
+		                "more.").arg(seed);
 		return false;
 	}
 	if (method < 0 || method >= kMethods.size()) {
-		errorMessage = QString("Invalid parameter: Method is %1; it must be 0 (vertex-based) "
-		                       "or 1 (face-based).").arg(method);
+		error = QString("Invalid parameter: Method is %1; it must be 0 (vertex-based) "
+		                "or 1 (face-based).").arg(method);
 		return false;
 	}
 	opts.core.target_tiles = uint32_t(targetTiles);
@@ -205,11 +238,11 @@ bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameter
 
 	const vtile_meshlab::Result r = vtile_meshlab::tile(md, *input, opts, cb);
 	if (!r.ok) {
-		errorMessage = r.error;
+		error = r.error;
 		return false;
 	}
 	for (const QString &line : r.log)
-		Log(qUtf8Printable(line));
+		vtile_meshlab::compat::logLine(*this, GLLogStream::FILTER, line);
 	return true;
 }
 

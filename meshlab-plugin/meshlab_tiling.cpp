@@ -87,10 +87,8 @@ QString tileFailure(vt_status status, vt_method method)
 		return bad + "Vertex-based Voronoi Tiling needs a triangle mesh; a point cloud has "
 		             "no triangles (Filters > Remeshing has surface reconstructions).";
 	case VT_ERR_NON_MANIFOLD_EDGE:
-		return bad + manifold + repair +
-		       ", for instance \"Repair non Manifold Edges by removing faces\" or \"Repair "
-		       "non Manifold Edges by splitting vertices\" (Filters > Selection > \"Select "
-		       "non Manifold Edges\" shows them).";
+		return bad + manifold + repair + ", for instance " + compat::kRepairNonManifoldEdges +
+		       " (Filters > Selection > \"Select non Manifold Edges\" shows them).";
 	case VT_ERR_NON_MANIFOLD_VERTEX:
 		return bad + manifold + repair +
 		       ", for instance \"Repair non Manifold Vertices by splitting\" (Filters > "
@@ -102,8 +100,8 @@ QString tileFailure(vt_status status, vt_method method)
 	case VT_ERR_NON_FINITE_COORDINATE:
 		return bad + "Every vertex needs finite coordinates. " + repair + ".";
 	case VT_ERR_INDEX_OUT_OF_RANGE:
-		return bad + repair + ", for instance \"Remove Unreferenced Vertices\" and "
-		                      "\"Compact faces\".";
+		return bad + repair + ", for instance \"Remove Unreferenced Vertices\"" +
+		       compat::kCompactHint + ".";
 	case VT_ERR_INVALID_ARGUMENT:
 		return "Invalid parameter: " + lastError() + ".";
 	case VT_ERR_UNSUPPORTED:
@@ -215,9 +213,9 @@ MeshModel *addLayer(MeshDocument &md, const MeshModel &input, const QString &lab
 	try {
 		fill(*layer);
 		layer->cm.Tr = input.cm.Tr;
-		layer->UpdateBoxAndNormals();
+		compat::updateBoxAndNormals(*layer);
 	} catch (...) {
-		md.delMesh(layer);
+		compat::removeLayer(md, layer);
 		throw;
 	}
 	return layer;
@@ -259,9 +257,9 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 			const size_t vi = v != nullptr ? size_t(vcg::tri::Index(m, v)) : compact.size();
 			if (vi >= compact.size() || compact[vi] == kDeleted) {
 				res.error = QString("The mesh is inconsistent: face %1 refers to a deleted or "
-				                    "missing vertex. Try \"Compact faces\" and \"Compact "
-				                    "vertices\" in Filters > Cleaning and Repairing.")
-				                .arg(indices.size() / 3);
+				                    "missing vertex. %2")
+				                .arg(indices.size() / 3)
+				                .arg(compat::kInconsistentHint);
 				return res;
 			}
 			indices.push_back(compact[vi]);
@@ -350,7 +348,7 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 		}
 	} catch (...) {
 		for (MeshModel *layer : added)
-			md.delMesh(layer);
+			compat::removeLayer(md, layer);
 		throw;
 	}
 

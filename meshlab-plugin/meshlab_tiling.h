@@ -6,7 +6,7 @@
 #ifndef VTILE_MESHLAB_MESHLAB_TILING_H
 #define VTILE_MESHLAB_MESHLAB_TILING_H
 
-#include <common/meshmodel.h>
+#include "meshlab_compat.h"
 
 #include <QString>
 #include <QStringList>

@@ -1,14 +1,34 @@
-# The plugin's end-to-end tests: meshlabserver under xvfb-run, from a private
-# MeshLab prefix (see e2e_test.py), against the vtile command line.
+# The plugin's end-to-end tests (see e2e_test.py), against the vtile command
+# line: with MeshLab 2020.09 through meshlabserver under xvfb-run, from a
+# private MeshLab prefix; with MeshLab 2022.02, which has no meshlabserver,
+# through meshlab_runner (built here against that MeshLab's libmeshlab-common).
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-find_program(XVFB_RUN xvfb-run)
-find_program(MESHLABSERVER_EXECUTABLE meshlabserver HINTS /usr/bin)
 find_program(MESHLAB_EXECUTABLE meshlab HINTS /usr/bin)
-if(NOT XVFB_RUN OR NOT MESHLABSERVER_EXECUTABLE OR NOT MESHLAB_EXECUTABLE)
-  message(FATAL_ERROR "the MeshLab plugin's tests need xvfb-run (apt-get install xvfb xauth) "
-                      "and meshlab, meshlabserver (apt-get install meshlab); "
-                      "or configure with -DVTILE_MESHLAB_TESTS=OFF")
+if(VTILE_MESHLAB_API EQUAL 202202)
+  # vcglib's PLY writer is compiled into whoever uses it (not in libmeshlab-common).
+  add_executable(meshlab_runner meshlab_runner.cpp "${_vcglib}/wrap/ply/plylib.cpp")
+  set_source_files_properties("${_vcglib}/wrap/ply/plylib.cpp" PROPERTIES COMPILE_OPTIONS -w)
+  set_target_properties(meshlab_runner PROPERTIES
+    CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_link_libraries(meshlab_runner PRIVATE meshlab_common)
+  target_compile_options(meshlab_runner PRIVATE -Wall -Wextra
+    $<$<BOOL:${VTILE_MESHLAB_WERROR}>:-Werror>)
+  target_link_options(meshlab_runner PRIVATE -Wl,--no-undefined)
+  set(_frontend --runner "$<TARGET_FILE:meshlab_runner>")
+  if(NOT MESHLAB_EXECUTABLE)
+    message(FATAL_ERROR "the MeshLab plugin's tests need meshlab (apt-get install meshlab); "
+                        "or configure with -DVTILE_MESHLAB_TESTS=OFF")
+  endif()
+else()
+  find_program(XVFB_RUN xvfb-run)
+  find_program(MESHLABSERVER_EXECUTABLE meshlabserver HINTS /usr/bin)
+  if(NOT XVFB_RUN OR NOT MESHLABSERVER_EXECUTABLE OR NOT MESHLAB_EXECUTABLE)
+    message(FATAL_ERROR "the MeshLab plugin's tests need xvfb-run (apt-get install xvfb xauth) "
+                        "and meshlab, meshlabserver (apt-get install meshlab); "
+                        "or configure with -DVTILE_MESHLAB_TESTS=OFF")
+  endif()
+  set(_frontend --meshlabserver "${MESHLABSERVER_EXECUTABLE}" --xvfb-run "${XVFB_RUN}")
 endif()
 
 set(_e2e "${CMAKE_CURRENT_SOURCE_DIR}/e2e_test.py")
@@ -20,10 +40,10 @@ set(_args
   --cmake "${CMAKE_COMMAND}"
   --cli "${VTILE_CLI}"
   --shared "${VTILE_ROOT}/../shared/meshes"
-  --meshlabserver "${MESHLABSERVER_EXECUTABLE}"
+  --meshlab-version "${MESHLAB_VERSION}"
+  ${_frontend}
   --meshlab "${MESHLAB_EXECUTABLE}"
-  --meshlab-common "${MESHLAB_COMMON_LIBRARY}"
-  --xvfb-run "${XVFB_RUN}")
+  --meshlab-common "${MESHLAB_COMMON_LIBRARY}")
 
 # The private prefix, with the plugin put there by cmake --install.
 add_test(NAME meshlab.prefix COMMAND Python3::Interpreter "${_e2e}" ${_args} prefix)
@@ -47,7 +67,7 @@ endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_e2e}")
 
 # Skipped (77) when a ../shared mesh is absent. One Xvfb at a time:
-# xvfb-run -a picks its display number racily.
+# xvfb-run -a picks its display number racily (and one runner at a time).
 set_tests_properties(meshlab.prefix ${_tests} PROPERTIES
   LABELS meshlab RESOURCE_LOCK xvfb TIMEOUT 600)
 set_tests_properties(${_tests} PROPERTIES

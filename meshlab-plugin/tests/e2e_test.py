@@ -3,9 +3,11 @@
 
 The plugin is installed (cmake --install) into a private prefix next to copies
 of MeshLab's executables and links to the system's plugins, so that the
-private meshlabserver loads this build of it and the system stays untouched.
-Each case then runs meshlabserver under xvfb-run with an .mlx script and
-checks what it saved:
+private MeshLab loads this build of it and the system stays untouched. Each
+case then runs an .mlx script on a mesh and checks what was saved. The front
+end: with MeshLab 2020.09 its meshlabserver under xvfb-run; with MeshLab
+2022.02, which has no meshlabserver, meshlab_runner (meshlab_runner.cpp: the
+same arguments, built against that MeshLab's libmeshlab-common). Checked:
 
 - every input vertex has its tile in its quality (-1 for a vertex in no
   triangle) and a colour, and both agree with the `vtile` command line's on
@@ -13,7 +15,7 @@ checks what it saved:
 - the retriangulated and base-mesh layers are written, agree with the command
   line's, and are valid (indices in range, edge-manifold, same Euler
   characteristic as the input, colours those of the tiles);
-- bad input makes the filter fail cleanly: meshlabserver reports the failure
+- bad input makes the filter fail cleanly: the front end reports the failure
   (exit status 255, never a signal), its log names the problem and points to
   MeshLab's Cleaning and Repairing filters, and nothing is saved.
 
@@ -278,7 +280,7 @@ def point_cloud():
 
 # ---------------------------------------------------------------------------
 # Cases. `mesh` is a generator or ("shared", file name); `before` lists
-# MeshLab filters the script runs first; `log` is text the log must contain;
+# MeshLab filters the script runs first (2020.09's names, see BEFORE_2022); `log` is text the log must contain;
 # `expect` is text the error message must contain (bad input); `face` marks
 # the face-based method's case.
 
@@ -336,9 +338,16 @@ CASES = {
 }
 
 
-def mlx(case):
+# MeshLab 2022.02 merged the two repairs of non-manifold edges into one
+# filter (its default method removes faces).
+BEFORE_2022 = {"Repair non Manifold Edges by removing faces": "Repair non Manifold Edges"}
+
+
+def mlx(a, case):
     lines = ["<!DOCTYPE FilterScript>", "<FilterScript>"]
     for name in case.get("before", []):
+        if a.meshlab_version.startswith("2022."):
+            name = BEFORE_2022.get(name, name)
         lines.append(f' <filter name="{name}"/>')
     lines.append(f' <filter name="{FILTER}">')
     for name, value in case["params"].items():
@@ -363,10 +372,15 @@ def mlx(case):
 PLUGIN_SUBDIR = os.path.join("lib", "x86_64-linux-gnu", "meshlab", "plugins")
 
 
+def plugin_dir(a):
+    return os.path.join(a.prefix, PLUGIN_SUBDIR)
+
+
 def setup_prefix(a):
     """The private prefix P: the plugin installed by cmake --install, copies of
     MeshLab's executables in P/bin (MeshLab finds its plugins from its real
-    path), links to libmeshlab-common.so and to every system plugin."""
+    path), links to libmeshlab-common.so and to every system plugin. The
+    runner (2022.02) is given P's plugin folder."""
     p = a.prefix
     if os.path.exists(p):
         shutil.rmtree(p)
@@ -375,7 +389,12 @@ def setup_prefix(a):
     check(os.path.isfile(plugin), f"cmake --install did not put the plugin in {plugin}")
     os.makedirs(os.path.join(p, "bin"), exist_ok=True)
     for exe in (a.meshlabserver, a.meshlab):
-        shutil.copy2(exe, os.path.join(p, "bin", os.path.basename(exe)))
+        if exe:
+            shutil.copy2(exe, os.path.join(p, "bin", os.path.basename(exe)))
+    # Upstream MeshLab 2022.02 looks in <exe>/../lib/meshlab/plugins.
+    os.makedirs(os.path.join(p, "lib", "meshlab"), exist_ok=True)
+    os.symlink(os.path.join("..", "x86_64-linux-gnu", "meshlab", "plugins"),
+               os.path.join(p, "lib", "meshlab", "plugins"))
     sysdir = os.path.dirname(os.path.realpath(a.meshlab_common))
     os.symlink(os.path.realpath(a.meshlab_common),
                os.path.join(p, "lib", "x86_64-linux-gnu", "meshlab", "libmeshlab-common.so"))
@@ -388,11 +407,17 @@ def setup_prefix(a):
     print(f"private MeshLab prefix {p}: the plugin and {n} system plugins")
 
 
-def meshlabserver(a, args, log_path):
+def run_meshlab(a, args, log_path):
+    """Runs the front end (meshlabserver, or the runner for 2022.02) with
+    meshlabserver's arguments; returns its exit status and its output."""
     env = dict(os.environ)
     env["XDG_CONFIG_HOME"] = os.path.join(a.work, "xdg-config")  # MeshLab's settings
-    cmd = [a.xvfb_run, "-a", "-s", "-screen 0 1024x768x24",
-           os.path.join(a.prefix, "bin", "meshlabserver")] + args
+    if a.runner:
+        env["QT_QPA_PLATFORM"] = "offscreen"  # the runner needs no X server
+        cmd = [a.runner, "--plugins", plugin_dir(a)] + args
+    else:
+        cmd = [a.xvfb_run, "-a", "-s", "-screen 0 1024x768x24",
+               os.path.join(a.prefix, "bin", "meshlabserver")] + args
     print("$ " + " ".join(cmd), flush=True)
     with open(log_path, "w") as log:
         r = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, timeout=300)
@@ -460,8 +485,8 @@ def check_good(a, name, case, work, in_path, expected_input):
         layer += 1
     args += ["-o", outs["extra"], "-l", str(layer)]
     args += ["-s", os.path.join(work, "script.mlx")]
-    rc, log = meshlabserver(a, args, os.path.join(work, "meshlabserver.log"))
-    check(rc == 0, f"meshlabserver failed (exit status {rc}); log:\n{log}")
+    rc, log = run_meshlab(a, args, os.path.join(work, "meshlabserver.log"))
+    check(rc == 0, f"{front(a)} failed (exit status {rc}); log:\n{log}")
     check("Vertex-based Voronoi Tiling: " in log, "the filter's statistics are not in the log")
     check(not os.path.exists(outs["extra"]), "the filter added more layers than asked for")
     for text in case.get("log", []):
@@ -558,12 +583,13 @@ def check_good(a, name, case, work, in_path, expected_input):
 
 def check_bad(a, name, case, work, in_path):
     out = os.path.join(work, "out_input.ply")
-    rc, log = meshlabserver(a, ["-i", in_path, "-o", out, "-m", "vc", "vq",
+    rc, log = run_meshlab(a, ["-i", in_path, "-o", out, "-m", "vc", "vq",
                                 "-s", os.path.join(work, "script.mlx")],
                             os.path.join(work, "meshlabserver.log"))
-    # meshlabserver ends a failed script with exit(-1): status 255. A crash
-    # would be a signal (xvfb-run passes 128 + signal, or a negative status).
-    check(rc == 255, f"expected meshlabserver to report the failure (exit status 255), "
+    # meshlabserver ends a failed script with exit(-1): status 255, and so
+    # does the runner. A crash would be a signal (xvfb-run passes 128 +
+    # signal, or a negative status).
+    check(rc == 255, f"expected {front(a)} to report the failure (exit status 255), "
                      f"got {rc}; log:\n{log}")
     check(f"Problem with filter: {FILTER}" in log, f"no filter failure in the log:\n{log}")
     failure = [l for l in log.splitlines() if "Vertex-based Voronoi Tiling failed: " in l]
@@ -588,7 +614,7 @@ def check_face(a, name, case, work, in_path):
     # The current layer (-o without -l) is the input; layer 1 the retriangulated one.
     for layer, what in [([], "input"), (["-l", "1"], "retriangulated layer")]:
         out = os.path.join(work, f"out_{len(layer)}.ply")
-        rc, log = meshlabserver(a, ["-i", in_path, "-o", out] + layer + ["-m", "fc", "fq",
+        rc, log = run_meshlab(a, ["-i", in_path, "-o", out] + layer + ["-m", "fc", "fq",
                                     "-s", os.path.join(work, "script.mlx")],
                                 os.path.join(work, f"meshlabserver_{len(layer)}.log"))
         check(rc == 0, f"the filter failed with the face-based method ({rc}):\n{log}")
@@ -627,7 +653,7 @@ def run_case(a, name):
         if case.get("before"):
             expected = None  # MeshLab changes it before the filter runs
     with open(os.path.join(work, "script.mlx"), "w") as f:
-        f.write(mlx(case))
+        f.write(mlx(a, case))
     if case.get("face"):
         check_face(a, name, case, work, in_path)
     elif "expect" in case:
@@ -637,20 +663,59 @@ def run_case(a, name):
     return 0
 
 
+def front(a):
+    return "meshlab_runner" if a.runner else "meshlabserver"
+
+
+PARAMETERS = [("TargetTiles", "Int"), ("Seed", "Int"), ("CutRatio", "Float"),
+              ("Method", "Enum"), ("ColorInput", "Bool"), ("AddRetriangulated", "Bool"),
+              ("AddBaseMesh", "Bool")]
+
+
 def check_dump(a):
-    """meshlabserver -d lists the filter with its seven parameters."""
+    """meshlabserver -d (or the runner's) lists the filter with its seven
+    parameters."""
+    if a.runner:
+        return check_dump_runner(a)
     dump = os.path.join(a.work, "filters.txt")
-    rc, log = meshlabserver(a, ["-d", dump], os.path.join(a.work, "dump.log"))
+    rc, log = run_meshlab(a, ["-d", dump], os.path.join(a.work, "dump.log"))
     check(rc == 0, f"meshlabserver -d failed ({rc}):\n{log}")
     with open(dump, errors="replace") as f:
         text = f.read()
     check(f" {FILTER} \n" in text, f"{FILTER} is not in meshlabserver's filter list")
     section = text.split(f" {FILTER} \n", 1)[1].split("\\section", 1)[0]
     types = [l.split("\\c ", 1)[1].split()[0] for l in section.splitlines() if "\\c " in l]
-    check(types == ["Int", "Int", "Float", "Enum", "Bool", "Bool", "Bool"],
-          f"unexpected parameters: {types}")
+    check(types == [t for _, t in PARAMETERS], f"unexpected parameters: {types}")
     check("Multiresolution Analysis of Arbitrary Meshes" in section, "the help text cites no paper")
     print(f"{FILTER} listed with parameters {types}")
+    return 0
+
+
+def check_dump_runner(a):
+    """The runner's -d: JSON with each filter's parameters by name."""
+    dump = os.path.join(a.work, "filters.json")
+    rc, log = run_meshlab(a, ["-d", dump], os.path.join(a.work, "dump.log"))
+    check(rc == 0, f"meshlab_runner -d failed ({rc}):\n{log}")
+    with open(dump) as f:
+        listing = json.load(f)
+    check(listing["meshlab"] == a.meshlab_version,
+          f"the runner is built for MeshLab {listing['meshlab']}, not {a.meshlab_version}")
+    ours = [f for f in listing["filters"] if f["name"] == FILTER]
+    check(len(ours) == 1, f"{FILTER} is listed {len(ours)} times; log:\n{log}")
+    f = ours[0]
+    got = [(p["name"], p["type"].replace("Rich", "")) for p in f["parameters"]]
+    check(got == PARAMETERS, f"unexpected parameters: {got}")
+    defaults = {p["name"]: p.get("default") for p in f["parameters"]}
+    want = params()
+    want["AddBaseMesh"] = False
+    for name, value in want.items():
+        check(defaults[name] == value or (isinstance(value, float)
+                                          and abs(defaults[name] - value) < 1e-6),
+              f"parameter {name}: default {defaults[name]!r}, expected {value!r}")
+    # Filters > Remeshing, and Color Creation (per vertex, per face).
+    check(f["class"] == 0x4 | 0x8 | 0x10, f"filter class {f['class']:#x}")
+    check("Multiresolution Analysis of Arbitrary Meshes" in f["info"], "the help text cites no paper")
+    print(f"{FILTER} listed by MeshLab {listing['meshlab']} with parameters {got}")
     return 0
 
 
@@ -662,7 +727,9 @@ def main():
     ap.add_argument("--cmake", default="cmake")
     ap.add_argument("--cli", help="the vtile command line")
     ap.add_argument("--shared", help="the ../shared/meshes folder")
-    ap.add_argument("--meshlabserver", default="/usr/bin/meshlabserver")
+    ap.add_argument("--meshlab-version", default="2020.09", help="the MeshLab the plugin is built for")
+    ap.add_argument("--meshlabserver", help="meshlabserver (MeshLab 2020.09)")
+    ap.add_argument("--runner", help="meshlab_runner (MeshLab 2022.02, instead of meshlabserver)")
     ap.add_argument("--meshlab", default="/usr/bin/meshlab")
     ap.add_argument("--meshlab-common", default="/usr/lib/x86_64-linux-gnu/meshlab/libmeshlab-common.so")
     ap.add_argument("--xvfb-run", default="xvfb-run")
