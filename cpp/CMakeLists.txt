@@ -35,8 +35,18 @@ include("${VTILE_ROOT}/cmake/VtileRust.cmake")
 # ---------------------------------------------------------------------------
 # The OpenMesh adapter (C++ over the C API): vtile::openmesh, header-only.
 if(VTILE_BUILD_OPENMESH)
-  # Debian's OpenMesh 9.0 ships no version file: no version here.
+  # Debian's OpenMesh (9.0 in Debian 12, 11.0 in Debian 13) ships no version
+  # file: no version here; the version is read from its config.h for the log.
   find_package(OpenMesh REQUIRED CONFIG)
+  find_file(VTILE_OPENMESH_CONFIG_H OpenMesh/Core/System/config.h
+    HINTS ${OPENMESH_INCLUDE_DIRS} ${OpenMesh_INCLUDE_DIRS} /usr/include NO_CACHE)
+  if(VTILE_OPENMESH_CONFIG_H)
+    file(STRINGS "${VTILE_OPENMESH_CONFIG_H}" _om_version REGEX "^#define OM_VERSION ")
+    string(REGEX REPLACE "^#define OM_VERSION (0x[0-9A-Fa-f]+).*" "\\1" _om_version "${_om_version}")
+    math(EXPR _om_major "(${_om_version} & 0xf0000) >> 16")
+    math(EXPR _om_minor "(${_om_version} & 0x0ff00) >> 8")
+    message(STATUS "OpenMesh ${_om_major}.${_om_minor} (${OpenMesh_DIR})")
+  endif()
   add_library(vtile_openmesh INTERFACE)
   target_include_directories(vtile_openmesh INTERFACE
     "${CMAKE_CURRENT_SOURCE_DIR}/include")

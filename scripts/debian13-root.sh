@@ -14,7 +14,8 @@
 # ../shared/meshes read-only when present; everything is unmounted again when
 # the command ends, fails or is interrupted. One user of ROOT at a time (a
 # lock next to it). Needs root (debootstrap, mount, chroot) and the network
-# to the Debian archive the first time.
+# to the Debian archive the first time: the machine's own mirror, or
+# VTILE_DEBIAN_MIRROR.
 set -euo pipefail
 
 # The packages the tests need inside the root: MeshLab 2022.02 and its
@@ -26,7 +27,7 @@ SUITE=trixie
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 die() { echo "debian13-root.sh: $*" >&2; exit 1; }
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" >&2; exit 2; }
 
 [ $# -ge 2 ] || usage
 cmd=$1
@@ -117,7 +118,7 @@ ensure() {
         command -v debootstrap >/dev/null ||
             die "debootstrap not found (apt-get install debootstrap)"
         local m
-        m=$(mirror)
+        m=${VTILE_DEBIAN_MIRROR:-$(mirror)}
         echo "making a Debian 13 ($SUITE) root in $root from $m (debootstrap, once)"
         unmount_below "$root"
         rm -rf --one-file-system "$root"
@@ -132,8 +133,12 @@ ensure() {
         echo "deb-src $m $SUITE main" >>"$root/etc/apt/sources.list"
         mount_all
         t0=$SECONDS
-        in_root apt-get -q -o Acquire::Retries=3 update || die "apt-get update in the root failed"
-        apt_install "${PACKAGES[@]}" || die "apt-get install in the root failed"
+        local log=$root.apt.log
+        { in_root apt-get -q -o Acquire::Retries=3 update && apt_install "${PACKAGES[@]}"; } \
+            >"$log" 2>&1 || {
+            tail -n 30 "$log" >&2
+            die "apt-get install in the root failed (no network to the Debian archive?); log: $log"
+        }
         in_root apt-get clean
         echo "packages: $((SECONDS - t0)) s"
         cleanup_mounts
@@ -147,8 +152,10 @@ ensure() {
         if [ -n "$missing" ]; then
             echo "adding packages to the Debian 13 root: $missing"
             mount_all
-            in_root apt-get -q update && apt_install $missing ||
-                die "apt-get install $missing in the root failed"
+            { in_root apt-get -q update && apt_install $missing; } >"$root.apt.log" 2>&1 || {
+                tail -n 30 "$root.apt.log" >&2
+                die "apt-get install $missing in the root failed; log: $root.apt.log"
+            }
             cleanup_mounts
         fi
         printf '%s\n' "$SUITE" "${PACKAGES[@]}" >"$stamp"

@@ -5,9 +5,9 @@
 // SPDX-License-Identifier: MIT
 //
 // Header-only; link the CMake target vtile::openmesh (find_package(vtile)).
-// Requires C++17 and OpenMesh (tested with 9.0). No geometry is computed
-// here: the adapter converts OpenMesh meshes to and from the C API
-// (vtile.h), which does all the work.
+// Requires C++17 and OpenMesh (tested with 9.0, Debian 12, and 11.0, Debian
+// 13). No geometry is computed here: the adapter converts OpenMesh meshes to
+// and from the C API (vtile.h), which does all the work.
 //
 //     Mesh mesh;                          // any OpenMesh::TriMesh_ArrayKernelT<Traits>
 //     OpenMesh::IO::read_mesh(mesh, "in.ply");
