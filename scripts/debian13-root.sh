@@ -18,9 +18,11 @@
 # VTILE_DEBIAN_MIRROR.
 set -euo pipefail
 
-# The packages the tests need inside the root: MeshLab 2022.02 and its
-# plugin's build dependencies, OpenMesh 11 with GoogleTest, xvfb.
-PACKAGES=(meshlab libopenmesh-dev libgtest-dev cmake g++ make pkg-config python3
+# The packages the tests need inside the root: MeshLab 2022.02 (with the
+# libraries it recommends, without which three of its plugins fail to load)
+# and its plugin's build dependencies, OpenMesh 11 with GoogleTest, xvfb.
+PACKAGES=(meshlab libmuparser2v5 lib3ds-1-3 libopenctm1
+          libopenmesh-dev libgtest-dev cmake g++ make pkg-config python3
           qtbase5-dev libqt5opengl5-dev libglew-dev libeigen3-dev xvfb xauth xz-utils)
 SUITE=trixie
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# Takes the README's screenshots of the plugin in MeshLab's GUI under Xvfb:
+# Takes the README's screenshots of the plugin in MeshLab's GUI under Xvfb.
+# With MeshLab 2020.09 (Debian 12):
 #   docs/meshlab-filters-menu.png  Filters > Remeshing, with the filter's help
 #   docs/meshlab-tiled.png         the retriangulated layer of a tiled mesh
+# With MeshLab 2022.02 (Debian 13):
+#   docs/meshlab-2022.02-filters-menu.png   the same menu
 #
 #   meshlab-plugin/tools/screenshots.sh [BUILD_DIR] [MESH]
 #
@@ -9,8 +12,11 @@
 # MeshLab prefix, tests/e2e/meshlab-prefix, is used); default build/meshlab.
 # MESH defaults to ../shared/meshes/hoppe_bunny_holefilled.ply.
 # Needs xdotool and imagemagick (apt-get install xdotool imagemagick); not
-# part of the tests. The clicks below are positions in MeshLab 2020.09's
-# window at the size set here.
+# part of the tests. The clicks below are positions in MeshLab's window at
+# the size set here. For MeshLab 2022.02, in the Debian 13 root of test.sh:
+#   scripts/debian13-root.sh install build/deb13/root xdotool imagemagick
+#   scripts/debian13-root.sh run build/deb13/root \
+#       meshlab-plugin/tools/screenshots.sh build/deb13/meshlab
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build/meshlab}
@@ -61,6 +67,22 @@ sleep 2
 # step X Y: moves there in two steps (Qt wants motion events), then waits.
 step() { xdotool mousemove $(($1 - 10)) $(($2 - 2)); sleep 0.3; xdotool mousemove "$1" "$2"; sleep 0.5; }
 shot() { import -window root "$tmp/shot.png"; convert "$tmp/shot.png" -crop "$1" +repage -colors 256 "PNG8:$2"; }
+
+version=$(dpkg-query -W -f='${Version}' meshlab 2>/dev/null || echo unknown)
+case $version in
+    2022.02*)
+        # Filters > Remeshing, Simplification and Reconstruction > our entry
+        # (the second column of the submenu), its help in the tooltip.
+        step 116 10; xdotool click 1; sleep 1
+        step 250 148; xdotool click 1; sleep 1.5
+        step 600 148; step 945 218; sleep 3
+        shot 1280x800+0+0 "$out/meshlab-2022.02-filters-menu.png"
+        ls -l "$out"/meshlab-2022.02-filters-menu.png
+        exit 0
+        ;;
+    2020.09*) ;;
+    *) echo "MeshLab $version: the clicks here are for 2020.09 and 2022.02" >&2; exit 1 ;;
+esac
 
 # Filters > Remeshing, Simplification and Reconstruction > our entry.
 step 120 10; xdotool click 1; sleep 1
