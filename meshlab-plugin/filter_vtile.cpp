@@ -96,11 +96,13 @@ int FilterVtilePlugin::getPreConditions(Action *) const
 
 int FilterVtilePlugin::postCondition(Action *) const
 {
-	// The input's colour and quality change. The filter also adds layers:
-	// declaring vertex and face numbers changed turns MeshLab's live preview
-	// off, which would add the layers again at every change of a parameter.
-	return MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY | MeshModel::MM_VERTNUMBER |
-	       MeshModel::MM_FACENUMBER;
+	// The input's colour and quality change: per vertex with the
+	// vertex-based method, per face with the face-based one (whose tiles are
+	// sets of faces). The filter also adds layers: declaring vertex and face
+	// numbers changed turns MeshLab's live preview off, which would add the
+	// layers again at every change of a parameter.
+	return MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY | MeshModel::MM_FACECOLOR |
+	       MeshModel::MM_FACEQUALITY | MeshModel::MM_VERTNUMBER | MeshModel::MM_FACENUMBER;
 }
 
 #if VTILE_MESHLAB_API == 202202

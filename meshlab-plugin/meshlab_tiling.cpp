@@ -353,8 +353,13 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 	}
 
 	const vt_run_stats &s = c.stats;
-	res.log << QString("Vertex-based Voronoi Tiling: %1 tiles on %2 vertices and %3 triangles "
-	                   "(%4 components, %5 boundary loops), %6 restarts")
+	// The filter's name, and which method ran when it was not the paper's.
+	const QString who = opts.core.method == VT_METHOD_FACE
+	                        ? "Vertex-based Voronoi Tiling, face-based method (Eck et al.)"
+	                        : "Vertex-based Voronoi Tiling";
+	res.log << QString("%1: %2 tiles on %3 vertices and %4 triangles "
+	                   "(%5 components, %6 boundary loops), %7 restarts")
+	               .arg(who)
 	               .arg(s.tiles)
 	               .arg(nv)
 	               .arg(indices.size() / 3)

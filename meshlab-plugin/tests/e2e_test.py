@@ -618,6 +618,10 @@ def check_face(a, name, case, work, in_path):
                                     "-s", os.path.join(work, "script.mlx")],
                                 os.path.join(work, f"meshlabserver_{len(layer)}.log"))
         check(rc == 0, f"the filter failed with the face-based method ({rc}):\n{log}")
+        # The log says which method ran.
+        check("Vertex-based Voronoi Tiling, face-based method (Eck et al.): " in log
+              and "Vertex-based Voronoi Tiling: " not in log,
+              f"the log does not say that the face-based method ran:\n{log}")
         faces = read_ply(out)["face"].data
         check(faces["quality"] == theirs, f"face-based tiles of the {what} differ from the CLI's")
         check(all(colour_of_face(faces, i) != (128, 128, 128) for i in range(len(theirs))),
@@ -715,6 +719,12 @@ def check_dump_runner(a):
     # Filters > Remeshing, and Color Creation (per vertex, per face).
     check(f["class"] == 0x4 | 0x8 | 0x10, f"filter class {f['class']:#x}")
     check("Multiresolution Analysis of Arbitrary Meshes" in f["info"], "the help text cites no paper")
+    # Both methods' outputs: vertex colour and quality (vertex-based), face
+    # colour and quality (face-based), and new layers.
+    want = ["vertex colour", "vertex quality", "face colour", "face quality",
+            "vertex number", "face number"]
+    check(f["post_condition"] == want,
+          f"postCondition declares {f['post_condition']}, expected {want}")
     print(f"{FILTER} listed by MeshLab {listing['meshlab']} with parameters {got}")
     return 0
 

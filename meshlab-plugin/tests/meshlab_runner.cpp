@@ -16,7 +16,8 @@
 // - `-o OUT` saves the current layer, `-o OUT -l N` the N-th layer (0 the
 //   first), binary PLY; `-m` adds vertex/face colour and quality.
 // - The log (MeshLab's, which the filters write into) goes to stdout.
-// - `-d` writes every filter with its parameters (name, type, default) as JSON.
+// - `-d` writes every filter with its parameters (name, type, default) and
+//   what it declares it changes (postCondition) as JSON.
 //
 // SPDX-License-Identifier: MIT
 
@@ -257,6 +258,20 @@ int dump(PluginManager &pm, const Args &a)
 			f["plugin"] = p->pluginName();
 			f["class"] = int(p->getClass(action));
 			f["info"] = p->filterInfo(action);
+			// What the filter declares it changes (postCondition).
+			const int post = p->postCondition(action);
+			QJsonArray changes;
+			const std::pair<int, const char *> masks[] = {
+				{MeshModel::MM_VERTCOLOR, "vertex colour"},
+				{MeshModel::MM_VERTQUALITY, "vertex quality"},
+				{MeshModel::MM_FACECOLOR, "face colour"},
+				{MeshModel::MM_FACEQUALITY, "face quality"},
+				{MeshModel::MM_VERTNUMBER, "vertex number"},
+				{MeshModel::MM_FACENUMBER, "face number"}};
+			for (const auto &m : masks)
+				if ((post & m.first) == m.first)
+					changes.append(m.second);
+			f["post_condition"] = changes;
 			QJsonArray params;
 			RichParameterList list;
 			try {
