@@ -64,7 +64,7 @@ fi
 # The MeshLab plugin and its end-to-end tests (meshlabserver under xvfb-run).
 # The configure fetches MeshLab's Debian source package (the headers) into
 # build/meshlab once; cargo's output of the C/C++ build is reused.
-run "meshlab configure" cmake -S meshlab-plugin -B build/meshlab -DCMAKE_BUILD_TYPE=Release \
+run "meshlab configure" cmake -S meshlab-plugin -B build/meshlab -DCMAKE_BUILD_TYPE=Release -DVTILE_MESHLAB_TESTS=ON \
     -DVTILE_CARGO_TARGET_DIR="$PWD/build/cpp/cargo"
 if [[ " ${failed[*]-} " != *" meshlab configure "* ]]; then
     run "meshlab build" cmake --build build/meshlab -j2
@@ -104,7 +104,7 @@ else
             fi
         fi
         in13 "debian13 meshlab configure" cmake -S meshlab-plugin -B build/deb13/meshlab \
-            -DCMAKE_BUILD_TYPE=Release -DVTILE_PREBUILT_RUST_DIR="$rust_release"
+            -DCMAKE_BUILD_TYPE=Release -DVTILE_MESHLAB_TESTS=ON -DVTILE_PREBUILT_RUST_DIR="$rust_release"
         if [[ " ${failed[*]-} " != *" debian13 meshlab configure "* ]]; then
             in13 "debian13 meshlab build" cmake --build build/deb13/meshlab -j2
             if [[ " ${failed[*]-} " != *" debian13 meshlab build "* ]]; then

@@ -8,13 +8,20 @@
 #   ctest --test-dir build/cpp --output-on-failure
 #   cmake --install build/cpp --prefix <prefix>   # then find_package(vtile)
 #
-# (test.sh at the repository root runs exactly this, after cargo test.)
+# (test.sh at the repository root runs exactly this, after cargo test.) To
+# install only, without GoogleTest and without building any test:
+#
+#   cmake -S cpp -B build/cpp -DBUILD_TESTING=OFF && cmake --build build/cpp
+#   cmake --install build/cpp --prefix /usr/local
 cmake_minimum_required(VERSION 3.16)
 project(vtile LANGUAGES C CXX)
 
 get_filename_component(VTILE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." REALPATH)
 
-option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests" ON)
+# The tests (and their GoogleTest dependency) only when both are ON:
+# BUILD_TESTING is CMake's usual switch, VTILE_BUILD_TESTS this project's.
+option(BUILD_TESTING "Build the tests" ON)
+option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests (needs GoogleTest)" ON)
 option(VTILE_BUILD_OPENMESH "Build the OpenMesh adapter, its tests and its example" ON)
 
 # The version, from the generated C header (which a Rust test keeps equal to
@@ -91,7 +98,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/vtileConfig.cmake"
 # ---------------------------------------------------------------------------
 # Tests.
 
-if(VTILE_BUILD_TESTS)
+if(VTILE_BUILD_TESTS AND BUILD_TESTING)
   enable_testing()
 
   set(VTILE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
@@ -191,5 +198,17 @@ if(VTILE_BUILD_TESTS)
       "-DGENERATOR=${CMAKE_GENERATOR}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/InstallTest.cmake")
     set_tests_properties(install.example PROPERTIES LABELS install TIMEOUT 600)
+
+    # A user's install: configure with -DBUILD_TESTING=OFF and GoogleTest
+    # made unfindable, build, install; no test may be built.
+    get_filename_component(_vtile_rust_dir "${VTILE_STATICLIB}" DIRECTORY)
+    add_test(NAME install.without_tests COMMAND "${CMAKE_COMMAND}"
+      "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-without-tests"
+      "-DRUST_DIR=${_vtile_rust_dir}"
+      "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DGENERATOR=${CMAKE_GENERATOR}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/InstallWithoutTests.cmake")
+    set_tests_properties(install.without_tests PROPERTIES LABELS install TIMEOUT 600)
   endif()
 endif()

@@ -22,7 +22,13 @@ if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
   set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix (MeshLab's own)" FORCE)
 endif()
 
-option(VTILE_MESHLAB_TESTS "Build the MeshLab plugin's end-to-end tests" ON)
+# The end-to-end tests need more than the plugin (Python, and xvfb-run with
+# meshlabserver for MeshLab 2020.09): AUTO builds them when those are
+# installed, so that installing the plugin never needs them.
+option(BUILD_TESTING "Build the tests" ON)
+set(VTILE_MESHLAB_TESTS AUTO CACHE STRING
+    "Build the plugin's end-to-end tests: ON, OFF, or AUTO (when the tools they need are installed)")
+set_property(CACHE VTILE_MESHLAB_TESTS PROPERTY STRINGS ON OFF AUTO)
 option(VTILE_MESHLAB_WERROR "Treat warnings in the plugin's own code as errors" ON)
 
 # ---------------------------------------------------------------------------
@@ -135,7 +141,7 @@ install(TARGETS filter_vtile LIBRARY DESTINATION "${VTILE_MESHLAB_PLUGIN_DIR}")
 # End-to-end tests: meshlabserver under xvfb-run, from a private copy of
 # MeshLab that loads this build of the plugin.
 
-if(VTILE_MESHLAB_TESTS)
+if(BUILD_TESTING AND NOT VTILE_MESHLAB_TESTS STREQUAL "OFF")
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -3,9 +3,26 @@
 # private MeshLab prefix; with MeshLab 2022.02, which has no meshlabserver,
 # through meshlab_runner (built here against that MeshLab's libmeshlab-common).
 
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# missing(WHAT): the tests cannot be built; an error if they were asked for
+# (VTILE_MESHLAB_TESTS=ON), else a note and no tests (AUTO).
+macro(missing what)
+  if(VTILE_MESHLAB_TESTS STREQUAL "ON")
+    message(FATAL_ERROR "the MeshLab plugin's tests need ${what}; "
+                        "or configure with -DVTILE_MESHLAB_TESTS=OFF")
+  endif()
+  message(STATUS "The MeshLab plugin's tests are not built: they need ${what}")
+  return()
+endmacro()
+
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  missing("python3")
+endif()
 find_program(MESHLAB_EXECUTABLE meshlab HINTS /usr/bin)
 if(VTILE_MESHLAB_API EQUAL 202202)
+  if(NOT MESHLAB_EXECUTABLE)
+    missing("meshlab (apt-get install meshlab)")
+  endif()
   # vcglib's PLY writer is compiled into whoever uses it (not in libmeshlab-common).
   add_executable(meshlab_runner meshlab_runner.cpp "${_vcglib}/wrap/ply/plylib.cpp")
   set_source_files_properties("${_vcglib}/wrap/ply/plylib.cpp" PROPERTIES COMPILE_OPTIONS -w)
@@ -16,17 +33,11 @@ if(VTILE_MESHLAB_API EQUAL 202202)
     $<$<BOOL:${VTILE_MESHLAB_WERROR}>:-Werror>)
   target_link_options(meshlab_runner PRIVATE -Wl,--no-undefined)
   set(_frontend --runner "$<TARGET_FILE:meshlab_runner>")
-  if(NOT MESHLAB_EXECUTABLE)
-    message(FATAL_ERROR "the MeshLab plugin's tests need meshlab (apt-get install meshlab); "
-                        "or configure with -DVTILE_MESHLAB_TESTS=OFF")
-  endif()
 else()
   find_program(XVFB_RUN xvfb-run)
   find_program(MESHLABSERVER_EXECUTABLE meshlabserver HINTS /usr/bin)
   if(NOT XVFB_RUN OR NOT MESHLABSERVER_EXECUTABLE OR NOT MESHLAB_EXECUTABLE)
-    message(FATAL_ERROR "the MeshLab plugin's tests need xvfb-run (apt-get install xvfb xauth) "
-                        "and meshlab, meshlabserver (apt-get install meshlab); "
-                        "or configure with -DVTILE_MESHLAB_TESTS=OFF")
+    missing("xvfb-run (apt-get install xvfb xauth) and meshlab, meshlabserver (apt-get install meshlab)")
   endif()
   set(_frontend --meshlabserver "${MESHLABSERVER_EXECUTABLE}" --xvfb-run "${XVFB_RUN}")
 endif()
