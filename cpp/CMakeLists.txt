@@ -8,13 +8,20 @@
 #   ctest --test-dir build/cpp --output-on-failure
 #   cmake --install build/cpp --prefix <prefix>   # then find_package(vtile)
 #
-# (test.sh at the repository root runs exactly this, after cargo test.)
+# (test.sh at the repository root runs exactly this, after cargo test.) To
+# install only, without GoogleTest and without building any test:
+#
+#   cmake -S cpp -B build/cpp -DBUILD_TESTING=OFF && cmake --build build/cpp
+#   cmake --install build/cpp --prefix /usr/local
 cmake_minimum_required(VERSION 3.16)
 project(vtile LANGUAGES C CXX)
 
 get_filename_component(VTILE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/.." REALPATH)
 
-option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests" ON)
+# The tests (and their GoogleTest dependency) only when both are ON:
+# BUILD_TESTING is CMake's usual switch, VTILE_BUILD_TESTS this project's.
+option(BUILD_TESTING "Build the tests" ON)
+option(VTILE_BUILD_TESTS "Build vtile's C and C++ tests (needs GoogleTest)" ON)
 option(VTILE_BUILD_OPENMESH "Build the OpenMesh adapter, its tests and its example" ON)
 
 # The version, from the generated C header (which a Rust test keeps equal to
@@ -35,8 +42,18 @@ include("${VTILE_ROOT}/cmake/VtileRust.cmake")
 # ---------------------------------------------------------------------------
 # The OpenMesh adapter (C++ over the C API): vtile::openmesh, header-only.
 if(VTILE_BUILD_OPENMESH)
-  # Debian's OpenMesh 9.0 ships no version file: no version here.
+  # Debian's OpenMesh (9.0 in Debian 12, 11.0 in Debian 13) ships no version
+  # file: no version here; the version is read from its config.h for the log.
   find_package(OpenMesh REQUIRED CONFIG)
+  find_file(VTILE_OPENMESH_CONFIG_H OpenMesh/Core/System/config.h
+    HINTS ${OPENMESH_INCLUDE_DIRS} ${OpenMesh_INCLUDE_DIRS} /usr/include NO_CACHE)
+  if(VTILE_OPENMESH_CONFIG_H)
+    file(STRINGS "${VTILE_OPENMESH_CONFIG_H}" _om_version REGEX "^#define OM_VERSION ")
+    string(REGEX REPLACE "^#define OM_VERSION (0x[0-9A-Fa-f]+).*" "\\1" _om_version "${_om_version}")
+    math(EXPR _om_major "(${_om_version} & 0xf0000) >> 16")
+    math(EXPR _om_minor "(${_om_version} & 0x0ff00) >> 8")
+    message(STATUS "OpenMesh ${_om_major}.${_om_minor} (${OpenMesh_DIR})")
+  endif()
   add_library(vtile_openmesh INTERFACE)
   target_include_directories(vtile_openmesh INTERFACE
     "${CMAKE_CURRENT_SOURCE_DIR}/include")
@@ -81,7 +98,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/vtileConfig.cmake"
 # ---------------------------------------------------------------------------
 # Tests.
 
-if(VTILE_BUILD_TESTS)
+if(VTILE_BUILD_TESTS AND BUILD_TESTING)
   enable_testing()
 
   set(VTILE_WARNINGS -Wall -Wextra -Wpedantic -Werror)
@@ -181,5 +198,17 @@ if(VTILE_BUILD_TESTS)
       "-DGENERATOR=${CMAKE_GENERATOR}"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/InstallTest.cmake")
     set_tests_properties(install.example PROPERTIES LABELS install TIMEOUT 600)
+
+    # A user's install: configure with -DBUILD_TESTING=OFF and GoogleTest
+    # made unfindable, build, install; no test may be built.
+    get_filename_component(_vtile_rust_dir "${VTILE_STATICLIB}" DIRECTORY)
+    add_test(NAME install.without_tests COMMAND "${CMAKE_COMMAND}"
+      "-DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}"
+      "-DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-without-tests"
+      "-DRUST_DIR=${_vtile_rust_dir}"
+      "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DGENERATOR=${CMAKE_GENERATOR}"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/cmake/InstallWithoutTests.cmake")
+    set_tests_properties(install.without_tests PROPERTIES LABELS install TIMEOUT 600)
   endif()
 endif()
