@@ -136,37 +136,58 @@ pub enum MeshError {
 
 impl std::fmt::Display for MeshError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = plural;
         match self {
             MeshError::Empty { vertices, triangles } => write!(
                 f,
-                "empty mesh: {vertices} vertices and {triangles} triangles (need at least one triangle)"
+                "empty mesh: {} and {} (need at least one triangle)",
+                n(*vertices, "vertex"),
+                n(*triangles, "triangle")
             ),
             MeshError::IndexOutOfRange { triangle, index, vertex_count, count } => write!(
                 f,
-                "triangle {triangle} refers to vertex {index}, but the mesh has {vertex_count} vertices ({count} triangles with an index out of range)"
+                "triangle {triangle} refers to vertex {index}, but the mesh has {} ({} with an index out of range)",
+                n(*vertex_count, "vertex"),
+                n(*count, "triangle")
             ),
             MeshError::NonFiniteCoordinate { vertex, count } => write!(
                 f,
-                "vertex {vertex} has a coordinate that is NaN, infinite or beyond 1e150 in magnitude ({count} such vertices); coordinates must be finite and at most 1e150 in magnitude"
+                "vertex {vertex} has a coordinate that is NaN, infinite or beyond 1e150 in magnitude ({}); coordinates must be finite and at most 1e150 in magnitude",
+                n(*count, "such vertex")
             ),
             MeshError::RepeatedIndex { triangle, count } => write!(
                 f,
-                "triangle {triangle} uses the same vertex twice ({count} such triangles)"
+                "triangle {triangle} uses the same vertex twice ({})",
+                n(*count, "such triangle")
             ),
             MeshError::DuplicateTriangle { triangle, first, count } => write!(
                 f,
-                "triangle {triangle} has the same three vertices as triangle {first} ({count} duplicate triangles)"
+                "triangle {triangle} has the same three vertices as triangle {first} ({})",
+                n(*count, "duplicate triangle")
             ),
             MeshError::NonManifoldEdge { edge, triangles, count } => write!(
                 f,
-                "non-manifold edge ({}, {}) lies in {triangles} triangles ({count} non-manifold edges)",
-                edge.0, edge.1
+                "non-manifold edge ({}, {}) lies in {} ({})",
+                edge.0,
+                edge.1,
+                n(*triangles, "triangle"),
+                n(*count, "non-manifold edge")
             ),
             MeshError::NonManifoldVertex { vertex, fans, count } => write!(
                 f,
-                "non-manifold vertex {vertex}: its triangles form {fans} separate fans ({count} non-manifold vertices)"
+                "non-manifold vertex {vertex}: its triangles form {fans} separate fans ({})",
+                n(*count, "non-manifold vertex")
             ),
         }
+    }
+}
+
+/// "1 vertex", "2 vertices", "3 triangles".
+fn plural(n: usize, word: &str) -> String {
+    match (n, word.strip_suffix("ex")) {
+        (1, _) => format!("1 {word}"),
+        (_, Some(stem)) => format!("{n} {stem}ices"),
+        _ => format!("{n} {word}s"),
     }
 }
 

@@ -385,7 +385,7 @@ pub extern "C" fn vt_status_str(status: u32) -> *const c_char {
 /// `vt_status`: empty after `VT_OK`, else "function: reason", naming the
 /// offending element and the number of offenders (for instance "vt_tile:
 /// invalid mesh: triangle 7 refers to vertex 99, but the mesh has 4 vertices
-/// (1 triangles with an index out of range)"). Never NULL; NUL-terminated.
+/// (1 triangle with an index out of range)"). Never NULL; NUL-terminated.
 /// The pointer stays valid until the next such call on the same thread;
 /// copy the text to keep it.
 #[no_mangle]

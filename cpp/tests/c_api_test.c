@@ -506,7 +506,7 @@ static void section_mesh_errors(void) {
         memcpy(bad, square, sizeof bad);
         bad[3 * 2 + 1] = NAN; /* vertex 2 */
         expect_mesh_error("NaN", bad, 4, t, 6, VT_ERR_NON_FINITE_COORDINATE, "vertex 2",
-                          "(1 such vertices)");
+                          "(1 such vertex)");
     }
     {
         /* Infinite coordinates through the double entry point. */
@@ -520,7 +520,7 @@ static void section_mesh_errors(void) {
         CHECK_STATUS(vt_tile_f64(NULL, bad, 4, 0, t, 6, NULL, NULL, &out),
                      VT_ERR_NON_FINITE_COORDINATE);
         CHECK(out == (vt_result *)(void *)&anchor);
-        CHECK_MESSAGE("vt_tile_f64: invalid mesh: vertex 1 has a non-finite coordinate");
+        CHECK_MESSAGE("vt_tile_f64: invalid mesh: vertex 1 has a coordinate that is NaN, infinite or beyond 1e150 in magnitude");
         CHECK_MESSAGE("(2 such vertices)");
     }
     {

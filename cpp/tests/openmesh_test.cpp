@@ -812,8 +812,8 @@ TEST(Errors, QuadIsRefused) {
     ASSERT_TRUE(m.add_face(VH(0), VH(1), VH(4)).is_valid());
     ASSERT_TRUE(m.add_face(std::vector<VH>{VH(1), VH(2), VH(5), VH(4)}).is_valid());
     expect_error([&] { vtile::tile(m); }, VT_ERR_INVALID_ARGUMENT,
-                 "face 1 has 4 corners, but vtile tiles triangle meshes only (1 faces are not "
-                 "triangles");
+                 "face 1 has 4 corners, but vtile tiles triangle meshes only (1 face is not a "
+                 "triangle;");
     EXPECT_FALSE(has_tile_property(m));
 }
 
@@ -821,7 +821,7 @@ TEST(Errors, NaNCoordinateNamesTheVertex) {
     Mesh m = torus(20, 10);
     m.point(OpenMesh::VertexHandle(5))[1] = std::numeric_limits<float>::quiet_NaN();
     expect_error([&] { vtile::tile(m); }, VT_ERR_NON_FINITE_COORDINATE,
-                 "vertex 5 has a non-finite coordinate (1 such vertices)");
+                 "vertex 5 has a coordinate that is NaN, infinite or beyond 1e150 in magnitude (1 such vertex)");
     EXPECT_FALSE(has_tile_property(m));
 }
 
@@ -830,7 +830,7 @@ TEST(Errors, InfiniteCoordinateInDoubleMesh) {
     m.point(OpenMesh::VertexHandle(7))[2] = std::numeric_limits<double>::infinity();
     m.point(OpenMesh::VertexHandle(9))[0] = -std::numeric_limits<double>::infinity();
     expect_error([&] { vtile::tile(m); }, VT_ERR_NON_FINITE_COORDINATE,
-                 "vertex 7 has a non-finite coordinate (2 such vertices)");
+                 "vertex 7 has a coordinate that is NaN, infinite or beyond 1e150 in magnitude (2 such vertices)");
 }
 
 TEST(Errors, EmptyMesh) {
@@ -1282,7 +1282,7 @@ TEST_P(SharedMeshOpenMeshCannotHold, TiledOrRefusedCleanly) {
         expect_error([&] { vtile::tile(m); }, VT_ERR_NON_MANIFOLD_VERTEX,
                      "non-manifold vertex " + std::to_string(t.non_manifold_vertices[0]) + ":");
         expect_error([&] { vtile::tile(m); }, VT_ERR_NON_MANIFOLD_VERTEX,
-                     "(" + std::to_string(n) + " non-manifold vertices)");
+                     "(" + std::to_string(n) + (n == 1 ? " non-manifold vertex)" : " non-manifold vertices)"));
         EXPECT_FALSE(has_tile_property(m));
         return;
     }

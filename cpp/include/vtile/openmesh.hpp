@@ -256,7 +256,8 @@ std::vector<std::uint32_t> input_triangles(const Mesh& mesh) {
                         std::to_string(first_bad_corners) +
                         " corners, but vtile tiles triangle meshes only (" +
                         std::to_string(bad) +
-                        " faces are not triangles; triangulate the mesh first)");
+                        (bad == 1 ? " face is not a triangle" : " faces are not triangles") +
+                        "; triangulate the mesh first)");
     }
     return indices;
 }
