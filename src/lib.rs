@@ -20,6 +20,7 @@ pub mod connectivity;
 pub mod ffi;
 pub mod ids;
 pub mod mesh;
+pub mod param;
 pub mod retriangulate;
 pub mod rng;
 pub mod shapes;

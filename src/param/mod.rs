@@ -1,0 +1,635 @@
+//! Parametrization over the base mesh and remeshing with subdivision
+//! connectivity: the stage after tiling (Eck et al. 1995, §3–4).
+//!
+//! [`remesh`] gives every input vertex a base triangle and barycentric
+//! coordinates in it (a [`BasePoint`]), continuous across base edges and base
+//! vertices and bijective, and resamples the input on the base mesh
+//! subdivided 1-to-4 `level` times. [`check`] verifies a result from its
+//! outputs alone.
+//!
+//! # The construction
+//!
+//! It works on the retriangulated mesh of the [`Tiling`] (every triangle in
+//! one tile, each tile a disk), refined further where needed, one tile at a
+//! time; no global orientation is used, so non-orientable and inconsistently
+//! oriented inputs are handled like any other.
+//!
+//! 1. **Tile onto a convex polygon.** Tile A's border is a cycle of cuts (and,
+//!    for a tile on the mesh boundary, one boundary arc through its seed).
+//!    Its corners are the triple points (where cut AB meets cut AC), one
+//!    middle vertex of every cut (chosen by arc length in a direction fixed by
+//!    the vertex ids, so both tiles beside a cut choose the same), the points
+//!    where cuts meet the mesh boundary, and the seed when it is on the
+//!    boundary. Corners go onto the unit circle in order, the other border
+//!    vertices onto the chords between them, both by arc length (blended with
+//!    a tenth of the vertex count so that no two coincide). Interior edges
+//!    joining two border vertices of one side are split first. Interior
+//!    vertices come from one sparse solve with **symmetrised mean-value
+//!    weights** (Floater 2003): w_ij = (λ_ij + λ_ji)/2 with λ_ij =
+//!    (tan(α/2) + tan(β/2)) / |x_i − x_j|. They are positive for every
+//!    triangle shape, so Tutte's and Floater's theorems make the map an
+//!    embedding (no fold) onto a convex polygon; symmetric, so the system is
+//!    symmetric positive definite and solved by `faer`'s sparse Cholesky
+//!    (LU if that fails). Cotangent weights were not used: they turn negative
+//!    on obtuse triangles, which the retriangulated mesh (fans of centroids)
+//!    has in numbers, and a fold there would need a fallback anyway. Should
+//!    rounding still fold a triangle, the tile is solved again with uniform
+//!    (Tutte) weights.
+//! 2. **Spokes.** Straight segments from the seed's image to every corner are
+//!    inserted into the planar triangulation, splitting the edges they cross
+//!    (each new vertex on a retriangulated edge, so exactly on an input
+//!    triangle). A fan from a point of a convex polygon to its corners never
+//!    crosses itself, and every refined triangle lies in one sector
+//!    (seed, corner, next corner).
+//! 3. **Sectors onto the base.** Each sector has exactly one triple point
+//!    p_ABC among its corners and maps affinely onto the third of base
+//!    triangle ABC it stands for: seed → A, triple point → the centroid of
+//!    ABC, cut middle (or boundary point) → the midpoint of the base edge.
+//!    The spoke to a cut's middle is the curve of base edge AB (Eck's curve
+//!    seed → cut → seed), the spoke to a triple point runs inside ABC. Cut
+//!    vertices get their parameter by arc length along the cut, computed once
+//!    in a canonical direction, so the two tiles beside a cut agree exactly
+//!    (continuity across base edges); boundary arcs map onto boundary base
+//!    edges. An affine map of a non-degenerate triangle keeps every
+//!    sub-triangle's orientation, so the map is fold-free by construction.
+//! 4. **Remesh.** A point of base triangle ABC at level j is located among the
+//!    refined triangles charted in ABC (a uniform grid) and placed by
+//!    interpolating that triangle's corners: exactly on an input triangle.
+//!    Base vertices are the seeds; points on base edges and at base vertices
+//!    are computed once and shared, so the remesh is welded by construction
+//!    and has the base mesh's topology, which the verifier has shown equal to
+//!    the input's.
+//!
+//! Every refined triangle's parameter triangle is checked for orientation
+//! ([`Measures::flipped`], always 0 so far) and [`check`] checks it again
+//! without any orientation: no flat triangle, neighbours on opposite sides
+//! of their common edge, and areas adding up to each base triangle's.
+//!
+//! Only the vertex-based tiling is supported: the face-based one
+//! ([`crate::Method::FaceBased`]) gives [`RemeshError::Unsupported`].
+
+mod chart;
+pub mod check;
+pub mod measure;
+mod sample;
+
+pub use check::{check, CheckReport};
+pub use measure::Measures;
+
+use crate::connectivity::Connectivity;
+use crate::ids::{FaceId, TileId};
+use crate::mesh::{validate, MeshError, TriMesh};
+use crate::tiling::{Method, NewVertex, Tiling};
+use glam::{DVec2, DVec3};
+use std::time::Instant;
+
+/// Options of [`remesh`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct RemeshOptions {
+    /// Subdivision level j: the remesh has `F_base · 4^j` triangles; 0 gives
+    /// the base mesh itself. Default: 3.
+    pub level: u32,
+    /// A level whose remesh would need more than this many bytes is refused
+    /// before anything is allocated ([`RemeshError::TooLarge`]).
+    /// Default: 4 GiB.
+    pub max_bytes: u64,
+    /// Compute the distances, the stretch and the angles ([`Measures`]);
+    /// the count of flipped parameter triangles is always computed.
+    /// Default: true.
+    pub measure: bool,
+}
+
+impl Default for RemeshOptions {
+    fn default() -> Self {
+        RemeshOptions {
+            level: 3,
+            max_bytes: 4 << 30,
+            measure: true,
+        }
+    }
+}
+
+impl RemeshOptions {
+    /// These options with `level`.
+    pub const fn with_level(mut self, level: u32) -> Self {
+        self.level = level;
+        self
+    }
+    /// These options with `max_bytes`.
+    pub const fn with_max_bytes(mut self, max_bytes: u64) -> Self {
+        self.max_bytes = max_bytes;
+        self
+    }
+    /// These options with `measure`.
+    pub const fn with_measure(mut self, measure: bool) -> Self {
+        self.measure = measure;
+        self
+    }
+}
+
+/// A point of the base mesh: base triangle `face` = [B0, B1, B2] and the point
+/// (1 − u − v)·B0 + u·B1 + v·B2. `face` is `u32::MAX` for a point that has
+/// none (an input vertex in no triangle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BasePoint {
+    /// Base triangle.
+    pub face: u32,
+    /// Barycentric coordinate of its second corner.
+    pub u: f64,
+    /// Barycentric coordinate of its third corner.
+    pub v: f64,
+}
+
+impl BasePoint {
+    /// No base point.
+    pub const NONE: BasePoint = BasePoint {
+        face: u32::MAX,
+        u: 0.0,
+        v: 0.0,
+    };
+}
+
+/// Internal base point with all three weights (exact zeros on edges).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Bp {
+    pub face: u32,
+    pub w: [f64; 3],
+}
+impl Bp {
+    pub const NONE: Bp = Bp {
+        face: u32::MAX,
+        w: [0.0; 3],
+    };
+    fn public(self) -> BasePoint {
+        BasePoint {
+            face: self.face,
+            u: self.w[1],
+            v: self.w[2],
+        }
+    }
+}
+
+/// The result of [`remesh`]: plain arrays, for thin C, CLI and plugin layers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Remesh {
+    /// The subdivision level.
+    pub level: u32,
+    /// Place on the base mesh of every input vertex ([`BasePoint::NONE`] for
+    /// vertices in no triangle).
+    pub vertex_base: Vec<BasePoint>,
+    /// The parametrized mesh: the retriangulated mesh refined along the spokes
+    /// (its first vertices are the input's, unmoved; every triangle lies in
+    /// one input triangle and is charted in one base triangle).
+    pub refined: TriMesh,
+    /// Place on the base mesh of every refined vertex.
+    pub refined_vertex_base: Vec<BasePoint>,
+    /// Base triangle charting every refined triangle (its corners' parameters
+    /// lie in it).
+    pub refined_face_base: Vec<u32>,
+    /// Input triangle every refined triangle lies in.
+    pub refined_face_source: Vec<FaceId>,
+    /// The remesh: the base mesh subdivided `level` times, its vertices on
+    /// the input. Vertices: the base vertices first (at the seeds), then the
+    /// points inside base edges (by edge, from its smaller end), then those
+    /// inside base triangles. Triangles oriented like their base triangle,
+    /// `4^level` per base triangle in base triangle order.
+    pub mesh: TriMesh,
+    /// Place on the base mesh of every remesh vertex.
+    pub mesh_vertex_base: Vec<BasePoint>,
+    /// Input triangle every remesh vertex lies on.
+    pub mesh_vertex_source: Vec<FaceId>,
+    /// The measures.
+    pub measures: Measures,
+}
+
+/// Why [`remesh`] failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RemeshError {
+    /// The input is not a valid mesh.
+    InvalidMesh(MeshError),
+    /// The tiling is not a valid tiling of this mesh (the verifier's findings).
+    InvalidTiling(String),
+    /// The tiling's method is not supported.
+    Unsupported(String),
+    /// The remesh at this level would not fit.
+    TooLarge {
+        /// The level asked for.
+        level: u32,
+        /// Triangles it would have (saturated at `u64::MAX`).
+        triangles: u64,
+        /// Bytes it would need (saturated at `u64::MAX`).
+        bytes: u64,
+        /// The limit ([`RemeshOptions::max_bytes`], or what 32-bit indices allow).
+        limit: u64,
+    },
+    /// An allocation failed.
+    OutOfMemory(String),
+    /// A broken invariant: a bug in vtile. Please report it with the mesh.
+    Internal(String),
+}
+
+impl std::fmt::Display for RemeshError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RemeshError::InvalidMesh(e) => write!(f, "invalid mesh: {e}"),
+            RemeshError::InvalidTiling(m) => write!(f, "invalid tiling: {m}"),
+            RemeshError::Unsupported(m) => write!(f, "unsupported: {m}"),
+            RemeshError::TooLarge { level, triangles, bytes, limit } => write!(
+                f,
+                "remesh level {level} is too large: {triangles} triangles, about {bytes} bytes (limit {limit}); choose a lower level"
+            ),
+            RemeshError::OutOfMemory(m) => write!(f, "out of memory: {m}"),
+            RemeshError::Internal(m) => write!(f, "internal error (a bug in vtile): {m}"),
+        }
+    }
+}
+
+impl std::error::Error for RemeshError {}
+
+impl From<MeshError> for RemeshError {
+    fn from(e: MeshError) -> Self {
+        RemeshError::InvalidMesh(e)
+    }
+}
+
+/// Sizes of the remesh at `level` over a base mesh with these counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RemeshSize {
+    /// Vertices.
+    pub vertices: u64,
+    /// Triangles.
+    pub triangles: u64,
+    /// Bytes the remesh and its per-vertex data need (an estimate from above).
+    pub bytes: u64,
+}
+
+/// The remesh's size at `level` for a base mesh of `v` vertices, `e` edges
+/// and `f` triangles, saturating instead of overflowing.
+pub fn remesh_size(v: u64, e: u64, f: u64, level: u32) -> RemeshSize {
+    let n: u128 = if level >= 64 {
+        u128::MAX
+    } else {
+        1u128 << level
+    };
+    let (v, e, f) = (v as u128, e as u128, f as u128);
+    let nm1 = n.saturating_sub(1);
+    let verts = v
+        .saturating_add(e.saturating_mul(nm1))
+        .saturating_add(f.saturating_mul(nm1.saturating_mul(n.saturating_sub(2)) / 2));
+    let tris = f.saturating_mul(n.saturating_mul(n));
+    // Position 24, base point 24, source 4 per vertex; indices 12 and a
+    // sampling share of 40 per triangle (measures' spatial index).
+    let bytes = verts
+        .saturating_mul(52)
+        .saturating_add(tris.saturating_mul(52));
+    let c = |x: u128| u64::try_from(x).unwrap_or(u64::MAX);
+    RemeshSize {
+        vertices: c(verts),
+        triangles: c(tris),
+        bytes: c(bytes),
+    }
+}
+
+fn try_vec<T: Clone>(n: usize, fill: T, what: &str) -> Result<Vec<T>, RemeshError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|_| RemeshError::OutOfMemory(format!("{what}: {n} elements")))?;
+    v.resize(n, fill);
+    Ok(v)
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Parametrizes `mesh` over the base mesh of `tiling` and remeshes it at
+/// `options.level` (see the module documentation).
+pub fn remesh(
+    mesh: &TriMesh,
+    tiling: &Tiling,
+    options: &RemeshOptions,
+) -> Result<Remesh, RemeshError> {
+    let t0 = Instant::now();
+    if tiling.method != Method::VertexBased {
+        return Err(RemeshError::Unsupported(
+            "remeshing needs the vertex-based tiling (the face-based one is not supported)".into(),
+        ));
+    }
+    let conn_in = validate(mesh)?;
+    let conn_b = validate(&tiling.base)
+        .map_err(|e| RemeshError::InvalidTiling(format!("the base mesh is not valid: {e}")))?;
+    let size = remesh_size(
+        tiling.base.positions.len() as u64,
+        conn_b.edge_count() as u64,
+        tiling.base.triangles.len() as u64,
+        options.level,
+    );
+    let index_limit = u32::MAX as u64 - 1;
+    if size.bytes > options.max_bytes
+        || size.vertices >= index_limit
+        || size.triangles >= index_limit
+    {
+        return Err(RemeshError::TooLarge {
+            level: options.level,
+            triangles: size.triangles,
+            bytes: size.bytes,
+            limit: if size.bytes > options.max_bytes {
+                options.max_bytes
+            } else {
+                index_limit
+            },
+        });
+    }
+    let report = crate::verify::verify(mesh, tiling, 0.0);
+    if !report.is_ok() {
+        return Err(RemeshError::InvalidTiling(report.to_string()));
+    }
+    let retri = &tiling.retriangulated;
+    let conn_r = validate(retri)
+        .map_err(|e| RemeshError::InvalidTiling(format!("retriangulated mesh: {e}")))?;
+    let nv = mesh.positions.len();
+    let nr = retri.positions.len();
+
+    // Triple points: the centroids of the base triangles' source faces.
+    let mut centroid_of = vec![u32::MAX; mesh.triangles.len()];
+    for (i, src) in tiling.new_vertex_source.iter().enumerate() {
+        if let NewVertex::FaceCentroid(f) = *src {
+            centroid_of[f.idx()] = (nv + i) as u32;
+        }
+    }
+    let mut triple_face = vec![u32::MAX; nr];
+    for (bi, f) in tiling.base_face_source.iter().enumerate() {
+        let c = centroid_of[f.idx()];
+        if c == u32::MAX {
+            return Err(RemeshError::InvalidTiling(format!(
+                "base triangle {bi}: input face {f} has no centroid in the retriangulated mesh"
+            )));
+        }
+        triple_face[c as usize] = bi as u32;
+    }
+    let nt = tiling.tile_count();
+    let mut tile_faces: Vec<Vec<u32>> = vec![Vec::new(); nt];
+    for (f, t) in tiling.retriangulated_face_tile.iter().enumerate() {
+        tile_faces[t.idx()].push(f as u32);
+    }
+    let g = chart::Global {
+        retri,
+        conn: &conn_r,
+        rtile: &tiling.retriangulated_face_tile,
+        rsrc: &tiling.retriangulated_face_source,
+        triple_face,
+        base: &tiling.base,
+        seeds: &tiling.tile_seed,
+    };
+    let mut refined = chart::Refined {
+        positions: retri.positions.clone(),
+        vparam: vec![Bp::NONE; nr],
+        triangles: Vec::with_capacity(retri.triangles.len() * 2),
+        tri_base: Vec::with_capacity(retri.triangles.len() * 2),
+        tri_source: Vec::with_capacity(retri.triangles.len() * 2),
+        flipped: 0,
+        uniform_fallbacks: 0,
+    };
+    let mut scratch = vec![u32::MAX; nr];
+    for (t, faces) in tile_faces.iter().enumerate() {
+        chart::build_tile(&g, TileId::from(t), faces, &mut refined, &mut scratch)?;
+    }
+    for v in 0..nr {
+        let unref = v < nv && conn_in.is_unreferenced(crate::VertexId::from(v));
+        if !unref && refined.vparam[v].face == u32::MAX {
+            return Err(RemeshError::Internal(format!(
+                "retriangulated vertex {v} got no parameter"
+            )));
+        }
+    }
+    let ms_param = ms(t0);
+
+    // Remesh.
+    let t1 = Instant::now();
+    let (rm, misses) = sample_remesh(
+        mesh,
+        tiling,
+        &conn_in,
+        &conn_b,
+        &refined,
+        options.level,
+        size,
+    )?;
+    let ms_remesh = ms(t1);
+
+    let refined_mesh = TriMesh {
+        positions: refined.positions,
+        triangles: refined.triangles,
+    };
+    let refined_vertex_base: Vec<BasePoint> = refined.vparam.iter().map(|p| p.public()).collect();
+    let mut out = Remesh {
+        level: options.level,
+        vertex_base: refined_vertex_base[..nv].to_vec(),
+        refined: refined_mesh,
+        refined_vertex_base,
+        refined_face_base: refined.tri_base,
+        refined_face_source: refined.tri_source,
+        mesh: rm.mesh,
+        mesh_vertex_base: rm.base,
+        mesh_vertex_source: rm.source,
+        measures: Measures {
+            flipped: refined.flipped,
+            uniform_fallbacks: refined.uniform_fallbacks,
+            location_misses: misses,
+            ms_parametrize: ms_param,
+            ms_remesh,
+            ..Default::default()
+        },
+    };
+    if options.measure {
+        let t2 = Instant::now();
+        measure::measure(mesh, &tiling.base, &mut out);
+        out.measures.ms_measure = ms(t2);
+    }
+    out.measures.milliseconds = ms(t0);
+    Ok(out)
+}
+
+struct Sampled {
+    mesh: TriMesh,
+    base: Vec<BasePoint>,
+    source: Vec<FaceId>,
+}
+
+/// Samples the base mesh subdivided `level` times through the parametrization.
+fn sample_remesh(
+    mesh: &TriMesh,
+    tiling: &Tiling,
+    conn_in: &Connectivity,
+    conn_b: &Connectivity,
+    refined: &chart::Refined,
+    level: u32,
+    size: RemeshSize,
+) -> Result<(Sampled, usize), RemeshError> {
+    let base = &tiling.base;
+    let nb = base.triangles.len();
+    // Charts.
+    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); nb];
+    for (t, &f) in refined.tri_base.iter().enumerate() {
+        per_face[f as usize].push(t as u32);
+    }
+    let charts: Vec<sample::Chart> = per_face
+        .into_iter()
+        .enumerate()
+        .map(|(f, tris)| {
+            let uv = tris
+                .iter()
+                .map(|&t| {
+                    let tri = refined.triangles[t as usize];
+                    tri.map(|v| {
+                        let w = chart::express(base, refined.vparam[v as usize], f as u32)
+                            .unwrap_or([1.0, 0.0, 0.0]);
+                        DVec2::new(w[1], w[2])
+                    })
+                })
+                .collect();
+            sample::Chart::new(tris, uv)
+        })
+        .collect();
+    let corners = |t: u32| -> [DVec3; 3] {
+        refined.triangles[t as usize].map(|v| refined.positions[v as usize])
+    };
+    let n = 1u32 << level;
+    let nvb = base.positions.len();
+    let ne = conn_b.edge_count();
+    let nverts = size.vertices as usize;
+    let mut pos = try_vec(nverts, DVec3::ZERO, "remesh vertices")?;
+    let mut bp = try_vec(nverts, BasePoint::NONE, "remesh base points")?;
+    let mut src = try_vec(nverts, FaceId::INVALID, "remesh vertex sources")?;
+    let mut tris: Vec<[u32; 3]> = Vec::new();
+    tris.try_reserve_exact(size.triangles as usize)
+        .map_err(|_| RemeshError::OutOfMemory(format!("remesh triangles: {}", size.triangles)))?;
+    // Base vertices: the seeds.
+    for (f, t) in base.triangles.iter().enumerate() {
+        for (k, &x) in t.iter().enumerate() {
+            let x = x as usize;
+            if bp[x].face == u32::MAX {
+                let seed = tiling.tile_seed[x];
+                pos[x] = mesh.positions[seed.idx()];
+                let ring = conn_in.ring_faces(seed);
+                src[x] = ring
+                    .iter()
+                    .copied()
+                    .find(|f| f.is_valid())
+                    .unwrap_or(FaceId::INVALID);
+                let mut w = [0.0; 3];
+                w[k] = 1.0;
+                bp[x] = BasePoint {
+                    face: f as u32,
+                    u: w[1],
+                    v: w[2],
+                };
+            }
+        }
+    }
+    let mut misses = 0usize;
+    let mut eval = |f: u32, w: [f64; 3], slot: usize| -> Result<(), RemeshError> {
+        let hit = charts[f as usize]
+            .locate(DVec2::new(w[1], w[2]), corners)
+            .ok_or_else(|| {
+                RemeshError::Internal(format!("base triangle {f} has an empty chart"))
+            })?;
+        if hit.slack < -1e-6 {
+            misses += 1;
+        }
+        pos[slot] = hit.pos;
+        src[slot] = refined.tri_source[hit.tri as usize];
+        bp[slot] = BasePoint {
+            face: f,
+            u: w[1],
+            v: w[2],
+        };
+        Ok(())
+    };
+    // Points inside base edges.
+    let nf = n as f64;
+    for e in 0..ne {
+        let [x, y] = conn_b.edge(e.into());
+        let f = conn_b.edge_faces(e.into())[0];
+        let t = base.triangles[f.idx()];
+        let (ix, iy) = (
+            t.iter().position(|&c| c == x.0).unwrap_or(0),
+            t.iter().position(|&c| c == y.0).unwrap_or(0),
+        );
+        for step in 1..n {
+            let mut w = [0.0; 3];
+            w[iy] = step as f64 / nf;
+            w[ix] = (n - step) as f64 / nf;
+            eval(f.0, w, nvb + e * (n as usize - 1) + step as usize - 1)?;
+        }
+    }
+    // Triangles, and the points inside them.
+    let mut next = nvb + ne * (n as usize - 1);
+    let mut ids = vec![0u32; ((n + 1) * (n + 1)) as usize];
+    let at = |i: u32, k: u32| (k * (n + 1) + i) as usize;
+    for (f, t) in base.triangles.iter().enumerate() {
+        let edge_id = |a: u32, b: u32, step_from_a: u32| -> u32 {
+            let e = conn_b
+                .find_edge(crate::VertexId(a), crate::VertexId(b))
+                .map(|e| e.idx())
+                .unwrap_or(0);
+            let [x, _] = conn_b.edge(e.into());
+            let step = if x.0 == a {
+                step_from_a
+            } else {
+                n - step_from_a
+            };
+            (nvb + e * (n as usize - 1) + step as usize - 1) as u32
+        };
+        let [a, b, c] = *t;
+        for k in 0..=n {
+            for i in 0..=(n - k) {
+                let id = if i == 0 && k == 0 {
+                    a
+                } else if i == n {
+                    b
+                } else if k == n {
+                    c
+                } else if k == 0 {
+                    edge_id(a, b, i)
+                } else if i + k == n {
+                    edge_id(b, c, k)
+                } else if i == 0 {
+                    edge_id(a, c, k)
+                } else {
+                    let slot = next;
+                    next += 1;
+                    let w = [(n - i - k) as f64 / nf, i as f64 / nf, k as f64 / nf];
+                    eval(f as u32, w, slot)?;
+                    slot as u32
+                };
+                ids[at(i, k)] = id;
+            }
+        }
+        for k in 0..n {
+            for i in 0..(n - k) {
+                tris.push([ids[at(i, k)], ids[at(i + 1, k)], ids[at(i, k + 1)]]);
+                if i + k + 1 < n {
+                    tris.push([ids[at(i + 1, k)], ids[at(i + 1, k + 1)], ids[at(i, k + 1)]]);
+                }
+            }
+        }
+    }
+    if next != nverts {
+        return Err(RemeshError::Internal(format!(
+            "{next} remesh vertices made, {nverts} expected"
+        )));
+    }
+    Ok((
+        Sampled {
+            mesh: TriMesh {
+                positions: pos,
+                triangles: tris,
+            },
+            base: bp,
+            source: src,
+        },
+        misses,
+    ))
+}

@@ -1,0 +1,230 @@
+//! The parametrization and the remesh on generated meshes: every result goes
+//! through the tiling verifier and the remesh checker (`param::check`).
+mod common;
+use common::{check as tile_checked, random_mesh, Rng};
+use vtile::param::{self, RemeshError, RemeshOptions};
+use vtile::{shapes, Options, TriMesh};
+
+/// Remeshes, checks from the outputs alone, and asserts the measures that must hold.
+fn remesh_checked(name: &str, mesh: &TriMesh, opts: &Options, level: u32) -> param::Remesh {
+    let t = tile_checked(name, mesh, opts);
+    let o = RemeshOptions::default()
+        .with_level(level)
+        .with_measure(false);
+    let r = param::remesh(mesh, &t, &o).unwrap_or_else(|e| panic!("{name} level {level}: {e}"));
+    let rep = param::check(mesh, &t, &r);
+    assert!(rep.is_ok(), "{name} ({opts:?}) level {level}: {rep}");
+    assert_eq!(r.measures.flipped, 0, "{name} level {level}: flipped");
+    assert_eq!(
+        r.measures.location_misses, 0,
+        "{name} level {level}: location misses"
+    );
+    assert_eq!(
+        r.mesh.triangles.len(),
+        t.base.triangles.len() << (2 * level),
+        "{name}: triangle count"
+    );
+    r
+}
+
+fn families() -> Vec<(&'static str, TriMesh)> {
+    let mut several = shapes::torus(24, 10, 1.0, 0.3);
+    several.append(&shapes::disc(4, 16));
+    several.append(&shapes::moebius(30, 3));
+    several.append(&shapes::tetrahedron());
+    vec![
+        ("icosphere(3)", shapes::icosphere(3)),
+        ("uv_sphere(12,40)", shapes::uv_sphere(12, 40)),
+        ("torus(48,24)", shapes::torus(48, 24, 1.0, 0.4)),
+        ("thin torus(80,6)", shapes::torus(80, 6, 1.0, 0.05)),
+        ("genus(2,3)", shapes::genus(2, 3)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("genus(4,2)", shapes::genus(4, 2)),
+        ("genus(5,2)", shapes::genus(5, 2)),
+        ("disc(10,32)", shapes::disc(10, 32)),
+        ("annulus(6,40)", shapes::annulus(6, 40, 0.3, 1.0)),
+        ("disc_with_holes(12)", shapes::disc_with_holes(12)),
+        ("cylinder(30,20)", shapes::cylinder(30, 20)),
+        ("strip(200,1)", shapes::strip(200, 1)),
+        ("strip(60,3)", shapes::strip(60, 3)),
+        ("moebius(80,4)", shapes::moebius(80, 4)),
+        ("klein_bottle(40,20)", shapes::klein_bottle(40, 20)),
+        ("several components", several),
+        ("single_triangle", shapes::single_triangle()),
+        ("tetrahedron", shapes::tetrahedron()),
+        ("eck_failure", shapes::eck_failure()),
+        ("demo", shapes::demo()),
+    ]
+}
+
+#[test]
+fn every_family_remeshes_at_levels_1_to_3() {
+    for (name, m) in families() {
+        for cut_ratio in [0.0, 0.1] {
+            let opts = Options {
+                cut_ratio,
+                ..Default::default()
+            };
+            for level in 1..=3 {
+                remesh_checked(name, &m, &opts, level);
+            }
+        }
+    }
+}
+
+#[test]
+fn random_meshes_and_seeds() {
+    // VTILE_CASES=1000 for a longer run; VTILE_RNG to explore other cases.
+    let cases: u64 = std::env::var("VTILE_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(120);
+    let start: u64 = std::env::var("VTILE_RNG")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20261216);
+    let mut rng = Rng::new(start);
+    for case in 0..cases {
+        let (name, m) = random_mesh(&mut rng);
+        let opts = Options {
+            seed: rng.next(),
+            target_tiles: if rng.below(2) == 0 {
+                0
+            } else {
+                rng.range(1, 40)
+            },
+            cut_ratio: [0.0, 0.1, 0.2][rng.below(3) as usize],
+            ..Default::default()
+        };
+        let level = rng.range(1, 3);
+        remesh_checked(&format!("case {case}: {name}"), &m, &opts, level);
+    }
+}
+
+#[test]
+fn all_seeds_extreme_remeshes() {
+    // Every vertex a seed: the base mesh is the input itself.
+    let m = shapes::icosphere(1);
+    let opts = Options {
+        target_tiles: m.positions.len() as u32,
+        ..Default::default()
+    };
+    remesh_checked("icosphere(1), all seeds", &m, &opts, 2);
+}
+
+#[test]
+fn level_0_is_the_base_mesh_and_same_input_same_output() {
+    let m = shapes::genus(2, 3);
+    let t = vtile::tile(&m, &Options::default()).unwrap();
+    let r0 = param::remesh(&m, &t, &RemeshOptions::default().with_level(0)).unwrap();
+    assert_eq!(r0.mesh.triangles, t.base.triangles);
+    assert_eq!(r0.mesh.positions, t.base.positions);
+    let o = RemeshOptions::default().with_level(2).with_measure(false);
+    let a = param::remesh(&m, &t, &o).unwrap();
+    let b = param::remesh(&m, &t, &o).unwrap();
+    assert_eq!(a.mesh, b.mesh);
+    assert_eq!(a.vertex_base, b.vertex_base);
+    assert_eq!(a.refined, b.refined);
+}
+
+#[test]
+fn measures_are_sane() {
+    let m = shapes::torus(48, 24, 1.0, 0.4);
+    let t = vtile::tile(&m, &Options::default()).unwrap();
+    let mut last_rms = f64::INFINITY;
+    for level in 1..=4 {
+        let r = param::remesh(&m, &t, &RemeshOptions::default().with_level(level)).unwrap();
+        let me = &r.measures;
+        assert_eq!(me.flipped, 0);
+        assert!(
+            me.l2_stretch >= 1.0 - 1e-9 && me.l2_stretch.is_finite(),
+            "{me:?}"
+        );
+        assert!(me.hausdorff < 0.2 && me.rms <= me.hausdorff, "{me:?}");
+        assert!((0.0..=1.0).contains(&me.min_angle_below_10), "{me:?}");
+        assert!(
+            me.rms < last_rms,
+            "level {level}: rms {} did not drop",
+            me.rms
+        );
+        last_rms = me.rms;
+    }
+}
+
+#[test]
+fn too_large_levels_are_refused_before_allocating() {
+    let m = shapes::icosphere(2);
+    let t = vtile::tile(&m, &Options::default()).unwrap();
+    for level in [14, 20, 40, 200] {
+        match param::remesh(&m, &t, &RemeshOptions::default().with_level(level)) {
+            Err(RemeshError::TooLarge { level: l, .. }) => assert_eq!(l, level),
+            other => panic!("level {level}: {other:?}"),
+        }
+    }
+    let e = param::remesh(
+        &m,
+        &t,
+        &RemeshOptions::default().with_level(3).with_max_bytes(1000),
+    )
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("level 3") && msg.contains("limit 1000"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn face_based_tilings_are_refused_clearly() {
+    let m = shapes::icosphere(2);
+    let t = vtile::tile(
+        &m,
+        &Options {
+            method: vtile::Method::FaceBased,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let e = param::remesh(&m, &t, &RemeshOptions::default()).unwrap_err();
+    assert!(matches!(e, RemeshError::Unsupported(_)), "{e}");
+}
+
+#[test]
+fn the_checker_rejects_broken_results() {
+    let m = shapes::torus(24, 12, 1.0, 0.4);
+    let t = vtile::tile(&m, &Options::default()).unwrap();
+    let r = param::remesh(&m, &t, &RemeshOptions::default().with_level(2)).unwrap();
+    assert!(param::check(&m, &t, &r).is_ok());
+    // A folded parameter: move one interior input vertex's base point.
+    let mut bad = r.clone();
+    let v = (0..m.positions.len())
+        .find(|&v| bad.refined_vertex_base[v].u > 0.2 && bad.refined_vertex_base[v].v > 0.2)
+        .unwrap_or(0);
+    bad.refined_vertex_base[v].u += 0.3;
+    bad.vertex_base[v] = bad.refined_vertex_base[v];
+    assert!(
+        !param::check(&m, &t, &bad).is_ok(),
+        "a moved parameter passed"
+    );
+    // A crack: a duplicated remesh vertex.
+    let mut bad = r.clone();
+    let tri = bad.mesh.triangles[0];
+    bad.mesh.positions.push(bad.mesh.positions[tri[0] as usize]);
+    bad.mesh_vertex_base
+        .push(bad.mesh_vertex_base[tri[0] as usize]);
+    bad.mesh_vertex_source
+        .push(bad.mesh_vertex_source[tri[0] as usize]);
+    bad.mesh.triangles[0][0] = (bad.mesh.positions.len() - 1) as u32;
+    assert!(
+        !param::check(&m, &t, &bad).is_ok(),
+        "a cracked remesh passed"
+    );
+    // A remesh vertex off the surface.
+    let mut bad = r.clone();
+    let k = bad.mesh.positions.len() - 1;
+    bad.mesh.positions[k] += glam::DVec3::splat(0.01);
+    assert!(
+        !param::check(&m, &t, &bad).is_ok(),
+        "a vertex off the surface passed"
+    );
+}
