@@ -212,13 +212,16 @@ fn cut_params(
         cum[i] = cum[i - 1] + (p[cv[i] as usize] - p[cv[i - 1] as usize]).length();
     }
     let total = cum[last];
+    // By arc length, blended with a tenth of the index so that it strictly
+    // increases even along zero-length segments.
     let frac = |num: f64, den: f64, i: f64, k: f64| -> f64 {
         let t = if den > 0.0 { num / den } else { i / k };
-        if t.is_finite() {
+        let t = if t.is_finite() {
             t.clamp(0.0, 1.0)
         } else {
             i / k
-        }
+        };
+        0.9 * t + 0.1 * (i / k)
     };
     let bad = || internal(a, &format!("cut with tile {b} has a broken end"));
     let mut out = vec![Bp::NONE; n];
@@ -706,12 +709,33 @@ pub(crate) fn build_tile(
         let i1 = if ci + 1 == nc { n } else { corners[ci + 1] };
         let ang = |i: usize| std::f64::consts::TAU * frac(i);
         let (c0, c1) = (DVec2::from_angle(ang(i0)), DVec2::from_angle(ang(i1)));
-        let (f0, f1) = (frac(i0), frac(i1));
+        // On a chord, a vertex goes where the sector's affine map sends its
+        // parameter: the same fraction of the way between the corners' images.
+        let (b0, b1) = (bparam[i0 % n], bparam[i1 % n]);
         for i in i0..i1 {
-            let t = (frac(i) - f0) / (f1 - f0);
             p2[lp[i] as usize] = if on_circle(i) {
                 DVec2::from_angle(ang(i))
+            } else if i == i0 {
+                c0
             } else {
+                let w = bparam[i].w;
+                let f = bparam[i].face;
+                let (wa, wb) = (
+                    express(g.base, b0, f)
+                        .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
+                    express(g.base, b1, f)
+                        .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
+                );
+                let d = [wb[0] - wa[0], wb[1] - wa[1], wb[2] - wa[2]];
+                let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let t =
+                    ((w[0] - wa[0]) * d[0] + (w[1] - wa[1]) * d[1] + (w[2] - wa[2]) * d[2]) / dd;
+                if !(t > 0.0 && t < 1.0) {
+                    return Err(internal(
+                        a,
+                        "a cut vertex not strictly between its side's corners",
+                    ));
+                }
                 c0.lerp(c1, t)
             };
             on_border[lp[i] as usize] = true;
