@@ -28,6 +28,7 @@ mod colors;
 mod connectivity;
 mod ids;
 mod mesh;
+pub mod param;
 mod retriangulate;
 mod rng;
 mod tiling;
