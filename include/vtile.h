@@ -157,7 +157,21 @@ typedef enum vt_status {
      * vertex-based method does not fail so.
      */
     VT_ERR_METHOD_FAILED = 15,
+    /**
+     * What was asked would not fit in memory (a remesh level too high for
+     * `vt_remesh_options.max_bytes` or 32-bit indices); refused before
+     * anything is allocated.
+     */
+    VT_ERR_TOO_LARGE = 16,
 } vt_status;
+
+/**
+ * A parametrization of a result's input over its base mesh and the remesh
+ * with subdivision connectivity: an opaque handle from `vt_remesh`, freed
+ * with `vt_remesh_free`. It does not refer to the `vt_result` it was made
+ * from, which may be freed first.
+ */
+typedef struct vt_remesh vt_remesh;
 
 /**
  * The result of `vt_tile`: an opaque handle, freed with `vt_result_free`.
@@ -334,6 +348,95 @@ typedef struct vt_run_stats {
      */
     double ms_retriangulate;
 } vt_run_stats;
+
+/**
+ * Options of `vt_remesh`. Get the defaults from `vt_remesh_options_default`.
+ */
+typedef struct vt_remesh_options {
+    /**
+     * Subdivision level j: the remesh is the base mesh subdivided 1-to-4 j
+     * times (F_base * 4^j triangles); 0 gives the base mesh itself. Default: 3.
+     */
+    uint32_t level;
+    /**
+     * A level whose remesh would need more than this many bytes is refused
+     * with `VT_ERR_TOO_LARGE` before anything is allocated. Default: 4 GiB.
+     */
+    uint64_t max_bytes;
+    /**
+     * 1: compute the distances, the stretch and the angles of
+     * `vt_remesh_measures`; 0: only the count of flipped parameter
+     * triangles. Default: 1.
+     */
+    uint32_t measure;
+} vt_remesh_options;
+
+/**
+ * A point on the base mesh: base triangle `face` = (B0, B1, B2) and the
+ * point (1 - u - v) B0 + u B1 + v B2; `face` is `VT_NO_INDEX` for an input
+ * vertex in no triangle.
+ */
+typedef struct vt_base_point {
+    /**
+     * Base triangle.
+     */
+    uint32_t face;
+    /**
+     * Barycentric coordinate of its second corner.
+     */
+    double u;
+    /**
+     * Barycentric coordinate of its third corner.
+     */
+    double v;
+} vt_base_point;
+
+/**
+ * Quality measures of a remesh (`vt_remesh_measures`). Distances are
+ * relative to the input's bounding-box diagonal.
+ */
+typedef struct vt_remesh_measures {
+    /**
+     * Parameter triangles with zero or negative area: always 0.
+     */
+    uint64_t flipped;
+    /**
+     * Largest distance from the remesh to the input and back (Hausdorff).
+     */
+    double hausdorff;
+    /**
+     * Root mean square of the two directions' distances.
+     */
+    double rms;
+    /**
+     * Largest distance from the remesh to the input.
+     */
+    double max_remesh_to_input;
+    /**
+     * RMS distance from the remesh to the input.
+     */
+    double rms_remesh_to_input;
+    /**
+     * Largest distance from the input to the remesh.
+     */
+    double max_input_to_remesh;
+    /**
+     * RMS distance from the input to the remesh.
+     */
+    double rms_input_to_remesh;
+    /**
+     * L2 stretch of the parametrization (Sander et al. 2001; 1 is isometric).
+     */
+    double l2_stretch;
+    /**
+     * Share of remesh triangles with a minimum angle below 10 degrees.
+     */
+    double min_angle_below_10;
+    /**
+     * Milliseconds spent parametrizing, remeshing and measuring.
+     */
+    double milliseconds;
+} vt_remesh_measures;
 
 #ifdef __cplusplus
 extern "C" {
@@ -671,6 +774,114 @@ enum vt_status vt_result_run_stats(const struct vt_result *result,
  */
 enum vt_status vt_result_verify(const struct vt_result *result,
                                 double cut_ratio);
+
+/**
+ * The default remesh options, by value.
+ */
+struct vt_remesh_options vt_remesh_options_default(void);
+
+/**
+ * Parametrizes the input of `result` over its Delaunay base mesh (every
+ * input vertex gets a base triangle and barycentric coordinates, fold-free)
+ * and remeshes it: the base mesh subdivided `opts->level` times, every
+ * vertex on the input surface, with the input's topology.
+ *
+ * - `result`: a result of the vertex-based method (`VT_ERR_UNSUPPORTED` for
+ *   the face-based one).
+ * - `opts`: the options, or NULL for `vt_remesh_options_default()`.
+ * - `out`: receives a new `vt_remesh` on `VT_OK` (free it with
+ *   `vt_remesh_free`); left untouched on failure.
+ *
+ * A level whose remesh would not fit (`max_bytes`, or 32-bit indices) gives
+ * `VT_ERR_TOO_LARGE` before anything is allocated.
+ *
+ * # Safety
+ * `result` is NULL or a live handle; `opts` is NULL or readable; `out` is
+ * NULL or writable.
+ */
+enum vt_status vt_remesh(const struct vt_result *result,
+                         const struct vt_remesh_options *opts,
+                         struct vt_remesh **out);
+
+/**
+ * Frees a remesh; NULL is a no-op.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle from `vt_remesh`, freed only once.
+ */
+void vt_remesh_free(struct vt_remesh *remesh);
+
+/**
+ * The remesh's number of vertices; 0 for NULL.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle.
+ */
+size_t vt_remesh_vertex_count(const struct vt_remesh *remesh);
+
+/**
+ * The remesh's number of triangles (F_base * 4^level); 0 for NULL.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle.
+ */
+size_t vt_remesh_triangle_count(const struct vt_remesh *remesh);
+
+/**
+ * Copies the remesh's positions (3 * `vt_remesh_vertex_count` doubles: the
+ * base vertices first, at the seeds, then the points inside base edges, then
+ * those inside base triangles; every one on an input triangle) into `out`.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_remesh_positions(const struct vt_remesh *remesh,
+                                   double *out,
+                                   size_t out_len);
+
+/**
+ * Copies the remesh's triangles (3 * `vt_remesh_triangle_count` indices;
+ * 4^level per base triangle, in base triangle order, oriented like it) into
+ * `out`.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_remesh_indices(const struct vt_remesh *remesh,
+                                 uint32_t *out,
+                                 size_t out_len);
+
+/**
+ * Copies the parametrization: the place on the base mesh of every input
+ * vertex (`vt_result_vertex_count` points), continuous across base edges and
+ * vertices, bijective) into `out`.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_remesh_input_base_points(const struct vt_remesh *remesh,
+                                           struct vt_base_point *out,
+                                           size_t out_len);
+
+/**
+ * Copies the place on the base mesh of every remesh vertex
+ * (`vt_remesh_vertex_count` points) into `out`.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+ */
+enum vt_status vt_remesh_base_points(const struct vt_remesh *remesh,
+                                     struct vt_base_point *out,
+                                     size_t out_len);
+
+/**
+ * Writes the remesh's measures into `out`.
+ *
+ * # Safety
+ * `remesh` is NULL or a live handle; `out` is NULL or writable.
+ */
+enum vt_status vt_remesh_measures(const struct vt_remesh *remesh,
+                                  struct vt_remesh_measures *out);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -98,6 +98,10 @@ pub enum vt_status {
     /// failure (condition (3) at a vertex whose faces are all seeds); the
     /// vertex-based method does not fail so.
     VT_ERR_METHOD_FAILED = 15,
+    /// What was asked would not fit in memory (a remesh level too high for
+    /// `vt_remesh_options.max_bytes` or 32-bit indices); refused before
+    /// anything is allocated.
+    VT_ERR_TOO_LARGE = 16,
 }
 
 /// Which tiling algorithm `vt_tile` runs.
@@ -323,7 +327,7 @@ unsafe fn result_ref<'a>(result: *const vt_result) -> Result<&'a vt_result, Fail
 
 fn status_text(status: u32) -> &'static CStr {
     use vt_status::*;
-    const TABLE: [(vt_status, &CStr); 16] = [
+    const TABLE: [(vt_status, &CStr); 17] = [
         (VT_OK, c"success"),
         (VT_ERR_NULL_ARGUMENT, c"a required pointer argument is NULL"),
         (VT_ERR_INVALID_ARGUMENT, c"an argument is out of its range"),
@@ -338,7 +342,7 @@ fn status_text(status: u32) -> &'static CStr {
         ),
         (
             VT_ERR_NON_FINITE_COORDINATE,
-            c"a vertex has a NaN or infinite coordinate",
+            c"a vertex has a NaN, infinite or too large coordinate",
         ),
         (
             VT_ERR_REPEATED_INDEX,
@@ -367,6 +371,7 @@ fn status_text(status: u32) -> &'static CStr {
             c"the result failed verification",
         ),
         (VT_ERR_METHOD_FAILED, c"the method cannot tile this mesh"),
+        (VT_ERR_TOO_LARGE, c"what was asked would not fit in memory"),
     ];
     TABLE
         .iter()
@@ -1376,6 +1381,362 @@ pub unsafe extern "C" fn vt_result_verify(result: *const vt_result, cut_ratio: f
     })
 }
 
+// ---------------------------------------------------------------------------
+// Parametrization and remeshing.
+
+/// Options of `vt_remesh`. Get the defaults from `vt_remesh_options_default`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct vt_remesh_options {
+    /// Subdivision level j: the remesh is the base mesh subdivided 1-to-4 j
+    /// times (F_base * 4^j triangles); 0 gives the base mesh itself. Default: 3.
+    pub level: u32,
+    /// A level whose remesh would need more than this many bytes is refused
+    /// with `VT_ERR_TOO_LARGE` before anything is allocated. Default: 4 GiB.
+    pub max_bytes: u64,
+    /// 1: compute the distances, the stretch and the angles of
+    /// `vt_remesh_measures`; 0: only the count of flipped parameter
+    /// triangles. Default: 1.
+    pub measure: u32,
+}
+
+/// Quality measures of a remesh (`vt_remesh_measures`). Distances are
+/// relative to the input's bounding-box diagonal.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct vt_remesh_measures {
+    /// Parameter triangles with zero or negative area: always 0.
+    pub flipped: u64,
+    /// Largest distance from the remesh to the input and back (Hausdorff).
+    pub hausdorff: f64,
+    /// Root mean square of the two directions' distances.
+    pub rms: f64,
+    /// Largest distance from the remesh to the input.
+    pub max_remesh_to_input: f64,
+    /// RMS distance from the remesh to the input.
+    pub rms_remesh_to_input: f64,
+    /// Largest distance from the input to the remesh.
+    pub max_input_to_remesh: f64,
+    /// RMS distance from the input to the remesh.
+    pub rms_input_to_remesh: f64,
+    /// L2 stretch of the parametrization (Sander et al. 2001; 1 is isometric).
+    pub l2_stretch: f64,
+    /// Share of remesh triangles with a minimum angle below 10 degrees.
+    pub min_angle_below_10: f64,
+    /// Milliseconds spent parametrizing, remeshing and measuring.
+    pub milliseconds: f64,
+}
+
+/// A parametrization of a result's input over its base mesh and the remesh
+/// with subdivision connectivity: an opaque handle from `vt_remesh`, freed
+/// with `vt_remesh_free`. It does not refer to the `vt_result` it was made
+/// from, which may be freed first.
+pub struct vt_remesh {
+    remesh: vtile_core::param::Remesh,
+}
+
+/// The default remesh options, by value.
+#[no_mangle]
+pub extern "C" fn vt_remesh_options_default() -> vt_remesh_options {
+    let o = vtile_core::param::RemeshOptions::default();
+    vt_remesh_options {
+        level: o.level,
+        max_bytes: o.max_bytes,
+        measure: o.measure as u32,
+    }
+}
+
+fn remesh_status(e: &vtile_core::param::RemeshError) -> vt_status {
+    use vtile_core::param::RemeshError as E;
+    match e {
+        E::InvalidMesh(m) => mesh_status(m),
+        E::InvalidTiling(_) => vt_status::VT_ERR_VERIFICATION_FAILED,
+        E::Unsupported(_) => vt_status::VT_ERR_UNSUPPORTED,
+        E::TooLarge { .. } | E::OutOfMemory(_) => vt_status::VT_ERR_TOO_LARGE,
+        E::Internal(_) => vt_status::VT_ERR_INTERNAL,
+    }
+}
+
+/// Parametrizes the input of `result` over its Delaunay base mesh (every
+/// input vertex gets a base triangle and barycentric coordinates, fold-free)
+/// and remeshes it: the base mesh subdivided `opts->level` times, every
+/// vertex on the input surface, with the input's topology.
+///
+/// - `result`: a result of the vertex-based method (`VT_ERR_UNSUPPORTED` for
+///   the face-based one).
+/// - `opts`: the options, or NULL for `vt_remesh_options_default()`.
+/// - `out`: receives a new `vt_remesh` on `VT_OK` (free it with
+///   `vt_remesh_free`); left untouched on failure.
+///
+/// A level whose remesh would not fit (`max_bytes`, or 32-bit indices) gives
+/// `VT_ERR_TOO_LARGE` before anything is allocated.
+///
+/// # Safety
+/// `result` is NULL or a live handle; `opts` is NULL or readable; `out` is
+/// NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh(
+    result: *const vt_result,
+    opts: *const vt_remesh_options,
+    out: *mut *mut vt_remesh,
+) -> vt_status {
+    boundary("vt_remesh", || {
+        // SAFETY: the caller's contract is `result_ref`'s.
+        let r = unsafe { result_ref(result) }?;
+        require(out, "out")?;
+        let o = if opts.is_null() {
+            vt_remesh_options_default()
+        } else {
+            // SAFETY: not NULL and readable by the caller's contract; read
+            // unaligned, all fields plain integers.
+            unsafe { opts.read_unaligned() }
+        };
+        if o.measure > 1 {
+            return fail(
+                vt_status::VT_ERR_INVALID_ARGUMENT,
+                format!("options measure is {}; expected 0 or 1", o.measure),
+            );
+        }
+        let options = vtile_core::param::RemeshOptions::default()
+            .with_level(o.level)
+            .with_max_bytes(o.max_bytes)
+            .with_measure(o.measure == 1);
+        let remesh = vtile_core::param::remesh(&r.input, &r.tiling, &options)
+            .map_err(|e| (remesh_status(&e), e.to_string()))?;
+        let handle = Box::into_raw(Box::new(vt_remesh { remesh }));
+        // SAFETY: `out` is not NULL and writable by the caller's contract.
+        unsafe { out.write_unaligned(handle) };
+        Ok(())
+    })
+}
+
+/// Frees a remesh; NULL is a no-op.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle from `vt_remesh`, freed only once.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_free(remesh: *mut vt_remesh) {
+    boundary_or((), || {
+        if !remesh.is_null() {
+            // SAFETY: a live handle is a `Box<vt_remesh>` from `Box::into_raw`,
+            // freed only once by the caller's contract.
+            drop(unsafe { Box::from_raw(remesh) });
+        }
+    })
+}
+
+/// The remesh behind `remesh`, or `VT_ERR_NULL_ARGUMENT`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle from `vt_remesh`.
+unsafe fn remesh_ref<'a>(
+    remesh: *const vt_remesh,
+) -> Result<&'a vtile_core::param::Remesh, Failure> {
+    require(remesh, "remesh")?;
+    // SAFETY: not NULL, and by the caller's contract a live handle.
+    Ok(unsafe { &(*remesh).remesh })
+}
+
+/// A copy-out getter of a remesh.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+unsafe fn remesh_getter<'a, T, I: Iterator<Item = T>>(
+    function: &str,
+    remesh: *const vt_remesh,
+    out: *mut T,
+    out_len: usize,
+    what: &str,
+    items: impl FnOnce(&'a vtile_core::param::Remesh) -> (usize, I),
+) -> vt_status {
+    boundary(function, || {
+        // SAFETY: the caller's contract is `remesh_ref`'s.
+        let r: &'a vtile_core::param::Remesh = unsafe { remesh_ref(remesh) }?;
+        let (need, items) = items(r);
+        // SAFETY: the caller's contract is `copy_out`'s.
+        unsafe { copy_out(items, need, out, out_len, what) }
+    })
+}
+
+/// The remesh's number of vertices; 0 for NULL.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_vertex_count(remesh: *const vt_remesh) -> usize {
+    // SAFETY: the caller's contract is `remesh_ref`'s.
+    boundary_or(0, || {
+        unsafe { remesh_ref(remesh) }.map_or(0, |r| r.mesh.positions.len())
+    })
+}
+
+/// The remesh's number of triangles (F_base * 4^level); 0 for NULL.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_triangle_count(remesh: *const vt_remesh) -> usize {
+    // SAFETY: the caller's contract is `remesh_ref`'s.
+    boundary_or(0, || {
+        unsafe { remesh_ref(remesh) }.map_or(0, |r| r.mesh.triangles.len())
+    })
+}
+
+/// Copies the remesh's positions (3 * `vt_remesh_vertex_count` doubles: the
+/// base vertices first, at the seeds, then the points inside base edges, then
+/// those inside base triangles; every one on an input triangle) into `out`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_positions(
+    remesh: *const vt_remesh,
+    out: *mut f64,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `remesh_getter`'s.
+    unsafe {
+        remesh_getter(
+            "vt_remesh_positions",
+            remesh,
+            out,
+            out_len,
+            "the remesh positions",
+            |r| xyz(&r.mesh.positions),
+        )
+    }
+}
+
+/// Copies the remesh's triangles (3 * `vt_remesh_triangle_count` indices;
+/// 4^level per base triangle, in base triangle order, oriented like it) into
+/// `out`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_indices(
+    remesh: *const vt_remesh,
+    out: *mut u32,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `remesh_getter`'s.
+    unsafe {
+        remesh_getter(
+            "vt_remesh_indices",
+            remesh,
+            out,
+            out_len,
+            "the remesh indices",
+            |r| flat(&r.mesh.triangles),
+        )
+    }
+}
+
+/// A point on the base mesh: base triangle `face` = (B0, B1, B2) and the
+/// point (1 - u - v) B0 + u B1 + v B2; `face` is `VT_NO_INDEX` for an input
+/// vertex in no triangle.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct vt_base_point {
+    /// Base triangle.
+    pub face: u32,
+    /// Barycentric coordinate of its second corner.
+    pub u: f64,
+    /// Barycentric coordinate of its third corner.
+    pub v: f64,
+}
+
+fn base_points(
+    points: &[vtile_core::param::BasePoint],
+) -> (usize, impl Iterator<Item = vt_base_point> + '_) {
+    all(points.iter().map(|p| vt_base_point {
+        face: p.face,
+        u: p.u,
+        v: p.v,
+    }))
+}
+
+/// Copies the parametrization: the place on the base mesh of every input
+/// vertex (`vt_result_vertex_count` points), continuous across base edges and
+/// vertices, bijective) into `out`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_input_base_points(
+    remesh: *const vt_remesh,
+    out: *mut vt_base_point,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `remesh_getter`'s.
+    unsafe {
+        remesh_getter(
+            "vt_remesh_input_base_points",
+            remesh,
+            out,
+            out_len,
+            "the input vertices' base points",
+            |r| base_points(&r.vertex_base),
+        )
+    }
+}
+
+/// Copies the place on the base mesh of every remesh vertex
+/// (`vt_remesh_vertex_count` points) into `out`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_base_points(
+    remesh: *const vt_remesh,
+    out: *mut vt_base_point,
+    out_len: usize,
+) -> vt_status {
+    // SAFETY: the caller's contract is `remesh_getter`'s.
+    unsafe {
+        remesh_getter(
+            "vt_remesh_base_points",
+            remesh,
+            out,
+            out_len,
+            "the remesh vertices' base points",
+            |r| base_points(&r.mesh_vertex_base),
+        )
+    }
+}
+
+/// Writes the remesh's measures into `out`.
+///
+/// # Safety
+/// `remesh` is NULL or a live handle; `out` is NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn vt_remesh_measures(
+    remesh: *const vt_remesh,
+    out: *mut vt_remesh_measures,
+) -> vt_status {
+    boundary("vt_remesh_measures", || {
+        // SAFETY: the caller's contract is `remesh_ref`'s.
+        let r = unsafe { remesh_ref(remesh) }?;
+        require(out, "out")?;
+        let m = &r.measures;
+        let c = vt_remesh_measures {
+            flipped: m.flipped as u64,
+            hausdorff: m.hausdorff,
+            rms: m.rms,
+            max_remesh_to_input: m.max_remesh_to_input,
+            rms_remesh_to_input: m.rms_remesh_to_input,
+            max_input_to_remesh: m.max_input_to_remesh,
+            rms_input_to_remesh: m.rms_input_to_remesh,
+            l2_stretch: m.l2_stretch,
+            min_angle_below_10: m.min_angle_below_10,
+            milliseconds: m.milliseconds,
+        };
+        // SAFETY: `out` is not NULL and writable by the caller's contract.
+        unsafe { out.write_unaligned(c) };
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1417,13 +1778,13 @@ mod tests {
 
     #[test]
     fn every_status_has_a_text() {
-        let texts: Vec<&CStr> = (0..=15).map(status_text).collect();
+        let texts: Vec<&CStr> = (0..=16).map(status_text).collect();
         assert!(texts.iter().all(|t| *t != c"unknown status"));
         let mut sorted = texts.clone();
         sorted.sort();
         sorted.dedup();
         assert_eq!(sorted.len(), texts.len(), "texts are distinct");
-        assert_eq!(status_text(16), c"unknown status");
+        assert_eq!(status_text(17), c"unknown status");
         assert_eq!(status_text(u32::MAX), c"unknown status");
     }
 

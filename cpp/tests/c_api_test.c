@@ -303,9 +303,9 @@ static void test_status_strings(void) {
     int s;
     const char *unknown = vt_status_str(9999);
     CHECK(unknown != NULL && strcmp(unknown, "unknown status") == 0);
-    CHECK(strcmp(vt_status_str(VT_ERR_METHOD_FAILED + 1), "unknown status") == 0);
+    CHECK(strcmp(vt_status_str(VT_ERR_TOO_LARGE + 1), "unknown status") == 0);
     CHECK(strcmp(vt_status_str(UINT32_MAX), "unknown status") == 0);
-    for (s = VT_OK; s <= VT_ERR_METHOD_FAILED; ++s) {
+    for (s = VT_OK; s <= VT_ERR_TOO_LARGE; ++s) {
         const char *text = vt_status_str((uint32_t)s);
         int t;
         CHECK(text != NULL && text[0] != '\0');
@@ -320,6 +320,7 @@ static void test_status_strings(void) {
     CHECK(VT_ERR_NON_MANIFOLD_VERTEX == 10 && VT_ERR_UNSUPPORTED == 11);
     CHECK(VT_ERR_INTERNAL == 12 && VT_ERR_PANIC == 13);
     CHECK(VT_ERR_VERIFICATION_FAILED == 14 && VT_ERR_METHOD_FAILED == 15);
+    CHECK(VT_ERR_TOO_LARGE == 16);
 }
 
 static void test_version_and_defaults(void) {
@@ -906,9 +907,94 @@ static void test_open_grid(void) {
     mesh_free(&m);
 }
 
+/* The parametrization and remesh over the base mesh: counts, every vertex
+   placed, no fold, clear errors. */
+static void test_remesh(void) {
+    mesh m = make_torus(40, 20, 1.0, 0.4);
+    size_t nv = m.vertex_count, ni = 3 * m.triangle_count, i;
+    vt_result *r = NULL, *rf = NULL;
+    vt_remesh *rm = NULL;
+    vt_remesh_options ro = vt_remesh_options_default();
+    vt_remesh_measures mm;
+    vt_options face = vt_options_default();
+    size_t base_triangles, rv, rt;
+    double *pos;
+    uint32_t *idx;
+    vt_base_point *bp, *inb;
+
+    CHECK(ro.level == 3 && ro.measure == 1 && ro.max_bytes > 0);
+    CHECK_STATUS(vt_tile(NULL, m.positions, nv, 0, m.indices, ni, NULL, NULL, &r), VT_OK);
+    base_triangles = vt_result_base_triangle_count(r);
+    ro.level = 2;
+    CHECK_STATUS(vt_remesh(NULL, &ro, &rm), VT_ERR_NULL_ARGUMENT);
+    CHECK_STATUS(vt_remesh(r, &ro, NULL), VT_ERR_NULL_ARGUMENT);
+    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_OK);
+    CHECK(rm != NULL);
+    rv = vt_remesh_vertex_count(rm);
+    rt = vt_remesh_triangle_count(rm);
+    CHECK(rt == base_triangles * 16);
+    CHECK(rv == rt / 2); /* a closed torus: V - E + F = 0, E = 3F/2 */
+    pos = malloc(3 * rv * sizeof *pos);
+    idx = malloc(3 * rt * sizeof *idx);
+    bp = malloc(rv * sizeof *bp);
+    inb = malloc(nv * sizeof *inb);
+    CHECK_STATUS(vt_remesh_positions(rm, pos, 3 * rv - 1), VT_ERR_BUFFER_TOO_SMALL);
+    CHECK_STATUS(vt_remesh_positions(rm, pos, 3 * rv), VT_OK);
+    CHECK_STATUS(vt_remesh_indices(rm, idx, 3 * rt), VT_OK);
+    CHECK_STATUS(vt_remesh_base_points(rm, bp, rv), VT_OK);
+    CHECK_STATUS(vt_remesh_input_base_points(rm, inb, nv), VT_OK);
+    for (i = 0; i < 3 * rv; ++i) {
+        CHECK(isfinite(pos[i]) && fabs(pos[i]) < 2.0);
+    }
+    for (i = 0; i < 3 * rt; ++i) {
+        CHECK(idx[i] < rv);
+    }
+    for (i = 0; i < rv; ++i) {
+        CHECK(bp[i].face < base_triangles && bp[i].u >= 0 && bp[i].v >= 0 &&
+              bp[i].u + bp[i].v <= 1.0 + 1e-12);
+    }
+    for (i = 0; i < nv; ++i) {
+        CHECK(inb[i].face < base_triangles && inb[i].u >= 0 && inb[i].v >= 0 &&
+              inb[i].u + inb[i].v <= 1.0 + 1e-12);
+    }
+    CHECK_STATUS(vt_remesh_measures(rm, &mm), VT_OK);
+    CHECK(mm.flipped == 0);
+    CHECK(mm.rms > 0 && mm.rms < 0.05 && mm.hausdorff >= mm.rms);
+    CHECK(mm.l2_stretch >= 1.0 - 1e-9);
+    vt_remesh_free(rm);
+    vt_remesh_free(NULL);
+    CHECK(vt_remesh_vertex_count(NULL) == 0);
+
+    /* A level that would not fit is refused before allocating. */
+    ro.level = 20;
+    rm = NULL;
+    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_ERR_TOO_LARGE);
+    CHECK(rm == NULL);
+    CHECK_MESSAGE("vt_remesh: remesh level 20 is too large");
+    ro.level = 1;
+    ro.measure = 7;
+    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_ERR_INVALID_ARGUMENT);
+
+    /* The face-based tiling has no parametrization. */
+    face.method = VT_METHOD_FACE;
+    if (vt_tile(&face, m.positions, nv, 0, m.indices, ni, NULL, NULL, &rf) == VT_OK) {
+        CHECK_STATUS(vt_remesh(rf, NULL, &rm), VT_ERR_UNSUPPORTED);
+        CHECK(rm == NULL);
+    }
+
+    free(pos);
+    free(idx);
+    free(bp);
+    free(inb);
+    vt_result_free(rf);
+    vt_result_free(r);
+    mesh_free(&m);
+}
+
 static void section_tiling(void) {
     test_torus();
     test_open_grid();
+    test_remesh();
 }
 
 /* ------------------------------------------------------------------------ */
