@@ -9,19 +9,24 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use vtile::param::{Remesh, RemeshOptions};
 use vtile::{Error, Method, Options, TriMesh};
 use vtile_cli::meshio::{self, read_mesh, write_ply, PlyOut};
 use vtile_cli::report;
 use vtile_shapes as shapes;
 
 const USAGE: &str = "\
-usage: vtile [INPUT] [-o OUTDIR] [--tiles N] [--seed S] [--cut-ratio R] [--method vertex|face] [--f32] [--ascii] [--quiet] [--] [INPUT]
+usage: vtile [INPUT] [-o OUTDIR] [--tiles N] [--seed S] [--cut-ratio R] [--method vertex|face] [--remesh-level J] [--f32] [--ascii] [--quiet] [--] [INPUT]
 
 Tiles a triangle mesh (PLY, OBJ, OFF or STL) into Voronoi tiles grown from
 vertices, and writes into OUTDIR (default ./vtile-out):
   tiles.ply           the input, vertex property `tile` and vertex colours
   retriangulated.ply  the input split along tile borders, face property `tile`
   base.ply            the Delaunay base mesh, vertex property `seed`
+  remesh.ply          with --remesh-level J > 0: the base mesh subdivided J
+                      times, every vertex on the input, vertex properties
+                      `base_face`, `base_u`, `base_v` (its place on the base
+                      mesh); tiles.ply then has them too, for every input vertex
   report.json         statistics and the verification result
 With no INPUT, runs on a built-in demo mesh (genus 3, one boundary loop).
 Each output is written atomically; the four files of an earlier run in OUTDIR
@@ -36,6 +41,9 @@ options:
   --method M          vertex (default) or face (Eck et al.'s face-based tiling:
                       tiles are sets of faces; tiles.ply then has a face
                       property `tile`, base.ply's `seed` is a face index)
+  --remesh-level J    parametrize the input over the base mesh (fold-free) and
+                      remesh it with subdivision connectivity at level J
+                      (default 0: no remesh; the vertex-based method only)
   --f32               round every coordinate to 32-bit float first, as MeshLab,
                       OpenMesh and the C API's vt_tile do: the same tiling
                       as theirs for the same file and seed
@@ -52,6 +60,8 @@ struct Args {
     ascii: bool,
     quiet: bool,
     f32: bool,
+    /// `--remesh-level J`: 0, no remesh.
+    remesh_level: u32,
 }
 
 enum Parsed {
@@ -72,6 +82,7 @@ fn parse_args() -> Parsed {
         ascii: false,
         quiet: false,
         f32: false,
+        remesh_level: 0,
     };
     let mut it = std::env::args_os().skip(1);
     let mut options_done = false;
@@ -139,6 +150,7 @@ fn parse_args() -> Parsed {
             },
             "--ascii" => a.ascii = true,
             "--f32" => a.f32 = true,
+            "--remesh-level" => a.remesh_level = num!("--remesh-level", u32),
             "--quiet" | "-q" => a.quiet = true,
             _ if s.starts_with('-') && s.len() > 1 => {
                 return usage_error(&format!("unknown option {s}"))
@@ -203,7 +215,13 @@ fn main() -> ExitCode {
 }
 
 /// The files a run writes into the output folder.
-const OUTPUTS: [&str; 4] = ["tiles.ply", "retriangulated.ply", "base.ply", "report.json"];
+const OUTPUTS: [&str; 5] = [
+    "tiles.ply",
+    "retriangulated.ply",
+    "base.ply",
+    "remesh.ply",
+    "report.json",
+];
 
 /// The output that would replace `input`, if any: same canonical path, or
 /// the same file (a hard link, a symbolic link to it).
@@ -346,8 +364,17 @@ fn run(args: &Args) -> ExitCode {
         warnings.push(w);
     }
 
+    let remesh = if args.remesh_level > 0 && verdict.is_ok() {
+        match remesh_checked(&name, &mesh, &tiling, args.remesh_level) {
+            Ok(r) => Some(r),
+            Err(code) => return code,
+        }
+    } else {
+        None
+    };
+
     let t_write = Instant::now();
-    if let Err(e) = write_outputs(args, &mesh, &tiling) {
+    if let Err(e) = write_outputs(args, &mesh, &tiling, remesh.as_ref()) {
         eprintln!("vtile: {e}");
         let _ = remove_old_outputs(&args.out);
         return ExitCode::from(4);
@@ -364,6 +391,7 @@ fn run(args: &Args) -> ExitCode {
         warnings: &warnings,
         tiling: &tiling,
         verdict: &verdict,
+        remesh: remesh.as_ref(),
         ms_read,
         ms_verify,
         ms_write,
@@ -380,31 +408,107 @@ fn run(args: &Args) -> ExitCode {
     }
     if !args.quiet {
         let s = &tiling.stats;
+        let remeshed = remesh.as_ref().map_or_else(String::new, |r| {
+            format!(
+                "; remesh level {}: {} triangles, RMS distance {:.2e} of the diagonal, checked",
+                r.level,
+                r.mesh.triangles.len(),
+                r.measures.rms
+            )
+        });
         println!(
-            "vtile: {name}: {} vertices, {} triangles -> {} tiles ({} restarts, {} condition (5) failures left), verified; wrote {} in {:.0} ms",
+            "vtile: {name}: {} vertices, {} triangles -> {} tiles ({} restarts, {} left), verified{remeshed}; wrote {} in {:.0} ms",
             mesh.positions.len(),
             mesh.triangles.len(),
             s.tiles,
             s.restarts,
-            s.cut_ratio_violations,
+            if s.cut_ratio_violations == 1 {
+                "1 condition (5) failure".to_string()
+            } else {
+                format!("{} condition (5) failures", s.cut_ratio_violations)
+            },
             args.out.display(),
             ms_read + s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate + ms_verify + ms_write
+                + remesh.as_ref().map_or(0.0, |r| r.measures.milliseconds)
         );
     }
     ExitCode::SUCCESS
 }
 
-fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), meshio::IoError> {
+/// The remesh at `level`, checked from its outputs alone; on failure the
+/// message is printed and the exit code returned: 2 for a level too large or
+/// a method without parametrization, 1 for a remesh the checker rejects.
+fn remesh_checked(
+    name: &str,
+    mesh: &TriMesh,
+    tiling: &vtile::Tiling,
+    level: u32,
+) -> Result<Remesh, ExitCode> {
+    use vtile::param::RemeshError as E;
+    let options = RemeshOptions::default().with_level(level);
+    let r = vtile::param::remesh(mesh, tiling, &options).map_err(|e| {
+        eprintln!("vtile: {name}: --remesh-level {level}: {e}");
+        ExitCode::from(match e {
+            E::TooLarge { .. } | E::OutOfMemory(_) | E::Unsupported(_) => 2,
+            E::InvalidMesh(_) => 3,
+            E::InvalidTiling(_) | E::Internal(_) => 1,
+        })
+    })?;
+    let check = vtile::param::check(mesh, tiling, &r);
+    if !check.is_ok() {
+        eprintln!("vtile: {name}: the remesh fails its check (a bug in vtile): {check}");
+        return Err(ExitCode::from(1));
+    }
+    Ok(r)
+}
+
+/// The place on the base mesh of each point, as the three PLY properties
+/// `base_face` (-1 for none), `base_u`, `base_v`.
+fn base_point_columns(points: &[vtile::param::BasePoint]) -> (Vec<i32>, Vec<f32>, Vec<f32>) {
+    let face = points
+        .iter()
+        .map(|p| {
+            if p.face == u32::MAX {
+                -1
+            } else {
+                p.face as i32
+            }
+        })
+        .collect();
+    let u = points.iter().map(|p| p.u as f32).collect();
+    let v = points.iter().map(|p| p.v as f32).collect();
+    (face, u, v)
+}
+
+fn write_outputs(
+    args: &Args,
+    mesh: &TriMesh,
+    t: &vtile::Tiling,
+    remesh: Option<&Remesh>,
+) -> Result<(), meshio::IoError> {
     std::fs::create_dir_all(&args.out).map_err(|source| meshio::IoError::Io {
         path: args.out.clone(),
         source,
     })?;
     let tile_color = vtile::tile_colors(t);
-    let vtile_ids: Vec<i32> = t
-        .vertex_tile
-        .iter()
-        .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
-        .collect();
+    // Tile ids as PLY ints (-1: no tile) and their display colours.
+    let ids = |tiles: &[vtile::TileId]| -> Vec<i32> {
+        tiles
+            .iter()
+            .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
+            .collect()
+    };
+    let colors = |tiles: &[vtile::TileId]| -> Vec<[u8; 3]> {
+        tiles
+            .iter()
+            .map(|x| {
+                tile_color
+                    .get(x.idx())
+                    .copied()
+                    .unwrap_or(vtile::NO_TILE_COLOR)
+            })
+            .collect()
+    };
     let comment = format!(
         "vtile {} seed {} cut_ratio {}",
         vtile::VERSION,
@@ -413,38 +517,22 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
     );
     // Vertex-based tiles are sets of vertices, face-based ones sets of faces.
     let face_based = t.method == Method::FaceBased;
-    let vcolor: Vec<[u8; 3]> = t
-        .vertex_tile
-        .iter()
-        .map(|x| {
-            if x.is_valid() {
-                tile_color[x.idx()]
-            } else {
-                vtile::NO_TILE_COLOR
-            }
-        })
-        .collect();
-    let in_ftile: Vec<i32> = t
-        .face_tile
-        .iter()
-        .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
-        .collect();
-    let in_fcolor: Vec<[u8; 3]> = t
-        .face_tile
-        .iter()
-        .map(|x| {
-            if x.is_valid() {
-                tile_color[x.idx()]
-            } else {
-                vtile::NO_TILE_COLOR
-            }
-        })
-        .collect();
+    let (vtile_ids, vcolor) = (ids(&t.vertex_tile), colors(&t.vertex_tile));
+    let (in_ftile, in_fcolor) = (ids(&t.face_tile), colors(&t.face_tile));
+    // With a remesh, every input vertex's place on the base mesh.
+    let (in_face, in_u, in_v) = base_point_columns(remesh.map_or(&[], |r| &r.vertex_base[..]));
+    let mut tiles_int = vec![("tile", &vtile_ids[..])];
+    let mut tiles_float = vec![];
+    if remesh.is_some() {
+        tiles_int.push(("base_face", &in_face[..]));
+        tiles_float = vec![("base_u", &in_u[..]), ("base_v", &in_v[..])];
+    }
     write_ply(
         &args.out.join("tiles.ply"),
         &PlyOut {
             positions: &mesh.positions,
-            vertex_int: vec![("tile", &vtile_ids)],
+            vertex_int: tiles_int,
+            vertex_float: tiles_float,
             vertex_color: if face_based { None } else { Some(&vcolor) },
             triangles: &mesh.triangles,
             face_int: if face_based {
@@ -457,21 +545,33 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
         },
         args.ascii,
     )?;
-    let ftile: Vec<i32> = t
-        .retriangulated_face_tile
-        .iter()
-        .map(|x| x.0 as i32)
-        .collect();
-    let fcolor: Vec<[u8; 3]> = t
-        .retriangulated_face_tile
-        .iter()
-        .map(|x| tile_color[x.idx()])
-        .collect();
+    if let Some(r) = remesh {
+        let (face, u, v) = base_point_columns(&r.mesh_vertex_base);
+        write_ply(
+            &args.out.join("remesh.ply"),
+            &PlyOut {
+                positions: &r.mesh.positions,
+                vertex_int: vec![("base_face", &face)],
+                vertex_float: vec![("base_u", &u), ("base_v", &v)],
+                vertex_color: None,
+                triangles: &r.mesh.triangles,
+                face_int: vec![],
+                face_color: None,
+                comments: vec![format!("{comment} remesh_level {}", r.level)],
+            },
+            args.ascii,
+        )?;
+    }
+    let (ftile, fcolor) = (
+        ids(&t.retriangulated_face_tile),
+        colors(&t.retriangulated_face_tile),
+    );
     write_ply(
         &args.out.join("retriangulated.ply"),
         &PlyOut {
             positions: &t.retriangulated.positions,
             vertex_int: vec![],
+            vertex_float: vec![],
             vertex_color: None,
             triangles: &t.retriangulated.triangles,
             face_int: vec![("tile", &ftile)],
@@ -490,6 +590,7 @@ fn write_outputs(args: &Args, mesh: &TriMesh, t: &vtile::Tiling) -> Result<(), m
         &PlyOut {
             positions: &t.base.positions,
             vertex_int: vec![("seed", &seeds)],
+            vertex_float: vec![],
             vertex_color: Some(&tile_color),
             triangles: &t.base.triangles,
             face_int: vec![],

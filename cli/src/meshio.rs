@@ -213,6 +213,8 @@ pub struct PlyOut<'a> {
     pub positions: &'a [glam::DVec3],
     /// Extra `int` vertex properties, e.g. `("tile", ..)`, `("seed", ..)`.
     pub vertex_int: Vec<(&'a str, &'a [i32])>,
+    /// Extra `float` vertex properties, written after the int ones.
+    pub vertex_float: Vec<(&'a str, &'a [f32])>,
     /// Vertex colours, written as `uchar red`, `uchar green`, `uchar blue`.
     pub vertex_color: Option<&'a [[u8; 3]]>,
     /// Triangles, written as `list uchar int vertex_indices`.
@@ -2175,23 +2177,21 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
 // PLY writing
 // ---------------------------------------------------------------------------
 
-fn check_ply_out(d: &PlyOut) {
+fn check_ply_out<'a>(d: &PlyOut<'a>) {
     let (nv, nf) = (d.positions.len(), d.triangles.len());
     assert!(
         nv <= i32::MAX as usize,
         "write_ply: {nv} vertices do not fit PLY int indices"
     );
-    let check = |element: &str, props: &[(&str, &[i32])], color: Option<usize>, n: usize| {
-        for (name, vals) in props {
+    let check = |element: &str, props: &[(&str, usize)], color: Option<usize>, n: usize| {
+        for &(name, len) in props {
             assert!(
                 !name.is_empty() && name.bytes().all(|c| c.is_ascii_graphic()),
                 "write_ply: {element} property name {name:?} is not a single word"
             );
             assert_eq!(
-                vals.len(),
-                n,
-                "write_ply: {element} property {name:?} has {} values for {n} {element}s",
-                vals.len()
+                len, n,
+                "write_ply: {element} property {name:?} has {len} values for {n} {element}s"
             );
         }
         if let Some(len) = color {
@@ -2201,8 +2201,25 @@ fn check_ply_out(d: &PlyOut) {
             );
         }
     };
-    check("vertex", &d.vertex_int, d.vertex_color.map(|c| c.len()), nv);
-    check("face", &d.face_int, d.face_color.map(|c| c.len()), nf);
+    let lens =
+        |ints: &[(&'a str, &[i32])], floats: &[(&'a str, &[f32])]| -> Vec<(&'a str, usize)> {
+            ints.iter()
+                .map(|(n, v)| (*n, v.len()))
+                .chain(floats.iter().map(|(n, v)| (*n, v.len())))
+                .collect()
+        };
+    check(
+        "vertex",
+        &lens(&d.vertex_int, &d.vertex_float),
+        d.vertex_color.map(|c| c.len()),
+        nv,
+    );
+    check(
+        "face",
+        &lens(&d.face_int, &[]),
+        d.face_color.map(|c| c.len()),
+        nf,
+    );
 }
 
 fn ply_header(d: &PlyOut, ascii: bool) -> String {
@@ -2222,20 +2239,27 @@ fn ply_header(d: &PlyOut, ascii: bool) -> String {
         }
         h.push('\n');
     }
-    let mut element =
-        |name: &str, n: usize, first: &[&str], ints: &[(&str, &[i32])], color: bool| {
-            h.push_str(&format!("element {name} {n}\n"));
-            for p in first {
-                h.push_str(p);
-                h.push('\n');
-            }
-            for (p, _) in ints {
-                h.push_str(&format!("property int {p}\n"));
-            }
-            if color {
-                h.push_str("property uchar red\nproperty uchar green\nproperty uchar blue\n");
-            }
-        };
+    let mut element = |name: &str,
+                       n: usize,
+                       first: &[&str],
+                       ints: &[(&str, &[i32])],
+                       floats: &[(&str, &[f32])],
+                       color: bool| {
+        h.push_str(&format!("element {name} {n}\n"));
+        for p in first {
+            h.push_str(p);
+            h.push('\n');
+        }
+        for (p, _) in ints {
+            h.push_str(&format!("property int {p}\n"));
+        }
+        for (p, _) in floats {
+            h.push_str(&format!("property float {p}\n"));
+        }
+        if color {
+            h.push_str("property uchar red\nproperty uchar green\nproperty uchar blue\n");
+        }
+    };
     element(
         "vertex",
         d.positions.len(),
@@ -2245,6 +2269,7 @@ fn ply_header(d: &PlyOut, ascii: bool) -> String {
             "property double z",
         ],
         &d.vertex_int,
+        &d.vertex_float,
         d.vertex_color.is_some(),
     );
     element(
@@ -2252,6 +2277,7 @@ fn ply_header(d: &PlyOut, ascii: bool) -> String {
         d.triangles.len(),
         &["property list uchar int vertex_indices"],
         &d.face_int,
+        &[],
         d.face_color.is_some(),
     );
     h.push_str("end_header\n");
@@ -2271,6 +2297,9 @@ fn write_ply_to<W: Write>(w: &mut W, d: &PlyOut, ascii: bool) -> io::Result<()> 
             for (_, v) in &d.vertex_int {
                 write!(rec, " {}", v[i])?;
             }
+            for (_, v) in &d.vertex_float {
+                write!(rec, " {:?}", v[i])?;
+            }
             if let Some(c) = d.vertex_color {
                 let [r, g, b] = c[i];
                 write!(rec, " {r} {g} {b}")?;
@@ -2281,6 +2310,9 @@ fn write_ply_to<W: Write>(w: &mut W, d: &PlyOut, ascii: bool) -> io::Result<()> 
                 rec.extend_from_slice(&c.to_le_bytes());
             }
             for (_, v) in &d.vertex_int {
+                rec.extend_from_slice(&v[i].to_le_bytes());
+            }
+            for (_, v) in &d.vertex_float {
                 rec.extend_from_slice(&v[i].to_le_bytes());
             }
             if let Some(c) = d.vertex_color {
@@ -2393,6 +2425,7 @@ mod tests {
         let fcol = [[10, 20, 30], [255, 255, 255], [0, 0, 0]];
         let data = PlyOut {
             positions: &positions,
+            vertex_float: vec![],
             vertex_int: vec![("tile", &tile), ("seed", &seed)],
             vertex_color: Some(&vcol),
             triangles: &triangles,
@@ -2447,6 +2480,7 @@ mod tests {
         let positions = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
         let data = PlyOut {
             positions: &positions,
+            vertex_float: vec![],
             vertex_int: vec![],
             vertex_color: None,
             triangles: &[[0, 1, 2]],
@@ -2870,6 +2904,7 @@ mod tests {
         let tris = [[0, 1, 2], [2, 1, 0]];
         let data = PlyOut {
             positions: &positions,
+            vertex_float: vec![],
             vertex_int: vec![],
             vertex_color: None,
             triangles: &tris,

@@ -17,6 +17,8 @@ pub struct Inputs<'a> {
     pub warnings: &'a [String],
     pub tiling: &'a Tiling,
     pub verdict: &'a Report,
+    /// The remesh (`--remesh-level J`, J > 0), with its checker's verdict.
+    pub remesh: Option<&'a vtile::param::Remesh>,
     pub ms_read: f64,
     pub ms_verify: f64,
     pub ms_write: f64,
@@ -37,6 +39,24 @@ fn esc(s: &str) -> String {
     }
     o.push('"');
     o
+}
+
+/// The `remesh` object: its level, size and measures (distances relative to
+/// the input's bounding-box diagonal).
+fn remesh_json(r: &vtile::param::Remesh) -> String {
+    let m = &r.measures;
+    format!(
+        r#"{{ "level": {}, "vertices": {}, "triangles": {}, "flipped": {}, "hausdorff": {:e}, "rms": {:e}, "l2_stretch": {}, "min_angle_below_10": {}, "milliseconds": {:.3} }}"#,
+        r.level,
+        r.mesh.positions.len(),
+        r.mesh.triangles.len(),
+        m.flipped,
+        m.hausdorff,
+        m.rms,
+        m.l2_stretch,
+        m.min_angle_below_10,
+        m.milliseconds
+    )
 }
 
 pub fn json(i: &Inputs) -> String {
@@ -87,6 +107,7 @@ pub fn json(i: &Inputs) -> String {
   "base_mesh": {{ "vertices": {bv}, "triangles": {bt} }},
   "retriangulated": {{ "vertices": {rtv}, "triangles": {rtt} }},
   "verification": {{ "ok": {vok}, "cuts": {vcuts}, "failures": [{vf}] }},
+  "remesh": {remesh},
   "milliseconds": {{
     "read": {mr:.3}, "connectivity": {mc:.3}, "tiling": {mt:.3}, "base_mesh": {mb:.3},
     "retriangulate": {mrt:.3}, "verify": {mv:.3}, "write": {mw:.3}
@@ -134,6 +155,7 @@ pub fn json(i: &Inputs) -> String {
         vok = i.verdict.is_ok(),
         vcuts = i.verdict.cuts,
         vf = failures.join(", "),
+        remesh = i.remesh.map_or_else(|| "null".to_string(), remesh_json),
         mr = i.ms_read,
         mc = s.ms_connectivity,
         mt = s.ms_tiling,
