@@ -80,7 +80,8 @@ install(FILES "${VTILE_STATICLIB}" DESTINATION "${VTILE_INSTALL_LIBDIR}" COMPONE
 install(FILES "${VTILE_ROOT}/include/vtile.h" DESTINATION "${VTILE_INSTALL_INCLUDEDIR}"
         COMPONENT vtile)
 install(PROGRAMS "${VTILE_CLI}" DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT vtile)
-install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/include/vtile/openmesh.hpp"
+install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/include/vtile/c_api.hpp"
+              "${CMAKE_CURRENT_SOURCE_DIR}/include/vtile/openmesh.hpp"
         DESTINATION "${VTILE_INSTALL_INCLUDEDIR}/vtile" COMPONENT vtile)
 configure_package_config_file(cmake/vtileConfig.cmake.in
   "${CMAKE_CURRENT_BINARY_DIR}/vtileConfig.cmake"
@@ -146,11 +147,31 @@ if(VTILE_BUILD_TESTS AND BUILD_TESTING)
   add_test(NAME header.cxx COMMAND vt_header_cxx)
   set_tests_properties(header.c header.cxx PROPERTIES LABELS header)
 
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+
+  # vtile/c_api.hpp, the C++ helpers shared by the OpenMesh adapter and the
+  # MeshLab plugin: as C++14 (the plugin's standard), without OpenMesh,
+  # plain and under ASan/UBSan (the deleter frees every result).
+  foreach(variant "" _asan)
+    set(t vt_c_api_hpp_test${variant})
+    add_executable(${t} tests/c_api_hpp_test.cpp)
+    target_include_directories(${t} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+    target_link_libraries(${t} PRIVATE vtile::vtile GTest::gtest GTest::gtest_main)
+    target_compile_options(${t} PRIVATE ${VTILE_WARNINGS})
+    set_target_properties(${t} PROPERTIES CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON
+      CXX_EXTENSIONS OFF)
+    if(variant STREQUAL "_asan")
+      target_compile_options(${t} PRIVATE ${VTILE_SANITIZERS})
+      target_link_options(${t} PRIVATE ${VTILE_SANITIZERS})
+    endif()
+    gtest_discover_tests(${t} TEST_PREFIX c_api_hpp${variant}. DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS c_api_hpp)
+  endforeach()
+
   # The OpenMesh adapter's GoogleTest tests, plain and under ASan/UBSan, one
   # ctest test per GoogleTest test; and the example, built in the tree.
   if(VTILE_BUILD_OPENMESH)
-    find_package(GTest REQUIRED)
-    include(GoogleTest)
     # The shared test meshes; the tests that need them skip when absent.
     set(VTILE_SHARED_MESHES "${VTILE_ROOT}/../shared/meshes"
         CACHE PATH "Folder of the shared test meshes (../shared/meshes from the repository root)")

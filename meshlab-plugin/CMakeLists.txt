@@ -126,6 +126,9 @@ add_library(filter_vtile MODULE
 set_target_properties(filter_vtile PROPERTIES
   CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# vtile/c_api.hpp (the C API's C++ helpers shared with the OpenMesh adapter;
+# no OpenMesh here).
+target_include_directories(filter_vtile PRIVATE "${VTILE_ROOT}/cpp/include")
 target_link_libraries(filter_vtile PRIVATE meshlab_common vtile::vtile)
 target_compile_options(filter_vtile PRIVATE -Wall -Wextra -Wpedantic
   $<$<BOOL:${VTILE_MESHLAB_WERROR}>:-Werror>)

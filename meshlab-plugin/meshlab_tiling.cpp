@@ -2,16 +2,23 @@
 
 #include "meshlab_tiling.h"
 
+#include <vtile/c_api.hpp> // vtile::ResultPtr, fetch, Progress, no_tile_color
+
 #include <QFileInfo>
 
 #include <algorithm>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <new>
 #include <string>
 #include <vector>
+
+#ifdef OM_VERSION
+#error "the MeshLab plugin must not depend on OpenMesh (vtile/c_api.hpp is all it needs)"
+#endif
 
 namespace vtile_meshlab {
 namespace {
@@ -19,15 +26,10 @@ namespace {
 // Progress: vtile's own stages fill 0-90 %, writing into MeshLab the rest.
 constexpr int kTilingPercent = 90;
 
-struct ResultDeleter
-{
-	void operator()(vt_result *r) const { vt_result_free(r); }
-};
-using ResultPtr = std::unique_ptr<vt_result, ResultDeleter>;
-
-/// Forwards vtile's progress to MeshLab's callback. Called from inside
-/// vt_tile, so it must not throw.
-struct Progress
+/// Forwards vtile's progress to MeshLab's callback, as a percentage and
+/// only when it changes (vtile::Progress keeps it from unwinding through
+/// the C API).
+struct ProgressToMeshLab
 {
 	vcg::CallBackPos *cb = nullptr;
 	int lastPercent = -1;
@@ -36,25 +38,18 @@ struct Progress
 
 	void report(int percent, const char *stage)
 	{
-		if (cb == nullptr)
+		if (cb == nullptr || (percent == lastPercent && lastStage == stage))
 			return;
-		try {
-			if (percent == lastPercent && lastStage == stage)
-				return;
-			lastPercent = percent;
-			lastStage = stage;
-			message = "Voronoi tiling: " + lastStage;
-			cb(percent, message.c_str());
-		} catch (...) {
-			// A callback that throws must not unwind through vtile.
-		}
+		lastPercent = percent;
+		lastStage = stage;
+		message = "Voronoi tiling: " + lastStage;
+		cb(percent, message.c_str());
 	}
 
-	static void fromVtile(void *userdata, float fraction, const char *stage)
+	void operator()(float fraction, const char *stage)
 	{
-		float f = std::min(1.0f, std::max(0.0f, fraction));
-		static_cast<Progress *>(userdata)->report(int(f * kTilingPercent),
-		                                          stage != nullptr ? stage : "");
+		const float f = std::min(1.0f, std::max(0.0f, fraction));
+		report(int(f * kTilingPercent), stage);
 	}
 };
 
@@ -140,43 +135,32 @@ struct Copied
 	vt_run_stats stats{};
 };
 
-/// Reads `n` elements with one of the vt_result_* copy functions.
-template <typename T, typename F>
-bool copyOut(F f, const vt_result *r, size_t n, std::vector<T> &out, QString &error)
-{
-	out.resize(n);
-	vt_status s = f(r, out.data(), out.size());
-	if (s != VT_OK) {
-		error = QString("vtile failed to return its result (a bug): %1").arg(lastError());
-		return false;
-	}
-	return true;
-}
-
+/// Copies the outputs `opts` asks for out of `r`; false with `error` set if
+/// the C API refuses (a bug).
 bool copyResult(const vt_result *r, const Options &opts, Copied &c, QString &error)
 {
-	c.tiles = vt_result_tile_count(r);
-	if (!copyOut(vt_result_vertex_tiles, r, vt_result_vertex_count(r), c.vertexTile, error) ||
-	    !copyOut(vt_result_face_tiles, r, vt_result_triangle_count(r), c.faceTile, error) ||
-	    !copyOut(vt_result_tile_colors, r, 3 * c.tiles, c.colors, error))
-		return false;
-	if (opts.addRetriangulated) {
-		const size_t nt = vt_result_retri_triangle_count(r);
-		if (!copyOut(vt_result_retri_positions, r, 3 * vt_result_retri_vertex_count(r),
-		             c.retriPositions, error) ||
-		    !copyOut(vt_result_retri_indices, r, 3 * nt, c.retriIndices, error) ||
-		    !copyOut(vt_result_retri_face_tile, r, nt, c.retriFaceTile, error))
-			return false;
-	}
-	if (opts.addBaseMesh) {
-		if (!copyOut(vt_result_base_positions, r, 3 * vt_result_base_vertex_count(r),
-		             c.basePositions, error) ||
-		    !copyOut(vt_result_base_indices, r, 3 * vt_result_base_triangle_count(r),
-		             c.baseIndices, error))
-			return false;
-	}
-	if (vt_result_run_stats(r, &c.stats) != VT_OK) {
-		error = QString("vtile failed to return its statistics (a bug): %1").arg(lastError());
+	using vtile::fetch;
+	try {
+		c.tiles = vt_result_tile_count(r);
+		c.vertexTile = fetch<uint32_t>(r, vt_result_vertex_tiles, vt_result_vertex_count(r));
+		c.faceTile = fetch<uint32_t>(r, vt_result_face_tiles, vt_result_triangle_count(r));
+		c.colors = fetch<uint8_t>(r, vt_result_tile_colors, 3 * c.tiles);
+		if (opts.addRetriangulated) {
+			const size_t nt = vt_result_retri_triangle_count(r);
+			c.retriPositions =
+				fetch<double>(r, vt_result_retri_positions, 3 * vt_result_retri_vertex_count(r));
+			c.retriIndices = fetch<uint32_t>(r, vt_result_retri_indices, 3 * nt);
+			c.retriFaceTile = fetch<uint32_t>(r, vt_result_retri_face_tile, nt);
+		}
+		if (opts.addBaseMesh) {
+			c.basePositions =
+				fetch<double>(r, vt_result_base_positions, 3 * vt_result_base_vertex_count(r));
+			c.baseIndices =
+				fetch<uint32_t>(r, vt_result_base_indices, 3 * vt_result_base_triangle_count(r));
+		}
+		vtile::check(vt_result_run_stats(r, &c.stats));
+	} catch (const vtile::Error &e) {
+		error = QString("vtile failed to return its result (a bug): %1").arg(e.what());
 		return false;
 	}
 	return true;
@@ -184,8 +168,9 @@ bool copyResult(const vt_result *r, const Options &opts, Copied &c, QString &err
 
 vcg::Color4b tileColor(const Copied &c, uint32_t tile)
 {
-	if (tile >= c.tiles)
-		return vcg::Color4b(128, 128, 128, 255); // no tile (VT_NO_TILE): a vertex in no triangle
+	if (tile >= c.tiles) // no tile (VT_NO_TILE): a vertex in no triangle
+		return vcg::Color4b(vtile::no_tile_color[0], vtile::no_tile_color[1],
+		                    vtile::no_tile_color[2], 255);
 	const uint8_t *rgb = &c.colors[3 * size_t(tile)];
 	return vcg::Color4b(rgb[0], rgb[1], rgb[2], 255);
 }
@@ -266,18 +251,20 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 		}
 	}
 
-	Progress progress;
-	progress.cb = cb;
-	progress.report(0, "starting");
+	ProgressToMeshLab toMeshLab;
+	toMeshLab.cb = cb;
+	toMeshLab.report(0, "starting");
+	vtile::Progress progress(std::ref(toMeshLab));
 	vt_result *raw = nullptr;
 	const vt_status status =
 		vt_tile(&opts.core, positions.data(), nv, 0, indices.data(), indices.size(),
-		        &Progress::fromVtile, &progress, &raw);
+		        progress.callback(), progress.userdata(), &raw);
+	vtile::ResultPtr result(raw);
+	progress.rethrow(); // what MeshLab's callback threw, if it did
 	if (status != VT_OK) {
 		res.error = tileFailure(status, opts.core.method);
 		return res;
 	}
-	ResultPtr result(raw);
 
 	Copied c;
 	if (!copyResult(result.get(), opts, c, res.error))
@@ -297,7 +284,7 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 
 	// Write into the document: the input's vertex colour and quality, and
 	// the new layers. Only allocations can fail from here on.
-	progress.report(kTilingPercent + 1, "writing the results");
+	toMeshLab.report(kTilingPercent + 1, "writing the results");
 	// Layer labels end in .ply: MeshLab shows a label up to its last dot, and
 	// offers it as the file name when the layer is exported.
 	const QString base = QFileInfo(input.label()).completeBaseName();

@@ -28,7 +28,7 @@
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include <OpenMesh/Core/Utils/vector_traits.hh>
 
-#include <vtile.h>
+#include <vtile/c_api.hpp>  // vtile::Error, ResultPtr, fetch, Progress, no_tile_color
 
 #include <array>
 #include <cstddef>
@@ -103,20 +103,6 @@ inline constexpr const char* source = "vtile:source";
 inline constexpr const char* source_vertex = "vtile:source_vertex";
 }  // namespace property
 
-/// A failure of vtile::tile: the C status and the message (vt_last_error, or
-/// the adapter's own for meshes it cannot pass on, for instance a face with
-/// more than three corners).
-class Error : public std::runtime_error {
-public:
-    Error(vt_status status, const std::string& message)
-        : std::runtime_error(message), status_(status) {}
-    /// The status, as returned by the C API.
-    vt_status status() const noexcept { return status_; }
-
-private:
-    vt_status status_;
-};
-
 /// The output of vtile::tile. The tile of every input vertex and face is not
 /// in here but in the input mesh, as OpenMesh::VProp<int> and
 /// OpenMesh::FProp<int> named vtile::property::tile.
@@ -147,9 +133,6 @@ struct Result {
     RunStats stats{};
 };
 
-/// Colour given to input vertices and faces in no tile (property::tile -1).
-inline constexpr std::array<std::uint8_t, 3> no_tile_color = {128, 128, 128};
-
 /// An OpenMesh colour of any vector type (Vec3uc, Vec4f, ...) from 8-bit RGB
 /// such as Result::tile_colors: floating-point channels are scaled to [0, 1],
 /// alpha is opaque. vtile::tile colours meshes with it.
@@ -169,23 +152,6 @@ Color to_color(const std::array<std::uint8_t, 3>& rgb) {
 }
 
 namespace detail {
-
-struct ResultDeleter {
-    void operator()(vt_result* r) const noexcept { vt_result_free(r); }
-};
-using ResultPtr = std::unique_ptr<vt_result, ResultDeleter>;
-
-inline void check(vt_status status) {
-    if (status != VT_OK) throw Error(status, vt_last_error());
-}
-
-// Copies one array out of the result with a vt_result_* getter.
-template <class T, class Getter>
-std::vector<T> fetch(const vt_result* r, Getter getter, std::size_t count) {
-    std::vector<T> out(count);
-    check(getter(r, out.data(), out.size()));
-    return out;
-}
 
 template <class Vec>
 using scalar_t = typename OpenMesh::vector_traits<Vec>::value_type;
@@ -261,22 +227,6 @@ std::vector<std::uint32_t> input_triangles(const Mesh& mesh) {
     return indices;
 }
 
-/// Passes the C progress callback to Options::progress; no exception may
-/// cross the C ABI, so the first one is kept and rethrown afterwards.
-struct Progress {
-    const std::function<void(float, const char*)>* fn;
-    std::exception_ptr error;
-    static void call(void* self, float fraction, const char* stage) {
-        auto* p = static_cast<Progress*>(self);
-        if (p->error) return;
-        try {
-            (*p->fn)(fraction, stage);
-        } catch (...) {
-            p->error = std::current_exception();
-        }
-    }
-};
-
 template <class Mesh>
 ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::uint32_t>& indices) {
     vt_options o = vt_options_default();
@@ -292,9 +242,9 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
     const std::size_t n = mesh.n_vertices();
     vt_result* raw = nullptr;
     vt_status status;
-    Progress progress{&options.progress, nullptr};
-    const vt_progress_fn cb = options.progress ? &Progress::call : nullptr;
-    void* const ud = options.progress ? &progress : nullptr;
+    Progress progress(options.progress);
+    const vt_progress_fn cb = progress.callback();
+    void* const ud = progress.userdata();
     if constexpr (std::is_same_v<S, float>) {
         status = vt_tile(&o, n ? &mesh.point(OpenMesh::VertexHandle(0))[0] : nullptr, n,
                          sizeof(Point), indices.data(), indices.size(), cb, ud, &raw);
@@ -311,7 +261,7 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
         status = vt_tile_f64(&o, xyz.data(), n, 0, indices.data(), indices.size(), cb, ud, &raw);
     }
     ResultPtr result(raw);  // owns the handle before anything else can throw
-    if (progress.error) std::rethrow_exception(progress.error);
+    progress.rethrow();
     check(status);
     if (!result) throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_tile returned VT_OK but no result");
     return result;
@@ -378,7 +328,7 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
     using OpenMesh::FaceHandle;
     using OpenMesh::VertexHandle;
     const std::vector<std::uint32_t> indices = detail::input_triangles(mesh);
-    const detail::ResultPtr handle = detail::run(mesh, options, indices);
+    const ResultPtr handle = detail::run(mesh, options, indices);
     const vt_result* r = handle.get();
 
     Result<Mesh> out;
@@ -389,22 +339,22 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
                                          " input vertices, the mesh " +
                                          std::to_string(mesh.n_vertices()));
     }
-    const auto vertex_tiles = detail::fetch<std::uint32_t>(r, vt_result_vertex_tiles, nv);
+    const auto vertex_tiles = fetch<std::uint32_t>(r, vt_result_vertex_tiles, nv);
     const auto face_tiles =
-        detail::fetch<std::uint32_t>(r, vt_result_face_tiles, vt_result_triangle_count(r));
+        fetch<std::uint32_t>(r, vt_result_face_tiles, vt_result_triangle_count(r));
     if (face_tiles.size() != mesh.n_faces()) {
         throw Error(VT_ERR_INTERNAL, "vtile::tile: the result has " +
                                          std::to_string(face_tiles.size()) +
                                          " input triangles, the mesh " +
                                          std::to_string(mesh.n_faces()) + " faces");
     }
-    const auto rgb = detail::fetch<std::uint8_t>(r, vt_result_tile_colors, 3 * out.tile_count);
+    const auto rgb = fetch<std::uint8_t>(r, vt_result_tile_colors, 3 * out.tile_count);
     out.tile_colors.resize(out.tile_count);
     for (std::size_t t = 0; t < out.tile_count; ++t) {
         out.tile_colors[t] = {rgb[3 * t], rgb[3 * t + 1], rgb[3 * t + 2]};
     }
-    out.tile_stats = detail::fetch<TileStats>(r, vt_result_tile_stats, out.tile_count);
-    detail::check(vt_result_run_stats(r, &out.stats));
+    out.tile_stats = fetch<TileStats>(r, vt_result_tile_stats, out.tile_count);
+    check(vt_result_run_stats(r, &out.stats));
     auto color_of = [&out](std::uint32_t t) {
         if (t >= out.tile_count) {
             throw Error(VT_ERR_INTERNAL, "vtile::tile: tile " + std::to_string(t) +
@@ -419,10 +369,10 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         const std::size_t n = vt_result_retri_triangle_count(r);
         detail::build_mesh(
             out.retriangulated,
-            detail::fetch<double>(r, vt_result_retri_positions, 3 * vt_result_retri_vertex_count(r)),
-            detail::fetch<std::uint32_t>(r, vt_result_retri_indices, 3 * n), "retriangulated mesh");
-        const auto tiles = detail::fetch<std::uint32_t>(r, vt_result_retri_face_tile, n);
-        const auto sources = detail::fetch<std::uint32_t>(r, vt_result_retri_face_source, n);
+            fetch<double>(r, vt_result_retri_positions, 3 * vt_result_retri_vertex_count(r)),
+            fetch<std::uint32_t>(r, vt_result_retri_indices, 3 * n), "retriangulated mesh");
+        const auto tiles = fetch<std::uint32_t>(r, vt_result_retri_face_tile, n);
+        const auto sources = fetch<std::uint32_t>(r, vt_result_retri_face_source, n);
         auto ftile = OpenMesh::FProp<int>(out.retriangulated, property::tile);
         auto fsource = OpenMesh::FProp<FaceHandle>(out.retriangulated, property::source);
         ftile.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
@@ -441,10 +391,10 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         const std::size_t n = vt_result_base_triangle_count(r);
         detail::build_mesh(
             out.base,
-            detail::fetch<double>(r, vt_result_base_positions, 3 * vt_result_base_vertex_count(r)),
-            detail::fetch<std::uint32_t>(r, vt_result_base_indices, 3 * n), "base mesh");
-        const auto seeds = detail::fetch<std::uint32_t>(r, vt_result_tile_seeds, out.tile_count);
-        const auto sources = detail::fetch<std::uint32_t>(r, vt_result_base_face_source, n);
+            fetch<double>(r, vt_result_base_positions, 3 * vt_result_base_vertex_count(r)),
+            fetch<std::uint32_t>(r, vt_result_base_indices, 3 * n), "base mesh");
+        const auto seeds = fetch<std::uint32_t>(r, vt_result_tile_seeds, out.tile_count);
+        const auto sources = fetch<std::uint32_t>(r, vt_result_base_face_source, n);
         out.base.request_vertex_colors();
         for (std::size_t t = 0; t < out.tile_count; ++t) {
             out.base.set_color(VertexHandle(static_cast<int>(t)),
