@@ -22,7 +22,7 @@ step() { printf '\n==> %s\n' "$*"; }
 # ---------------------------------------------------------------------------
 # Debian packages.
 packages=(cmake g++ make pkg-config libopenmesh-dev libgtest-dev meshlab qtbase5-dev
-          libqt5opengl5-dev libglew-dev libeigen3-dev xvfb xauth debootstrap)
+          libqt5opengl5-dev libglew-dev libeigen3-dev xvfb xauth)
 sudo=()
 if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
 missing=()
@@ -90,6 +90,13 @@ in13() {
 if [ "${VTILE_SKIP_DEBIAN13:-0}" = 1 ]; then
     step "Debian 13 (MeshLab 2022.02, OpenMesh 11): skipped (VTILE_SKIP_DEBIAN13=1)"
 else
+    # debootstrap only to make the root; its absence fails only this part.
+    if [ ! -f "$root13/.vtile-root" ] && ! command -v debootstrap >/dev/null &&
+        ! dpkg -s debootstrap 2>/dev/null | grep -q '^Status: install ok installed'; then
+        step "installing debootstrap (for the Debian 13 root)"
+        "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+            debootstrap || echo "test.sh: could not install debootstrap" >&2
+    fi
     run "debian13 root" "${sudo[@]}" scripts/debian13-root.sh ensure "$root13"
     if [[ " ${failed[*]-} " == *" debian13 root "* ]]; then
         step "the Debian 13 root could not be made (see above; no network to the Debian" \
