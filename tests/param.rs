@@ -7,10 +7,22 @@ use vtile::{shapes, Options, TriMesh};
 
 /// Remeshes, checks from the outputs alone, and asserts the measures that must hold.
 fn remesh_checked(name: &str, mesh: &TriMesh, opts: &Options, level: u32) -> param::Remesh {
+    remesh_checked_with(name, mesh, opts, level, false)
+}
+
+/// The same, with or without the per-region re-solve.
+fn remesh_checked_with(
+    name: &str,
+    mesh: &TriMesh,
+    opts: &Options,
+    level: u32,
+    smooth: bool,
+) -> param::Remesh {
     let t = tile_checked(name, mesh, opts);
     let o = RemeshOptions::default()
         .with_level(level)
-        .with_measure(false);
+        .with_measure(false)
+        .with_smooth(smooth);
     let r = param::remesh(mesh, &t, &o).unwrap_or_else(|e| panic!("{name} level {level}: {e}"));
     let rep = param::check(mesh, &t, &r);
     assert!(rep.is_ok(), "{name} ({opts:?}) level {level}: {rep}");
@@ -68,6 +80,9 @@ fn every_family_remeshes_at_levels_1_to_3() {
             for level in 1..=3 {
                 remesh_checked(name, &m, &opts, level);
             }
+            // The re-solve may fall back per region (strip(200,1) folds in
+            // rounding once); the result must check all the same.
+            remesh_checked_with(name, &m, &opts, 2, true);
         }
     }
 }
@@ -97,7 +112,8 @@ fn random_meshes_and_seeds() {
             ..Default::default()
         };
         let level = rng.range(1, 3);
-        remesh_checked(&format!("case {case}: {name}"), &m, &opts, level);
+        let smooth = rng.below(4) == 0;
+        remesh_checked_with(&format!("case {case}: {name}"), &m, &opts, level, smooth);
     }
 }
 

@@ -1004,21 +1004,30 @@ fn solve_tutte(
     ni: usize,
     uniform: bool,
 ) -> Result<Vec<DVec2>, String> {
-    let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(l.tris.len() * 9);
+    solve_weighted(&l.tris, &l.p3, p2, unknown, ni, uniform)
+}
+
+/// Convex-combination solve over triangles `tris` with 3D positions `p3`:
+/// the vertices with an `unknown` index are placed, the others stay at `p2`.
+fn solve_weighted(
+    tris: &[[u32; 3]],
+    p3: &[DVec3],
+    p2: &[DVec2],
+    unknown: &[u32],
+    ni: usize,
+    uniform: bool,
+) -> Result<Vec<DVec2>, String> {
+    let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
     let mut rhs = vec![DVec2::ZERO; ni];
     let mut scale = 0.0f64;
-    for t in &l.tris {
+    for t in tris {
         for k in 0..3 {
-            scale = scale.max((l.p3[t[k] as usize] - l.p3[t[(k + 1) % 3] as usize]).length());
+            scale = scale.max((p3[t[k] as usize] - p3[t[(k + 1) % 3] as usize]).length());
         }
     }
     let floor = 1e-12 * scale.max(1e-300);
-    for t in &l.tris {
-        let p = [
-            l.p3[t[0] as usize],
-            l.p3[t[1] as usize],
-            l.p3[t[2] as usize],
-        ];
+    for t in tris {
+        let p = [p3[t[0] as usize], p3[t[1] as usize], p3[t[2] as usize]];
         let th = if uniform {
             [1.0; 3]
         } else {
@@ -1157,4 +1166,111 @@ fn insert_spoke(
         v = nxt;
     }
     Ok(())
+}
+
+/// Re-solves the interior of every base triangle's region (the refined
+/// triangles charted in it) with symmetrised mean-value weights onto the
+/// base triangle, realised equilateral: Eck's harmonic step with
+/// convex-combination weights, so fold-free again (a convex domain; no
+/// interior edge joins two points of one base edge, as the spokes and the
+/// split border edges guarantee). The region's border points (on base edges)
+/// keep their parameters, so continuity across base edges is untouched. A
+/// region whose solve folds in rounding keeps the sector maps; returns their
+/// number.
+pub(crate) fn smooth_regions(base: &TriMesh, r: &mut Refined) -> Result<usize, RemeshError> {
+    let nb = base.triangles.len();
+    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); nb];
+    for (t, &f) in r.tri_base.iter().enumerate() {
+        per_face[f as usize].push(t as u32);
+    }
+    let h = 0.75f64.sqrt();
+    let to2 = |w: [f64; 3]| DVec2::new(w[1] + 0.5 * w[2], w[2] * h);
+    let mut fallbacks = 0;
+    let mut slot = vec![u32::MAX; r.positions.len()];
+    for (f, tris) in per_face.iter().enumerate() {
+        let f = f as u32;
+        // Local vertices and the region's border edges.
+        let mut verts: Vec<u32> = Vec::new();
+        let mut edges: HashMap<(u32, u32), u32> = HashMap::new();
+        for &t in tris {
+            let tri = r.triangles[t as usize];
+            for k in 0..3 {
+                let v = tri[k];
+                if slot[v as usize] == u32::MAX {
+                    slot[v as usize] = verts.len() as u32;
+                    verts.push(v);
+                }
+                let w = tri[(k + 1) % 3];
+                *edges.entry((v.min(w), v.max(w))).or_default() += 1;
+            }
+        }
+        let nl = verts.len();
+        let mut fixed = vec![false; nl];
+        for (&(a, b), &c) in &edges {
+            if c == 1 {
+                fixed[slot[a as usize] as usize] = true;
+                fixed[slot[b as usize] as usize] = true;
+            }
+        }
+        let mut uv = vec![DVec2::ZERO; nl];
+        for (i, &v) in verts.iter().enumerate() {
+            let w = express(base, r.vparam[v as usize], f).ok_or_else(|| {
+                RemeshError::Internal(format!("base triangle {f}: a vertex outside it"))
+            })?;
+            uv[i] = to2(w);
+        }
+        let mut unknown = vec![u32::MAX; nl];
+        let mut ni = 0usize;
+        for i in 0..nl {
+            if !fixed[i] {
+                unknown[i] = ni as u32;
+                ni += 1;
+            }
+        }
+        let local: Vec<[u32; 3]> = tris
+            .iter()
+            .map(|&t| r.triangles[t as usize].map(|v| slot[v as usize]))
+            .collect();
+        for &v in &verts {
+            slot[v as usize] = u32::MAX;
+        }
+        if ni == 0 {
+            continue;
+        }
+        let p3: Vec<DVec3> = verts.iter().map(|&v| r.positions[v as usize]).collect();
+        let x = match solve_weighted(&local, &p3, &uv, &unknown, ni, false) {
+            Ok(x) => x,
+            Err(_) => {
+                fallbacks += 1;
+                continue;
+            }
+        };
+        let mut q = uv.clone();
+        for i in 0..nl {
+            if unknown[i] != u32::MAX {
+                q[i] = x[unknown[i] as usize];
+            }
+        }
+        // Same orientation as the sector maps gave, triangle by triangle.
+        let ok = local.iter().all(|t| {
+            let a0 = orient(uv[t[0] as usize], uv[t[1] as usize], uv[t[2] as usize]);
+            let a1 = orient(q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]);
+            a0 * a1 > 0.0
+        });
+        if !ok {
+            fallbacks += 1;
+            continue;
+        }
+        for i in 0..nl {
+            if unknown[i] != u32::MAX {
+                let v = q[i].y / h;
+                let u = q[i].x - 0.5 * v;
+                r.vparam[verts[i] as usize] = Bp {
+                    face: f,
+                    w: [1.0 - u - v, u, v],
+                };
+            }
+        }
+    }
+    Ok(fallbacks)
 }

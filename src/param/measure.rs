@@ -14,6 +14,9 @@ pub struct Measures {
     /// Tiles whose mean-value solve folded in rounding and were solved again
     /// with uniform weights.
     pub uniform_fallbacks: usize,
+    /// Base triangles whose mean-value re-solve ([`super::RemeshOptions::smooth`])
+    /// folded in rounding and kept the sector maps.
+    pub region_fallbacks: usize,
     /// Remesh points found outside every parameter triangle by more than
     /// 1e-6 (must be 0; they are clamped onto the nearest).
     pub location_misses: usize,

@@ -98,6 +98,12 @@ pub struct RemeshOptions {
     /// the count of flipped parameter triangles is always computed.
     /// Default: true.
     pub measure: bool,
+    /// Re-solve each base triangle's region with mean-value weights onto the
+    /// (equilateral) base triangle, keeping its border; false keeps the
+    /// piecewise-affine sector maps. Both are fold-free and checked; the
+    /// re-solve gives fewer small remesh angles but a larger L2 stretch on
+    /// some meshes (docs/remesh.md). Default: false.
+    pub smooth: bool,
 }
 
 impl Default for RemeshOptions {
@@ -106,6 +112,7 @@ impl Default for RemeshOptions {
             level: 3,
             max_bytes: 4 << 30,
             measure: true,
+            smooth: false,
         }
     }
 }
@@ -119,6 +126,11 @@ impl RemeshOptions {
     /// These options with `max_bytes`.
     pub const fn with_max_bytes(mut self, max_bytes: u64) -> Self {
         self.max_bytes = max_bytes;
+        self
+    }
+    /// These options with `smooth`.
+    pub const fn with_smooth(mut self, smooth: bool) -> Self {
+        self.smooth = smooth;
         self
     }
     /// These options with `measure`.
@@ -403,6 +415,11 @@ pub fn remesh(
             )));
         }
     }
+    let region_fallbacks = if options.smooth {
+        chart::smooth_regions(&tiling.base, &mut refined)?
+    } else {
+        0
+    };
     let ms_param = ms(t0);
 
     // Remesh.
@@ -436,6 +453,7 @@ pub fn remesh(
         measures: Measures {
             flipped: refined.flipped,
             uniform_fallbacks: refined.uniform_fallbacks,
+            region_fallbacks,
             location_misses: misses,
             ms_parametrize: ms_param,
             ms_remesh,
