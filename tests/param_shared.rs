@@ -185,3 +185,126 @@ fn valid_shared_meshes_remesh_at_levels_1_to_3() {
         }
     }
 }
+
+/// vtile's measures at levels 2-4 and cut ratios 0, 0.1, 0.2, as a markdown
+/// table for docs/remesh.md:
+/// `cargo test --release --test param_shared -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn remesh_table() {
+    let Some(dir) = shared() else { return };
+    println!("| mesh | cut ratio | tiles | level | triangles | RMS % | Hausdorff % | L2 stretch | min angle < 10° | ms |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for name in VALID {
+        let mesh = read(&dir.join(name));
+        for cut_ratio in [0.0, 0.1, 0.2] {
+            let t = vtile::tile(
+                &mesh,
+                &Options {
+                    cut_ratio,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            for level in 2..=4 {
+                let r =
+                    param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level)).unwrap();
+                assert!(param::check(&mesh, &t, &r).is_ok());
+                let m = &r.measures;
+                println!(
+                    "| {name} | {cut_ratio} | {} | {level} | {} | {:.3} | {:.2} | {:.2} | {:.1} % | {:.0} |",
+                    t.tile_count(),
+                    r.mesh.triangles.len(),
+                    100.0 * m.rms,
+                    100.0 * m.hausdorff,
+                    m.l2_stretch,
+                    100.0 * m.min_angle_below_10,
+                    m.milliseconds
+                );
+            }
+        }
+    }
+}
+
+/// Measures another tool's remeshes with vtile's measure, beside vtile's
+/// remesh at the nearest triangle count: for each `NAME` of the shared
+/// meshes with a file `$VT_ISO_DIR/NAME.iso.ply` (made by
+/// `scripts/iso_compare.sh`).
+/// `VT_ISO_DIR=... cargo test --release --test param_shared iso -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn iso_side_by_side() {
+    let Some(dir) = shared() else { return };
+    let Ok(iso_dir) = std::env::var("VT_ISO_DIR") else {
+        eprintln!("skipped: VT_ISO_DIR not set");
+        return;
+    };
+    println!("| mesh | tool | triangles | RMS % | Hausdorff % | min angle < 10° | manifold, topology as input |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in VALID {
+        let iso_path = Path::new(&iso_dir).join(format!("{name}.iso.ply"));
+        if !iso_path.is_file() {
+            continue;
+        }
+        let mesh = read(&dir.join(name));
+        let iso = read(&iso_path);
+        let ((m1, r1), (m2, r2)) = param::measure::mesh_distances(&iso, &mesh);
+        let small = iso
+            .triangles
+            .iter()
+            .filter(|t| {
+                let [a, b, c] = t.map(|v| iso.positions[v as usize]);
+                param::measure::min_angle_deg(a, b, c) < 10.0
+            })
+            .count() as f64
+            / iso.triangles.len().max(1) as f64;
+        let topo = |m: &TriMesh| {
+            vtile::mesh::validate(m).ok().map(|c| {
+                let mut t = vtile::topology::components(&c);
+                t.sort_unstable();
+                t
+            })
+        };
+        let same = match (topo(&iso), topo(&mesh)) {
+            (Some(a), Some(b)) => {
+                if a == b {
+                    "yes".to_string()
+                } else {
+                    format!(
+                        "manifold, topology differs ({} vs {} components)",
+                        a.len(),
+                        b.len()
+                    )
+                }
+            }
+            (None, _) => "no (not a manifold mesh)".to_string(),
+            _ => "?".to_string(),
+        };
+        println!(
+            "| {name} | Iso-parametrization | {} | {:.3} | {:.2} | {:.1} % | {same} |",
+            iso.triangles.len(),
+            100.0 * r1.max(r2),
+            100.0 * m1.max(m2),
+            100.0 * small
+        );
+        let t = vtile::tile(&mesh, &Options::default()).unwrap();
+        let nb = t.base.triangles.len() as f64;
+        let level = (0..=6u32)
+            .min_by(|&a, &b| {
+                let d = |l: u32| {
+                    ((nb * 4f64.powi(l as i32)).ln() - (iso.triangles.len() as f64).ln()).abs()
+                };
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap_or(3);
+        let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level)).unwrap();
+        let m = &r.measures;
+        println!(
+            "| {name} | vtile level {level} | {} | {:.3} | {:.2} | {:.1} % | yes |",
+            r.mesh.triangles.len(),
+            100.0 * m.rms,
+            100.0 * m.hausdorff,
+            100.0 * m.min_angle_below_10
+        );
+    }
+}

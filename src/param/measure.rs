@@ -269,6 +269,26 @@ impl<'a> Bvh<'a> {
     }
 }
 
+/// Distances (maximum, area-weighted RMS) from `from` to `to` and back,
+/// sampled on faces as [`Measures`] does, relative to the bounding-box
+/// diagonal of `to`: ((max, rms) from → to, (max, rms) to → from). For
+/// comparing any remesh (another tool's) with its input.
+pub fn mesh_distances(from: &TriMesh, to: &TriMesh) -> ((f64, f64), (f64, f64)) {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for t in &to.triangles {
+        for &v in t {
+            lo = lo.min(to.positions[v as usize]);
+            hi = hi.max(to.positions[v as usize]);
+        }
+    }
+    let d = (hi - lo).length();
+    let d = if d > 0.0 { d } else { 1.0 };
+    let (a, b) = (Bvh::new(from), Bvh::new(to));
+    let (m1, r1) = sampled_distance(from, &b);
+    let (m2, r2) = sampled_distance(to, &a);
+    ((m1 / d, r1 / d), (m2 / d, r2 / d))
+}
+
 /// Distances (max, area-weighted RMS) from samples of `from` to `to`.
 fn sampled_distance(from: &TriMesh, to: &Bvh) -> (f64, f64) {
     let pat = pattern();
