@@ -319,7 +319,7 @@ pub(crate) fn build_tile(
     a: TileId,
     faces: &[u32],
     out: &mut Refined,
-    scratch: &mut Vec<u32>,
+    scratch: &mut [u32],
 ) -> Result<(), RemeshError> {
     // 1. The local mesh.
     let mut l = Local {
@@ -603,18 +603,16 @@ pub(crate) fn build_tile(
                 if !from_seed {
                     t = 1.0 - t;
                 }
+                // The arc's end on the cut (q), already set by the cut.
+                let at_q = if from_seed { j == cum.len() - 1 } else { j == 0 };
                 let w = if idx == 0 {
                     wa
-                } else if (from_seed && j == cum.len() - 1) || (!from_seed && j == 0) {
+                } else if at_q {
                     m
                 } else {
                     lerp3(wa, m, t)
                 };
-                if idx != 0
-                    && bparam[idx].face != u32::MAX
-                    && !(from_seed && j == cum.len() - 1)
-                    && !(!from_seed && j == 0)
-                {
+                if idx != 0 && bparam[idx].face != u32::MAX && !at_q {
                     return Err(internal(a, "boundary arc overlaps a cut"));
                 }
                 if idx == 0 || bparam[idx].face == u32::MAX {
@@ -1060,7 +1058,7 @@ fn solve_weighted(
             }
         }
     }
-    trip.sort_unstable_by(|x, y| (x.1, x.0).cmp(&(y.1, y.0)));
+    trip.sort_unstable_by_key(|x| (x.1, x.0));
     let mut merged: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(trip.len());
     for (r, c, v) in trip {
         match merged.last_mut() {
