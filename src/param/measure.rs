@@ -14,6 +14,9 @@ pub struct Measures {
     /// Tiles whose mean-value solve folded in rounding and were solved again
     /// with uniform weights.
     pub uniform_fallbacks: usize,
+    /// Base triangles whose mean-value re-solve ([`super::RemeshOptions::smooth`])
+    /// folded in rounding and kept the sector maps.
+    pub region_fallbacks: usize,
     /// Remesh points found outside every parameter triangle by more than
     /// 1e-6 (must be 0; they are clamped onto the nearest).
     pub location_misses: usize,
@@ -264,6 +267,26 @@ impl<'a> Bvh<'a> {
         }
         best
     }
+}
+
+/// Distances (maximum, area-weighted RMS) from `from` to `to` and back,
+/// sampled on faces as [`Measures`] does, relative to the bounding-box
+/// diagonal of `to`: ((max, rms) from → to, (max, rms) to → from). For
+/// comparing any remesh (another tool's) with its input.
+pub fn mesh_distances(from: &TriMesh, to: &TriMesh) -> ((f64, f64), (f64, f64)) {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for t in &to.triangles {
+        for &v in t {
+            lo = lo.min(to.positions[v as usize]);
+            hi = hi.max(to.positions[v as usize]);
+        }
+    }
+    let d = (hi - lo).length();
+    let d = if d > 0.0 { d } else { 1.0 };
+    let (a, b) = (Bvh::new(from), Bvh::new(to));
+    let (m1, r1) = sampled_distance(from, &b);
+    let (m2, r2) = sampled_distance(to, &a);
+    ((m1 / d, r1 / d), (m2 / d, r2 / d))
 }
 
 /// Distances (max, area-weighted RMS) from samples of `from` to `to`.
