@@ -1,82 +1,330 @@
-//! Benchmark: the whole pipeline against its yardstick, one bare multi-source
-//! Dijkstra pass over the same mesh, measured in one run.
+//! Benchmark: the whole pipeline (tiling and verification, as the command
+//! line runs it without file I/O) against its yardstick, one bare
+//! multi-source Dijkstra pass over the same mesh, measured in one run.
 //!
-//! `cargo run --release --example bench [-- MESH_SCALE]` prints, per mesh,
-//! the time of each and their ratio.
+//! `cargo run --release --example bench [-- CASE...]` runs the named cases
+//! (all when none is named; `--list` lists them) and prints one table row
+//! per case: times per stage, their ratio to the bare pass, restarts,
+//! microseconds per restart, and peak heap bytes per triangle of both.
+//!
+//! The bare pass is what any tiler must at least do: build a plain CSR
+//! adjacency from the triangles (sort and deduplicate each vertex's
+//! neighbours), weigh its edges, and run one multi-source Dijkstra from the
+//! tiling's seeds. Its memory is the positions, triangles, CSR graph,
+//! weights and distances. Memory is counted by a global allocator wrapper:
+//! the peak of live heap bytes during each part, plus the input mesh.
 #[path = "../src/bin/vtile/meshio.rs"]
 #[allow(dead_code)]
 mod meshio;
 
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
-use vtile::tiling::{growth::bare_dijkstra, ring_weights};
-use vtile::{mesh::validate, shapes, tile, Options, TriMesh, VertexId};
+use vtile::{shapes, tile, verify::verify, Options, TriMesh};
 
-fn bench(name: &str, m: &TriMesh, opts: &Options) {
-    let conn = validate(m).unwrap();
-    let w = ring_weights(&conn, &m.positions);
-    // The yardstick: the best of three bare passes from one source.
-    let mut bare = f64::INFINITY;
-    for _ in 0..3 {
-        let t = Instant::now();
-        let d = bare_dijkstra(&conn, &w, &[VertexId(0)]);
-        std::hint::black_box(d);
-        bare = bare.min(t.elapsed().as_secs_f64());
+/// Counts live heap bytes and their peak.
+struct Counting;
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        // SAFETY: forwarded to the system allocator with the same layout.
+        let p = unsafe { System.alloc(l) };
+        if !p.is_null() {
+            let now = LIVE.fetch_add(l.size(), Relaxed) + l.size();
+            PEAK.fetch_max(now, Relaxed);
+        }
+        p
     }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: `p` came from `alloc` with this layout.
+        unsafe { System.dealloc(p, l) };
+        LIVE.fetch_sub(l.size(), Relaxed);
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
+        // SAFETY: as for `alloc` and `dealloc`.
+        let q = unsafe { System.realloc(p, l, new) };
+        if !q.is_null() {
+            if new >= l.size() {
+                let now = LIVE.fetch_add(new - l.size(), Relaxed) + new - l.size();
+                PEAK.fetch_max(now, Relaxed);
+            } else {
+                LIVE.fetch_sub(l.size() - new, Relaxed);
+            }
+        }
+        q
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Runs `f`, returning its result, seconds, and peak heap bytes above the
+/// bytes live before it.
+fn measure<T>(f: impl FnOnce() -> T) -> (T, f64, usize) {
+    let base = LIVE.load(Relaxed);
+    PEAK.store(base, Relaxed);
     let t = Instant::now();
-    let r = tile(m, opts).unwrap();
-    let total = t.elapsed().as_secs_f64();
-    let s = &r.stats;
+    let r = f();
+    let s = t.elapsed().as_secs_f64();
+    (r, s, PEAK.load(Relaxed) - base)
+}
+
+/// The yardstick: plain CSR adjacency, edge lengths, one multi-source
+/// Dijkstra. Returns (seconds for the CSR build, seconds for the pass).
+fn bare_pass(m: &TriMesh, sources: &[u32]) -> (f64, f64) {
+    let t = Instant::now();
+    let nv = m.positions.len();
+    let mut off = vec![0u32; nv + 1];
+    for tri in &m.triangles {
+        for &v in tri {
+            off[v as usize + 1] += 2;
+        }
+    }
+    for v in 0..nv {
+        off[v + 1] += off[v];
+    }
+    let mut fill = off.clone();
+    let mut adj = vec![0u32; off[nv] as usize];
+    for tri in &m.triangles {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            adj[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+            adj[fill[b as usize] as usize] = a;
+            fill[b as usize] += 1;
+        }
+    }
+    // Sort and deduplicate each vertex's neighbours, compacting in place.
+    let mut w = 0usize;
+    let mut start = 0usize;
+    for v in 0..nv {
+        let end = off[v + 1] as usize;
+        adj[start..end].sort_unstable();
+        off[v] = w as u32;
+        let mut last = u32::MAX;
+        for k in start..end {
+            if adj[k] != last {
+                last = adj[k];
+                adj[w] = last;
+                w += 1;
+            }
+        }
+        start = end;
+    }
+    off[nv] = w as u32;
+    adj.truncate(w);
+    drop(fill);
+    let weights: Vec<f64> = (0..nv)
+        .flat_map(|v| {
+            let (p, adj, off) = (&m.positions, &adj, &off);
+            (off[v]..off[v + 1]).map(move |k| (p[v] - p[adj[k as usize] as usize]).length())
+        })
+        .collect();
+    let csr = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let mut dist = vec![f64::INFINITY; nv];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s as usize] = 0.0;
+        heap.push(Reverse((0u64, s)));
+    }
+    while let Some(Reverse((db, u))) = heap.pop() {
+        let d = f64::from_bits(db);
+        if d > dist[u as usize] {
+            continue;
+        }
+        for k in off[u as usize] as usize..off[u as usize + 1] as usize {
+            let x = adj[k] as usize;
+            let nd = d + weights[k];
+            if nd < dist[x] {
+                dist[x] = nd;
+                heap.push(Reverse((nd.to_bits(), x as u32)));
+            }
+        }
+    }
+    std::hint::black_box(&dist);
+    (csr, t.elapsed().as_secs_f64())
+}
+
+struct Row {
+    name: String,
+    triangles: usize,
+    tiles: u32,
+    restarts: u32,
+    bare_ms: f64,
+    conn_ms: f64,
+    tiling_ms: f64,
+    rest_ms: f64,
+    verify_ms: f64,
+    total_ms: f64,
+    bare_bytes: usize,
+    bytes: usize,
+    verified: bool,
+}
+
+fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
+    let mesh_bytes = m.positions.len() * 24 + m.triangles.len() * 12;
+    let (res, total, bytes) = measure(|| {
+        let tiling = tile(m, opts).expect("tiling failed");
+        let report = verify(m, &tiling, opts.cut_ratio);
+        (tiling, report)
+    });
+    let (tiling, report) = res;
+    let t = Instant::now();
+    let _ = verify(m, &tiling, opts.cut_ratio);
+    let verify_s = t.elapsed().as_secs_f64();
+    let seeds: Vec<u32> = tiling.tile_seed.iter().map(|v| v.0).collect();
+    let s = tiling.stats.clone();
+    drop(tiling);
+    // The yardstick, best of three.
+    let mut bare = f64::INFINITY;
+    let mut bare_bytes = 0;
+    for _ in 0..3 {
+        let ((csr, pass), _, b) = measure(|| bare_pass(m, &seeds));
+        bare = bare.min(csr + pass);
+        bare_bytes = b;
+    }
+    Row {
+        name: name.into(),
+        triangles: m.triangles.len(),
+        tiles: s.tiles,
+        restarts: s.restarts,
+        bare_ms: bare * 1e3,
+        conn_ms: s.ms_connectivity,
+        tiling_ms: s.ms_tiling,
+        rest_ms: s.ms_base_mesh + s.ms_retriangulate,
+        verify_ms: verify_s * 1e3,
+        total_ms: total * 1e3,
+        bare_bytes: bare_bytes + mesh_bytes,
+        bytes: bytes + mesh_bytes,
+        verified: report.is_ok(),
+    }
+}
+
+fn print_header() {
     println!(
-        "{name}: {} triangles, {} tiles, {} restarts | bare Dijkstra {:.0} ms | pipeline {:.0} ms = {:.1}x (connectivity {:.1}x, tiling {:.1}x, base {:.2}x, retriangulation {:.1}x)",
-        m.triangles.len(),
-        s.tiles,
-        s.restarts,
-        bare * 1e3,
-        total * 1e3,
-        total / bare,
-        s.ms_connectivity / 1e3 / bare,
-        s.ms_tiling / 1e3 / bare,
-        s.ms_base_mesh / 1e3 / bare,
-        s.ms_retriangulate / 1e3 / bare,
+        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | µs/restart | bare B/tri | B/tri (×) | verified |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+}
+
+fn print_row(r: &Row) {
+    let x = |ms: f64| format!("{:.0} ({:.1}×)", ms, ms / r.bare_ms);
+    let per_tri = |b: usize| b as f64 / r.triangles as f64;
+    println!(
+        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {:.0} | {:.0} ({:.1}×) | {} |",
+        r.name,
+        r.triangles,
+        r.tiles,
+        r.restarts,
+        r.bare_ms,
+        x(r.conn_ms),
+        x(r.tiling_ms),
+        x(r.rest_ms),
+        x(r.verify_ms),
+        x(r.total_ms),
+        if r.restarts > 0 {
+            format!("{:.0}", r.tiling_ms * 1e3 / r.restarts as f64)
+        } else {
+            "-".into()
+        },
+        per_tri(r.bare_bytes),
+        per_tri(r.bytes),
+        r.bytes as f64 / r.bare_bytes as f64,
+        if r.verified { "yes" } else { "NO" },
     );
 }
 
+const CASES: &[(&str, &str)] = &[
+    ("horse", "the horse of ../shared/meshes (97 k triangles)"),
+    ("horse-1.5m", "the horse subdivided 4-to-1 twice"),
+    ("horse-1.5m-2000", "the same with --tiles 2000"),
+    ("horse-6m", "the horse subdivided three times"),
+    (
+        "scan",
+        "shapes::scan_like(708, 400, 150, 1): 1 M triangles, 400 holes, 150 floating parts",
+    ),
+    ("strip", "shapes::strip(49999, 1): 100 k vertices, all on the boundary"),
+    ("cone", "shapes::double_cone(100000): two poles of valence 100 k"),
+    ("soup", "shapes::triangle_soup(400000, 1): 400 k separate triangles"),
+];
+
 fn main() {
-    let scale: u32 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
-    let torus = shapes::torus(1000 * scale, 500 * scale, 1.0, 0.35);
-    bench("torus", &torus, &Options::default());
-    bench(
-        "torus, 500 tiles",
-        &torus,
-        &Options {
-            target_tiles: 500,
-            ..Default::default()
-        },
-    );
-    let g = shapes::jitter(&shapes::genus(4, 60 * scale), 0.2, 1);
-    bench("genus 4 (jittered)", &g, &Options::default());
-    // A real mesh made large: the horse of ../shared/meshes, subdivided 4-to-1 twice.
-    let horse = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/meshes/cyberware_horse.ply");
-    match meshio::read_mesh(&horse) {
-        Ok(l) => {
-            let big = shapes::subdivide_midpoint(&shapes::subdivide_midpoint(&l.mesh));
-            bench("horse, subdivided twice", &big, &Options::default());
-            bench(
-                "horse, subdivided twice, 200 tiles",
-                &big,
-                &Options {
-                    target_tiles: 200,
-                    ..Default::default()
-                },
-            );
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--list") {
+        for (n, d) in CASES {
+            println!("{n}: {d}");
         }
-        Err(e) => println!("horse skipped: {e}"),
+        return;
     }
-    let mut s = shapes::icosphere(9);
-    s = shapes::jitter(&s, 0.1, 2);
-    bench("icosphere(9) jittered", &s, &Options::default());
+    let unknown: Vec<&String> = args
+        .iter()
+        .filter(|a| !CASES.iter().any(|(n, _)| n == a))
+        .collect();
+    if !unknown.is_empty() {
+        eprintln!("unknown cases {unknown:?}; --list lists them");
+        std::process::exit(2);
+    }
+    let want = |n: &str| args.is_empty() || args.iter().any(|a| a == n);
+    let horse_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/meshes/cyberware_horse.ply");
+    let horse = if ["horse", "horse-1.5m", "horse-1.5m-2000", "horse-6m"]
+        .iter()
+        .any(|n| want(n))
+    {
+        match meshio::read_mesh(&horse_path) {
+            Ok(l) => Some(l.mesh),
+            Err(e) => {
+                println!("horse cases skipped: {} ({e})", horse_path.display());
+                None
+            }
+        }
+    } else {
+        None
+    };
+    print_header();
+    let default = Options::default();
+    let run = |name: &str, m: &TriMesh, o: &Options| {
+        let r = bench(name, m, o);
+        print_row(&r);
+    };
+    if let Some(h) = &horse {
+        if want("horse") {
+            run("horse", h, &default);
+        }
+        if want("horse-1.5m") || want("horse-1.5m-2000") || want("horse-6m") {
+            let big = shapes::subdivide_midpoint(&shapes::subdivide_midpoint(h));
+            if want("horse-1.5m") {
+                run("horse-1.5m", &big, &default);
+            }
+            if want("horse-1.5m-2000") {
+                let o = Options {
+                    target_tiles: 2000,
+                    ..Default::default()
+                };
+                run("horse-1.5m-2000", &big, &o);
+            }
+            if want("horse-6m") {
+                let huge = shapes::subdivide_midpoint(&big);
+                drop(big);
+                run("horse-6m", &huge, &default);
+            }
+        }
+    }
+    if want("scan") {
+        run("scan", &shapes::scan_like(708, 400, 150, 1), &default);
+    }
+    if want("strip") {
+        run("strip", &shapes::strip(49999, 1), &default);
+    }
+    if want("cone") {
+        run("cone", &shapes::double_cone(100_000), &default);
+    }
+    if want("soup") {
+        run("soup", &shapes::triangle_soup(400_000, 1), &default);
+    }
 }

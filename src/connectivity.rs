@@ -347,19 +347,25 @@ impl Connectivity {
                 }
             }
         }
-        // The other direction of each edge.
+        // The other direction of each edge, through a face on it (every face
+        // knows its edges by now): constant time per entry whatever the valences.
         for v in 0..nv {
-            for k in ring_offset[v] as usize..ring_offset[v + 1] as usize {
-                if !ring_edge[k].is_valid() {
-                    let a = ring_vertex[k];
-                    // Find v in a's ring.
-                    let (alo, ahi) = (
-                        ring_offset[a.idx()] as usize,
-                        ring_offset[a.idx() + 1] as usize,
-                    );
-                    if let Some(j) = (alo..ahi).find(|&j| ring_vertex[j].idx() == v) {
-                        ring_edge[k] = ring_edge[j];
-                    }
+            let (lo, hi) = (ring_offset[v] as usize, ring_offset[v + 1] as usize);
+            for k in lo..hi {
+                if ring_edge[k].is_valid() {
+                    continue;
+                }
+                let a = ring_vertex[k].0;
+                // Faces on edge v-a: ring_face[k] and the one before it.
+                let before = if k > lo { k - 1 } else { hi - 1 };
+                let f = if ring_face[k].is_valid() {
+                    ring_face[k]
+                } else {
+                    ring_face[before]
+                };
+                if f.is_valid() {
+                    let t = &triangles[f.idx()];
+                    ring_edge[k] = face_edges[f.idx()][corner_slot(t, v as u32, a)];
                 }
             }
         }

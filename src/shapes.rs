@@ -819,3 +819,117 @@ pub fn subdivide_midpoint(mesh: &TriMesh) -> TriMesh {
         triangles,
     }
 }
+
+/// A surface like a raw laser scan, for benchmarks: a wavy height field of
+/// `cells × cells` square cells (two triangles each; at least 8) with `holes`
+/// small square holes (2 to 4 cells across) and `parts` small floating parts
+/// above it, every third an open patch (a jittered `3 × 3` grid, one boundary
+/// loop), the others closed (a jittered [`icosphere`]`(1)`). Heights and the
+/// parts' placement come from a SplitMix64 stream seeded by `seed`.
+///
+/// Holes sit one per block of a `k × k` lattice (`k = ⌈√holes⌉`) at a random
+/// place inside their block, at least one cell from its edges, so no two
+/// touch and none reaches the border: as long as every block is at least 6
+/// cells across (`cells ≥ 6k`), the terrain is a disc with `holes` holes.
+/// Holes that do not fit are left out. Components `1 + parts`, boundary loops
+/// `1 + holes + ⌈parts / 3⌉` (when all holes fit). `scan_like(708, 400, 150, 1)`
+/// has about a million triangles.
+pub fn scan_like(cells: u32, holes: u32, parts: u32, seed: u64) -> TriMesh {
+    let n = cells.max(8);
+    let mut rng = SplitMix64(seed);
+    let mut k = ((holes as f64).sqrt() as u32).max(1);
+    while k * k < holes {
+        k += 1;
+    }
+    let block = n / k;
+    let mut removed = vec![false; (n * n) as usize];
+    if block >= 6 {
+        for h in 0..holes {
+            let (bi, bj) = (h % k, h / k);
+            let side = 2 + rng.below(3) as u32;
+            let room = block - side - 2; // at least one free cell on each side
+            let i0 = bi * block + 1 + rng.below(room as usize) as u32;
+            let j0 = bj * block + 1 + rng.below(room as usize) as u32;
+            for j in j0..j0 + side {
+                for i in i0..i0 + side {
+                    removed[(j * n + i) as usize] = true;
+                }
+            }
+        }
+    }
+    let h = 1.0 / n as f64;
+    let mut positions = Vec::with_capacity(((n + 1) * (n + 1)) as usize);
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64 * h, j as f64 * h);
+            let z = 0.05 * (7.0 * x).sin() * (5.0 * y).cos() + 0.2 * h * rng.next_signed();
+            positions.push(DVec3::new(x, y, z));
+        }
+    }
+    let mut triangles = grid_triangles(
+        n,
+        n,
+        |i, j| j * (n + 1) + i,
+        |i, j| !removed[(j * n + i) as usize],
+    );
+    let ball = jitter(&icosphere(1), 0.1, seed ^ 0x5eed);
+    let patch = strip(3, 3);
+    for p in 0..parts {
+        let centre = DVec3::new(
+            0.5 + 0.45 * rng.next_signed(),
+            0.5 + 0.45 * rng.next_signed(),
+            0.2 + 0.1 * rng.next_signed(),
+        );
+        let size = 0.004 + 0.004 * (rng.next_signed() + 1.0);
+        let part = if p % 3 == 2 { &patch } else { &ball };
+        let first = positions.len() as u32;
+        for q in &part.positions {
+            let d = DVec3::new(rng.next_signed(), rng.next_signed(), rng.next_signed());
+            positions.push(centre + size * (*q + 0.05 * d));
+        }
+        triangles.extend(part.triangles.iter().map(|t| t.map(|i| i + first)));
+    }
+    compact(TriMesh {
+        positions,
+        triangles,
+    })
+}
+
+/// A closed double cone: a ring of `ring` vertices (at least 3) on the unit
+/// circle joined to two poles at `z = ±1`, each pole of valence `ring`;
+/// `2 · ring` triangles, outward oriented. The poles are vertices 0 and 1, so
+/// every ring vertex's edges to them are numbered from the pole: the worst
+/// case for anything that searches a one-ring linearly.
+pub fn double_cone(ring: u32) -> TriMesh {
+    let m = ring.max(3) as usize;
+    let mut positions = vec![DVec3::new(0.0, 0.0, 1.0), DVec3::new(0.0, 0.0, -1.0)];
+    let r = push_ring(&mut positions, m, 1.0, 0.0, 0.0);
+    let mut triangles = Vec::with_capacity(2 * m);
+    fan_inside(&mut triangles, 0, &r);
+    fan_outside(&mut triangles, &r, 1);
+    TriMesh {
+        positions,
+        triangles,
+    }
+}
+
+/// `count` separate triangles (an unwelded triangle soup, as STL files give):
+/// `3 · count` vertices, `count` components, each a disc with one boundary
+/// loop, scattered in the unit cube by a SplitMix64 stream seeded by `seed`.
+pub fn triangle_soup(count: u32, seed: u64) -> TriMesh {
+    let mut rng = SplitMix64(seed);
+    let mut positions = Vec::with_capacity(3 * count as usize);
+    let mut triangles = Vec::with_capacity(count as usize);
+    let size = 0.5 / (count.max(1) as f64).cbrt();
+    for t in 0..count {
+        let base = DVec3::new(rng.next_signed(), rng.next_signed(), rng.next_signed());
+        positions.push(base);
+        positions.push(base + DVec3::new(size * (1.0 + 0.5 * rng.next_signed()), 0.0, 0.0));
+        positions.push(base + DVec3::new(0.0, size * (1.0 + 0.5 * rng.next_signed()), size * 0.3));
+        triangles.push([3 * t, 3 * t + 1, 3 * t + 2]);
+    }
+    TriMesh {
+        positions,
+        triangles,
+    }
+}

@@ -20,7 +20,6 @@ use crate::ids::{TileId, VertexId};
 use crate::mesh::{validate, TriMesh};
 use crate::tiling::{Method, Tiling};
 use crate::topology;
-use std::collections::HashMap;
 
 /// What [`verify`] found.
 #[derive(Debug, Default, Clone)]
@@ -241,16 +240,18 @@ fn check_tiles(
     let mut inc_tile: Vec<TileId> = Vec::new();
     let mut vcount = vec![0i64; nt];
     let mut local: Vec<(TileId, u32)> = Vec::new();
+    let mut valid: Vec<TileId> = Vec::new();
     for v in 0..nv {
         let vid = VertexId::from(v);
         inc_offset[v] = inc_tile.len() as u32;
         local.clear();
-        let faces = conn.ring_faces(vid);
-        let valid: Vec<TileId> = faces
-            .iter()
-            .filter(|f| f.is_valid())
-            .map(|f| ftile[f.idx()])
-            .collect();
+        valid.clear();
+        valid.extend(
+            conn.ring_faces(vid)
+                .iter()
+                .filter(|f| f.is_valid())
+                .map(|f| ftile[f.idx()]),
+        );
         let n = valid.len();
         let open = conn.is_boundary_vertex(vid);
         for i in 0..n {
@@ -308,7 +309,7 @@ fn check_tiles(
     let mut on_tile_border = vec![false; inc_tile.len()];
     let mut perimeter = vec![0.0f64; nt];
     // Border edges between two tiles, and mesh-boundary edges per tile.
-    let mut cut_edges: Vec<([TileId; 2], VertexId, VertexId, f64)> = Vec::new();
+    let mut cut_edges: Vec<([TileId; 2], VertexId, VertexId, f64, u32)> = Vec::new();
     let mut bnd_edges: Vec<(TileId, VertexId, VertexId)> = Vec::new();
     for e in 0..conn.edge_count() {
         let e = crate::ids::EdgeId::from(e);
@@ -340,72 +341,81 @@ fn check_tiles(
             let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
             border(t1, r);
             border(t2, r);
-            cut_edges.push(([t1.min(t2), t1.max(t2)], a, b, len));
+            cut_edges.push(([t1.min(t2), t1.max(t2)], a, b, len, e.0));
         }
     }
-    // Connected, Euler characteristic 1, one boundary loop.
-    let mut face_roots: Vec<Vec<u32>> = vec![Vec::new(); nt];
+    // Connected, Euler characteristic 1, one boundary loop. Both union-finds
+    // join elements of one tile only, so a tile's pieces (loops) are its
+    // faces (border corners) that are their own root.
+    let mut pieces = vec![0u32; nt];
     for f in 0..conn.face_count() {
-        let root = face_uf.find(f as u32);
-        face_roots[ftile[f].idx()].push(root);
+        if face_uf.find(f as u32) == f as u32 {
+            pieces[ftile[f].idx()] += 1;
+        }
     }
-    let mut loops = vec![Vec::new(); nt];
+    let mut loops = vec![0u32; nt];
     for (i, &t) in inc_tile.iter().enumerate() {
-        if on_tile_border[i] {
-            loops[t.idx()].push(loop_uf.find(i as u32));
+        if on_tile_border[i] && loop_uf.find(i as u32) == i as u32 {
+            loops[t.idx()] += 1;
         }
     }
     for t in 0..nt {
-        let fr = &mut face_roots[t];
-        fr.sort_unstable();
-        fr.dedup();
-        let lp = &mut loops[t];
-        lp.sort_unstable();
-        lp.dedup();
         let chi = vcount[t] - ecount[t] + fcount[t];
         if fcount[t] == 0 {
             r.fail(format!(
                 "tile {t} has no triangle in the retriangulated mesh"
             ));
-        } else if fr.len() != 1 || chi != 1 || lp.len() != 1 {
+        } else if pieces[t] != 1 || chi != 1 || loops[t] != 1 {
             r.fail(format!(
                 "tile {t} is not a disk: {} pieces, Euler characteristic {chi}, {} boundary loops",
-                fr.len(),
-                lp.len()
+                pieces[t], loops[t]
             ));
         }
     }
 
     // Cuts: per pair, connected pieces of its border edges; each an arc.
-    cut_edges.sort_unstable_by_key(|x| x.0);
-    let mut cut_of_edge: HashMap<(u32, u32), usize> = HashMap::new();
+    cut_edges.sort_unstable_by_key(|x| (x.0, x.4));
+    // Cut of each edge (u32::MAX: none), and per vertex its index within the
+    // current group (scratch, reset after each group).
+    let mut cut_of_edge = vec![u32::MAX; conn.edge_count()];
+    let mut local_id = vec![u32::MAX; nv];
     let mut cut_len: Vec<f64> = Vec::new();
     let mut cut_tiles: Vec<[TileId; 2]> = Vec::new();
+    let mut group_vertices: Vec<u32> = Vec::new();
+    let mut deg: Vec<u32> = Vec::new();
+    let mut ends: Vec<(u32, u32)> = Vec::new();
+    let mut uf = UnionFind::new(0);
+    let mut roots: Vec<u32> = Vec::new();
+    let mut per_vertex_root: Vec<u32> = Vec::new();
+    let mut d: Vec<u32> = Vec::new();
     for group in cut_edges.chunk_by(|x, y| x.0 == y.0) {
         let pair = group[0].0;
-        let mut ids: HashMap<u32, u32> = HashMap::new();
-        let mut deg: Vec<u32> = Vec::new();
+        group_vertices.clear();
+        deg.clear();
+        ends.clear();
         let mut id = |v: VertexId, deg: &mut Vec<u32>| -> u32 {
-            let n = ids.len() as u32;
-            let i = *ids.entry(v.0).or_insert(n);
-            if i as usize == deg.len() {
+            if local_id[v.idx()] == u32::MAX {
+                local_id[v.idx()] = group_vertices.len() as u32;
+                group_vertices.push(v.0);
                 deg.push(0);
             }
-            i
+            local_id[v.idx()]
         };
-        let mut ends = Vec::with_capacity(group.len());
-        for &(_, a, b, _) in group {
+        for &(_, a, b, _, _) in group {
             let (ia, ib) = (id(a, &mut deg), id(b, &mut deg));
             deg[ia as usize] += 1;
             deg[ib as usize] += 1;
             ends.push((ia, ib));
         }
-        let mut uf = UnionFind::new(deg.len());
+        uf.0.clear();
+        uf.0.extend(0..deg.len() as u32);
         for &(ia, ib) in &ends {
             uf.union(ia, ib);
         }
-        let mut roots: Vec<u32> = (0..deg.len() as u32).map(|i| uf.find(i)).collect();
-        let per_vertex_root = roots.clone();
+        per_vertex_root.clear();
+        per_vertex_root.extend((0..deg.len() as u32).map(|i| uf.find(i)));
+        roots.clear();
+        roots.extend_from_slice(&per_vertex_root);
         roots.sort_unstable();
         roots.dedup();
         if roots.len() > 1 {
@@ -418,10 +428,12 @@ fn check_tiles(
         }
         let first_cut = cut_len.len();
         for root in &roots {
-            let d: Vec<u32> = (0..deg.len())
-                .filter(|&i| per_vertex_root[i] == *root)
-                .map(|i| deg[i])
-                .collect();
+            d.clear();
+            d.extend(
+                (0..deg.len())
+                    .filter(|&i| per_vertex_root[i] == *root)
+                    .map(|i| deg[i]),
+            );
             let ones = d.iter().filter(|&&x| x == 1).count();
             if d.iter().any(|&x| x > 2) || ones != 2 {
                 r.fail(format!(
@@ -439,25 +451,32 @@ fn check_tiles(
             cut_len.push(0.0);
             cut_tiles.push(pair);
         }
-        for &(_, a, b, len) in group {
-            let root = per_vertex_root[ids[&a.0] as usize];
+        for &(_, a, _, len, e) in group {
+            let root = per_vertex_root[local_id[a.idx()] as usize];
             let k = first_cut + roots.binary_search(&root).unwrap_or(0);
             cut_len[k] += len;
-            cut_of_edge.insert((a.0.min(b.0), a.0.max(b.0)), k);
+            cut_of_edge[e as usize] = k as u32;
+        }
+        for &v in &group_vertices {
+            local_id[v as usize] = u32::MAX;
         }
     }
     r.cuts = cut_len.len();
 
     // Boundary: one arc per tile, holding its seed.
     bnd_edges.sort_unstable_by_key(|x| x.0);
+    // Per vertex, its count of boundary edges in the current group (scratch).
+    let mut bdeg = vec![0u32; nv];
     for group in bnd_edges.chunk_by(|x, y| x.0 == y.0) {
         let t = group[0].0;
-        let mut deg: HashMap<u32, u32> = HashMap::new();
         for &(_, a, b) in group {
-            *deg.entry(a.0).or_default() += 1;
-            *deg.entry(b.0).or_default() += 1;
+            bdeg[a.idx()] += 1;
+            bdeg[b.idx()] += 1;
         }
-        let ones = deg.values().filter(|&&d| d == 1).count();
+        let mut ones = 0usize;
+        for &(_, a, b) in group {
+            ones += (bdeg[a.idx()] == 1) as usize + (bdeg[b.idx()] == 1) as usize;
+        }
         let arcs = ones / 2 + usize::from(ones == 0);
         if ones != 2 {
             r.fail(format!(
@@ -467,11 +486,11 @@ fn check_tiles(
         }
         // The seed (a vertex, or a face for the face-based method) on the arc.
         let on_arc = match tiling.method {
-            Method::VertexBased => deg.contains_key(&tiling.tile_seed[t.idx()].0),
+            Method::VertexBased => bdeg[tiling.tile_seed[t.idx()].idx()] > 0,
             Method::FaceBased => {
                 let f = tiling.tile_seed_face[t.idx()];
                 let tri = m.triangles[f.idx()];
-                tri.iter().any(|v| deg.contains_key(v))
+                tri.iter().any(|&v| bdeg[v as usize] > 0)
             }
         };
         if !on_arc {
@@ -479,28 +498,38 @@ fn check_tiles(
                 "tile {t} meets the mesh boundary but its seed is not on it"
             ));
         }
+        for &(_, a, b) in group {
+            bdeg[a.idx()] = 0;
+            bdeg[b.idx()] = 0;
+        }
     }
 
     // Condition (5): at every triple point, each tile's two cuts there.
     if cut_ratio > 0.0 {
         let ring_tiles =
             |v: VertexId| &inc_tile[inc_offset[v.idx()] as usize..inc_offset[v.idx() + 1] as usize];
+        let mut cuts: Vec<usize> = Vec::new();
+        let mut mine: Vec<usize> = Vec::new();
         for v in 0..nv {
             let vid = VertexId::from(v);
             if ring_tiles(vid).len() != 3 || conn.is_boundary_vertex(vid) {
                 continue;
             }
-            let cuts: Vec<usize> = conn
-                .ring(vid)
-                .iter()
-                .filter_map(|&w| cut_of_edge.get(&(vid.0.min(w.0), vid.0.max(w.0))).copied())
-                .collect();
-            for &t in ring_tiles(vid) {
-                let mine: Vec<usize> = cuts
+            cuts.clear();
+            cuts.extend(
+                conn.ring_edges(vid)
                     .iter()
-                    .copied()
-                    .filter(|&c| cut_tiles[c].contains(&t))
-                    .collect();
+                    .map(|e| cut_of_edge[e.idx()])
+                    .filter(|&c| c != u32::MAX)
+                    .map(|c| c as usize),
+            );
+            for &t in ring_tiles(vid) {
+                mine.clear();
+                mine.extend(
+                    cuts.iter()
+                        .copied()
+                        .filter(|&c| cut_tiles[c].contains(&t)),
+                );
                 if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
                     continue;
                 }
@@ -724,13 +753,14 @@ fn check_subdivision(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
             r.fail(format!("retriangulated triangle {k} has no source face"));
             continue;
         }
-        let b: Option<Vec<[i64; 3]>> = tri.iter().map(|&v| bary(f, v)).collect();
-        let Some(b) = b else {
+        let (Some(b0), Some(b1), Some(b2)) = (bary(f, tri[0]), bary(f, tri[1]), bary(f, tri[2]))
+        else {
             r.fail(format!(
                 "retriangulated triangle {k} has a corner outside its source face {f}"
             ));
             continue;
         };
+        let b = [b0, b1, b2];
         // Twice the signed area in the (b0, b1) plane.
         let a2 =
             (b[1][0] - b[0][0]) * (b[2][1] - b[0][1]) - (b[2][0] - b[0][0]) * (b[1][1] - b[0][1]);

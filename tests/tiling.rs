@@ -452,3 +452,34 @@ fn huge_coordinates_are_refused_and_extreme_scales_work() {
         }
     }
 }
+
+/// The borders the tiler keeps up to date across restarts (only the cuts
+/// through faces whose tiles changed are walked again, and a condition (5)
+/// trial is undone from a log) are, at every check, exactly the borders
+/// computed from scratch: same cuts in the same order, walked from the same
+/// starts, same lengths to the bit, same triple points and boundary arcs.
+#[test]
+fn kept_borders_equal_borders_from_scratch() {
+    vtile::tiling::set_border_self_check(true);
+    let mut rng = Rng::new(4242);
+    let mut cases: Vec<(String, TriMesh)> = families()
+        .into_iter()
+        .map(|(n, m)| (n.to_string(), m))
+        .collect();
+    cases.push(("scan_like".into(), shapes::scan_like(60, 20, 12, 7)));
+    for _ in 0..80 {
+        cases.push(random_mesh(&mut rng));
+    }
+    for (name, m) in cases {
+        for (seed, target_tiles, cut_ratio) in [(1u64, 0u32, 0.1), (9, 30, 0.25)] {
+            let o = Options {
+                seed,
+                target_tiles,
+                cut_ratio,
+                ..Default::default()
+            };
+            check(&name, &m, &o);
+        }
+    }
+    vtile::tiling::set_border_self_check(false);
+}

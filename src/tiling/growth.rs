@@ -179,6 +179,24 @@ pub struct Growth<'a> {
     touched: Vec<u32>,
     ties: Vec<u32>,
     recheck: Vec<u32>,
+    /// The undo log of a trial, while one is open ([`Growth::checkpoint`]).
+    log: Option<Box<Log>>,
+}
+
+/// What changed since a checkpoint: old values, in the order written.
+#[derive(Clone, Default)]
+struct Log {
+    seeds: usize,
+    frontier_key: Option<(u64, u32)>,
+    dist: Vec<(u32, f64)>,
+    parent: Vec<(u32, VertexId)>,
+    label: Vec<(u32, TileId)>,
+    settled: Vec<(u32, bool)>,
+    violation: Vec<(u32, Option<Violation>, u64)>,
+    /// Frontier entries popped since: pushed back on undo (stale ones are
+    /// skipped as always; entries pushed since are stale once undone, as
+    /// distances only decrease).
+    popped: Vec<(u64, u32)>,
 }
 
 impl<'a> Growth<'a> {
@@ -207,7 +225,102 @@ impl<'a> Growth<'a> {
             touched: Vec::new(),
             ties: Vec::new(),
             recheck: Vec::new(),
+            log: None,
         }
+    }
+
+    #[inline]
+    fn set_dist(&mut self, v: usize, d: f64) {
+        if let Some(log) = &mut self.log {
+            log.dist.push((v as u32, self.dist[v]));
+        }
+        self.dist[v] = d;
+    }
+    #[inline]
+    fn set_parent(&mut self, v: usize, p: VertexId) {
+        if let Some(log) = &mut self.log {
+            log.parent.push((v as u32, self.parent[v]));
+        }
+        self.parent[v] = p;
+    }
+    #[inline]
+    fn set_label(&mut self, v: usize, t: TileId) {
+        if let Some(log) = &mut self.log {
+            log.label.push((v as u32, self.label[v]));
+        }
+        self.label[v] = t;
+    }
+    #[inline]
+    fn set_settled(&mut self, v: usize, b: bool) {
+        if let Some(log) = &mut self.log {
+            log.settled.push((v as u32, self.settled[v]));
+        }
+        self.settled[v] = b;
+    }
+
+    /// Opens a trial: from now on every change is logged, so that
+    /// [`Self::undo`] can go back here in time proportional to the changes.
+    /// Replaces an open trial (its changes are kept).
+    pub fn checkpoint(&mut self) {
+        self.log = Some(Box::new(Log {
+            seeds: self.seeds.len(),
+            frontier_key: self.frontier_key,
+            ..Default::default()
+        }));
+    }
+
+    /// Closes the open trial, keeping its changes.
+    pub fn commit(&mut self) {
+        self.log = None;
+    }
+
+    /// Goes back to the last checkpoint and closes the trial. The vertices
+    /// whose tile changed back are listed in `relabelled` (to update what
+    /// depends on tiles), as after [`Self::add_seeds`]. Without an open
+    /// trial, nothing happens.
+    pub fn undo(&mut self, relabelled: &mut Vec<VertexId>) {
+        relabelled.clear();
+        let Some(log) = self.log.take() else { return };
+        for &(v, d) in log.dist.iter().rev() {
+            self.dist[v as usize] = d;
+        }
+        for &(v, p) in log.parent.iter().rev() {
+            self.parent[v as usize] = p;
+        }
+        for &(v, t) in log.label.iter().rev() {
+            self.label[v as usize] = t;
+            relabelled.push(VertexId(v));
+        }
+        for &(v, b) in log.settled.iter().rev() {
+            self.settled[v as usize] = b;
+        }
+        for &(v, old, old_key) in log.violation.iter().rev() {
+            let v = v as usize;
+            if self.violation[v].is_some() {
+                self.violators.remove(&(self.violation_key[v], v as u32));
+            }
+            self.violation[v] = old;
+            self.violation_key[v] = old_key;
+            if old.is_some() {
+                self.violators.insert((old_key, v as u32));
+            }
+        }
+        for &s in &self.seeds[log.seeds..] {
+            self.is_seed[s.idx()] = false;
+        }
+        // A vertex that settled or unsettled since changed whatever depends
+        // on tiles too (labels of unsettled vertices are not read).
+        relabelled.extend(log.settled.iter().map(|&(v, _)| VertexId(v)));
+        relabelled.extend_from_slice(&self.seeds[log.seeds..]);
+        self.seeds.truncate(log.seeds);
+        self.tile_on_boundary.truncate(log.seeds);
+        self.frontier_key = log.frontier_key;
+        for &k in &log.popped {
+            self.frontier.push(Reverse(k));
+        }
+        self.relabelled.clear();
+        relabelled.sort_unstable();
+        relabelled.dedup();
     }
 
     /// Edge length per flat ring entry.
@@ -264,14 +377,17 @@ impl<'a> Growth<'a> {
             let Some(Reverse((db, u))) = self.frontier.pop() else {
                 return false;
             };
+            if let Some(log) = &mut self.log {
+                log.popped.push((db, u));
+            }
             let ui = u as usize;
             if self.settled[ui] || self.dist[ui].to_bits() != db {
                 continue;
             }
-            self.settled[ui] = true;
+            self.set_settled(ui, true);
             self.frontier_key = Some((db, u));
             if !self.is_seed[ui] {
-                self.label[ui] = self.label[self.parent[ui].idx()];
+                self.set_label(ui, self.label[self.parent[ui].idx()]);
             }
             self.relabelled.push(VertexId(u));
             let d = f64::from_bits(db);
@@ -283,13 +399,13 @@ impl<'a> Growth<'a> {
                 }
                 let nd = relax(d, self.weights[k]);
                 if nd < self.dist[x] {
-                    self.dist[x] = nd;
-                    self.parent[x] = VertexId(u);
+                    self.set_dist(x, nd);
+                    self.set_parent(x, VertexId(u));
                     self.frontier.push(Reverse(key(nd, x as u32)));
                 } else if nd == self.dist[x]
                     && ku < key(self.dist[self.parent[x].idx()], self.parent[x].0)
                 {
-                    self.parent[x] = VertexId(u);
+                    self.set_parent(x, VertexId(u));
                 }
             }
             self.update_violation(ui);
@@ -328,9 +444,11 @@ impl<'a> Growth<'a> {
             self.seeds.push(s);
             self.tile_on_boundary.push(conn.is_boundary_vertex(s));
             self.is_seed[s.idx()] = true;
-            self.dist[s.idx()] = 0.0;
-            self.parent[s.idx()] = VertexId::INVALID;
-            self.label[s.idx()] = t;
+            self.set_dist(s.idx(), 0.0);
+            self.set_parent(s.idx(), VertexId::INVALID);
+            self.set_label(s.idx(), t);
+            // (Its tile changed even if it settles only later.)
+            self.relabelled.push(s);
             self.heap.push(Reverse(key(0.0, s.0)));
         }
         // The parent is tracked while relaxing: a vertex whose distance drops
@@ -348,7 +466,7 @@ impl<'a> Growth<'a> {
             }
             if !self.is_behind_frontier((db, u)) {
                 // Beyond the frontier: it settles in its turn.
-                self.settled[ui] = false;
+                self.set_settled(ui, false);
                 self.frontier.push(Reverse((db, u)));
                 continue;
             }
@@ -364,13 +482,13 @@ impl<'a> Growth<'a> {
                 }
                 let nd = relax(d, self.weights[k]);
                 if nd < self.dist[x] {
-                    self.dist[x] = nd;
-                    self.parent[x] = VertexId(u);
+                    self.set_dist(x, nd);
+                    self.set_parent(x, VertexId(u));
                     self.heap.push(Reverse(key(nd, x as u32)));
                 } else if nd == self.dist[x] && self.stamp[x] != ep {
                     let p = self.parent[x];
                     if p.0 == u || ku < key(self.dist[p.idx()], p.0) {
-                        self.parent[x] = VertexId(u);
+                        self.set_parent(x, VertexId(u));
                         if self.settled[x] {
                             ties.push(x as u32);
                         }
@@ -384,11 +502,11 @@ impl<'a> Growth<'a> {
         for i in 0..changed {
             let v = self.touched[i] as usize;
             let newly = !self.settled[v];
-            self.settled[v] = true;
+            self.set_settled(v, true);
             if !self.is_seed[v] {
                 let t = self.label[self.parent[v].idx()];
                 if t != self.label[v] || newly {
-                    self.label[v] = t;
+                    self.set_label(v, t);
                     self.relabelled.push(VertexId(v as u32));
                 }
             } else {
@@ -408,7 +526,7 @@ impl<'a> Growth<'a> {
             let v = v as usize;
             let t = self.label[self.parent[v].idx()];
             if t != self.label[v] {
-                self.label[v] = t;
+                self.set_label(v, t);
                 self.relabelled.push(VertexId(v as u32));
                 for k in offs[v] as usize..offs[v + 1] as usize {
                     let x = ring[k].idx();
@@ -455,6 +573,10 @@ impl<'a> Growth<'a> {
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it
     /// under its current key (its distance may have just changed).
     fn update_violation(&mut self, v: usize) {
+        if let Some(log) = &mut self.log {
+            log.violation
+                .push((v as u32, self.violation[v], self.violation_key[v]));
+        }
         if self.violation[v].is_some() {
             self.violators.remove(&(self.violation_key[v], v as u32));
         }

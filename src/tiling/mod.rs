@@ -46,11 +46,21 @@ use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{Borders, Cut};
+use borders::{BorderCache, Borders};
 use checks::{ArcView, BorderView, CutView, Seeder};
 use glam::DVec3;
 use growth::{Growth, Violation};
 use std::time::Instant;
+
+static SELF_CHECK: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// For tests: whether the tiler compares the borders it keeps up to date
+/// with borders computed from scratch at every check, panicking on any
+/// difference (slow: the from-scratch cost at every restart).
+#[doc(hidden)]
+pub fn set_border_self_check(on: bool) {
+    SELF_CHECK.store(on, std::sync::atomic::Ordering::Relaxed);
+}
 
 /// Tiles `mesh` (see the crate documentation).
 pub fn tile(mesh: &TriMesh, options: &Options) -> Result<Tiling, Error> {
@@ -315,10 +325,9 @@ impl Seeder for VertexSeeder<'_, '_> {
     }
 }
 
-/// A condition (5) repair on trial: the state to go back to.
-struct Trial<'a> {
-    growth: Growth<'a>,
-    border_faces: Vec<FaceId>,
+/// A condition (5) repair on trial: what to go back to (the growth state
+/// and the border face list keep logs of their changes since).
+struct Trial {
     stats: RunStats,
     violations_before: usize,
     vertex: VertexId,
@@ -334,6 +343,10 @@ struct Tiler<'a> {
     border_slot: Vec<u32>,
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
+    /// Changes to `border_faces` since the open trial began: a face pushed
+    /// (`None`), or removed from a slot.
+    border_log: Option<Vec<(FaceId, Option<u32>)>>,
+    cache: BorderCache,
     final_borders: Option<Borders>,
 }
 
@@ -353,6 +366,8 @@ impl<'a> Tiler<'a> {
             border_slot: vec![u32::MAX; conn.face_count()],
             visited: vec![0; conn.face_count()],
             relabelled: Vec::new(),
+            border_log: None,
+            cache: BorderCache::new(conn),
             final_borders: None,
         }
     }
@@ -385,6 +400,9 @@ impl<'a> Tiler<'a> {
                 if is && slot == u32::MAX {
                     self.border_slot[f.idx()] = self.border_faces.len() as u32;
                     self.border_faces.push(f);
+                    if let Some(log) = &mut self.border_log {
+                        log.push((f, None));
+                    }
                 } else if !is && slot != u32::MAX {
                     let last = *self.border_faces.last().expect("non-empty");
                     self.border_faces.swap_remove(slot as usize);
@@ -392,9 +410,59 @@ impl<'a> Tiler<'a> {
                         self.border_slot[last.idx()] = slot;
                     }
                     self.border_slot[f.idx()] = u32::MAX;
+                    if let Some(log) = &mut self.border_log {
+                        log.push((f, Some(slot)));
+                    }
                 }
             }
         }
+        self.cache.update(conn, self.pos, labels, &relabelled);
+        if SELF_CHECK.load(std::sync::atomic::Ordering::Relaxed) {
+            self.cache.debug_check(conn, labels, "update");
+        }
+        self.relabelled = relabelled;
+    }
+
+    /// Opens a trial (see [`Growth::checkpoint`]).
+    fn checkpoint(&mut self) {
+        self.growth.checkpoint();
+        self.border_log = Some(Vec::new());
+    }
+
+    /// Keeps the open trial's changes.
+    fn commit(&mut self) {
+        self.growth.commit();
+        self.border_log = None;
+    }
+
+    /// Goes back to the open trial's start: the growth state from its log,
+    /// the border face list (in the same order) from its own, the cuts
+    /// through the faces whose tiles changed back walked again.
+    fn undo(&mut self) {
+        let mut relabelled = std::mem::take(&mut self.relabelled);
+        self.growth.undo(&mut relabelled);
+        for (f, op) in self.border_log.take().unwrap_or_default().into_iter().rev() {
+            match op {
+                None => {
+                    self.border_faces.pop();
+                    self.border_slot[f.idx()] = u32::MAX;
+                }
+                Some(slot) => {
+                    let slot = slot as usize;
+                    if slot == self.border_faces.len() {
+                        self.border_faces.push(f);
+                    } else {
+                        let moved = self.border_faces[slot];
+                        self.border_slot[moved.idx()] = self.border_faces.len() as u32;
+                        self.border_faces.push(moved);
+                        self.border_faces[slot] = f;
+                    }
+                    self.border_slot[f.idx()] = slot as u32;
+                }
+            }
+        }
+        self.cache
+            .update(self.conn, self.pos, self.growth.labels(), &relabelled);
         self.relabelled = relabelled;
     }
 
@@ -503,13 +571,13 @@ impl<'a> Tiler<'a> {
             let mut b = b;
             if let Some(t) = trial.take() {
                 if violations.len() >= t.violations_before {
-                    self.growth = t.growth;
-                    self.border_faces = t.border_faces;
-                    self.rebuild_border_slots();
+                    self.undo();
                     *stats = t.stats;
                     hopeless.push(t.vertex);
                     b = self.borders();
                     violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
+                } else {
+                    self.commit();
                 }
             }
             let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
@@ -519,9 +587,8 @@ impl<'a> Tiler<'a> {
                 .find(|v| v.is_valid() && !hopeless.contains(v));
             if let (Some(v), true) = (next, *budget > 0) {
                 *budget -= 1;
+                self.checkpoint();
                 trial = Some(Trial {
-                    growth: self.growth.clone(),
-                    border_faces: self.border_faces.clone(),
                     stats: stats.clone(),
                     violations_before: violations.len(),
                     vertex: v,
@@ -538,21 +605,62 @@ impl<'a> Tiler<'a> {
     }
 
     fn borders(&mut self) -> Borders {
-        Borders::compute(
+        let b = self.cache.borders(
+            self.conn,
+            self.pos,
+            self.growth.labels(),
+            self.growth.seeds().len(),
+            &self.border_slot,
+        );
+        if SELF_CHECK.load(std::sync::atomic::Ordering::Relaxed) {
+            self.check_borders(&b);
+        }
+        b
+    }
+
+    /// Compares the kept borders with borders computed from scratch.
+    fn check_borders(&mut self, b: &Borders) {
+        let full = Borders::compute(
             self.conn,
             self.pos,
             self.growth.labels(),
             self.growth.seeds().len(),
             &self.border_faces,
             &mut self.visited,
-        )
-    }
-
-    /// `border_slot` from `border_faces`, after a restore.
-    fn rebuild_border_slots(&mut self) {
-        self.border_slot.iter_mut().for_each(|s| *s = u32::MAX);
-        for (i, f) in self.border_faces.iter().enumerate() {
-            self.border_slot[f.idx()] = i as u32;
+        );
+        let same_cuts = b.cuts.len() == full.cuts.len()
+            && b.cuts.iter().zip(&full.cuts).enumerate().all(|(i, (x, y))| {
+                x.tiles == y.tiles
+                    && x.ends == y.ends
+                    && x.length.to_bits() == y.length.to_bits()
+                    && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()]
+            });
+        let same_rest = b.triples == full.triples
+            && b.boundary_arcs == full.boundary_arcs
+            && b.boundary_length.iter().map(|x| x.to_bits()).eq(full
+                .boundary_length
+                .iter()
+                .map(|x| x.to_bits()));
+        if !(same_cuts && same_rest) {
+            let first = (0..b.cuts.len().min(full.cuts.len())).find(|&i| {
+                let (x, y) = (&b.cuts[i], &full.cuts[i]);
+                !(x.tiles == y.tiles
+                    && x.ends == y.ends
+                    && x.length.to_bits() == y.length.to_bits()
+                    && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()])
+            });
+            panic!(
+                "kept borders differ from borders computed from scratch: {} and {} cuts, first differing {:?}: {:?} {:?} / {:?} {:?}; triples equal {}, arcs equal {}",
+                b.cuts.len(),
+                full.cuts.len(),
+                first,
+                first.map(|i| &b.cuts[i]),
+                first.map(|i| self.cache.segments(b.ids[i])),
+                first.map(|i| &full.cuts[i]),
+                first.map(|i| &full.segments[full.cuts[i].segments.clone()]),
+                b.triples == full.triples,
+                b.boundary_arcs == full.boundary_arcs,
+            );
         }
     }
 
@@ -639,8 +747,8 @@ impl<'a> Tiler<'a> {
 
     /// A non-seed vertex near the middle of cut `c`.
     fn seed_on_cut(&self, b: &Borders, c: usize) -> Result<VertexId, Error> {
-        let cut: &Cut = &b.cuts[c];
-        let segs = &b.segments[cut.segments.clone()];
+        let cut = &b.cuts[c];
+        let segs = self.cache.segments(b.ids[c]);
         let n = segs.len();
         // The segment where half the length is reached.
         let mut acc = 0.0;
