@@ -483,3 +483,90 @@ fn kept_borders_equal_borders_from_scratch() {
     }
     vtile::tiling::set_border_self_check(false);
 }
+
+// Shared by tests/tiling.rs: the tilings of the generated families, as
+// fingerprints (a hash of the seeds in order, every vertex's tile, the
+// restarts and the seeds added per reason).
+
+/// FNV-1a over the outputs that define a tiling.
+fn fingerprint(t: &vtile::Tiling) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for s in &t.tile_seed {
+        eat(s.0 as u64);
+    }
+    for l in &t.vertex_tile {
+        eat(l.0 as u64);
+    }
+    let s = &t.stats;
+    for x in [
+        s.tiles,
+        s.restarts,
+        s.seeds_disk,
+        s.seeds_boundary_seed,
+        s.seeds_cuts,
+        s.seeds_simplicial,
+        s.seeds_cut_ratio,
+        s.cut_ratio_violations,
+    ] {
+        eat(x as u64);
+    }
+    h
+}
+
+/// The cases: every family of `families()`, the benchmark's generators made
+/// small, and seeded random meshes, each with a few options.
+fn fingerprint_cases() -> Vec<(String, vtile::TriMesh, vtile::Options)> {
+    use vtile::{shapes, Options};
+    let mut meshes: Vec<(String, vtile::TriMesh)> = families()
+        .into_iter()
+        .map(|(n, m)| (n.to_string(), m))
+        .collect();
+    meshes.push(("scan_like(40,12,9,3)".into(), shapes::scan_like(40, 12, 9, 3)));
+    meshes.push(("scan_like(90,30,20,5)".into(), shapes::scan_like(90, 30, 20, 5)));
+    meshes.push(("double_cone(300)".into(), shapes::double_cone(300)));
+    meshes.push(("triangle_soup(50,2)".into(), shapes::triangle_soup(50, 2)));
+    meshes.push(("strip(400,1)".into(), shapes::strip(400, 1)));
+    let mut rng = common::Rng::new(77);
+    for _ in 0..60 {
+        meshes.push(common::random_mesh(&mut rng));
+    }
+    let mut out = Vec::new();
+    for (i, (name, m)) in meshes.into_iter().enumerate() {
+        for (seed, target_tiles, cut_ratio) in [(0u64, 0u32, 0.1), (i as u64 + 5, 0, 0.0), (3, 25, 0.2)] {
+            out.push((
+                format!("{name} seed {seed} tiles {target_tiles} ratio {cut_ratio}"),
+                m.clone(),
+                Options {
+                    seed,
+                    target_tiles,
+                    cut_ratio,
+                    ..Default::default()
+                },
+            ));
+        }
+    }
+    out
+}
+
+/// The fingerprints of `fingerprint_cases()` as the implementation before
+/// the incremental borders (whole-mesh borders after every restart, trials
+/// undone from a clone of the state) gave them: the tiling is unchanged.
+const FINGERPRINTS: &str = include_str!("data/fingerprints.txt");
+
+#[test]
+fn tilings_are_those_of_the_whole_mesh_implementation() {
+    let want: Vec<&str> = FINGERPRINTS.lines().collect();
+    let cases = fingerprint_cases();
+    assert_eq!(want.len(), cases.len(), "fingerprint list out of date");
+    for ((name, m, o), line) in cases.iter().zip(want) {
+        let t = check(name, m, o);
+        let got = format!("FP {:#018x} {}", fingerprint(&t), name);
+        assert_eq!(got, line, "the tiling changed");
+    }
+}

@@ -172,6 +172,9 @@ pub struct Growth<'a> {
     /// Vertices whose tile changed (or that settled) since the caller last
     /// took them with [`Growth::take_relabelled`].
     relabelled: Vec<VertexId>,
+    /// Seeds whose tile was set before they settled, since the caller last
+    /// took them with [`Growth::take_labelled_early`].
+    labelled_early: Vec<VertexId>,
     // Scratch, reused across updates (no allocation per vertex).
     heap: BinaryHeap<Reverse<(u64, u32)>>,
     stamp: Vec<u32>,
@@ -219,6 +222,7 @@ impl<'a> Growth<'a> {
             violators: BTreeSet::new(),
             violation_key: vec![0; n],
             relabelled: Vec::new(),
+            labelled_early: Vec::new(),
             heap: BinaryHeap::new(),
             stamp: vec![0; n],
             epoch: 0,
@@ -319,6 +323,7 @@ impl<'a> Growth<'a> {
             self.frontier.push(Reverse(k));
         }
         self.relabelled.clear();
+        self.labelled_early.clear();
         relabelled.sort_unstable();
         relabelled.dedup();
     }
@@ -349,6 +354,13 @@ impl<'a> Growth<'a> {
     pub fn take_relabelled(&mut self, into: &mut Vec<VertexId>) {
         into.clear();
         into.append(&mut self.relabelled);
+    }
+
+    /// Appends to `into` the seeds whose tile was set before they settled
+    /// (they are in [`Self::take_relabelled`] only once they settle); clears
+    /// the list.
+    pub fn take_labelled_early(&mut self, into: &mut Vec<VertexId>) {
+        into.append(&mut self.labelled_early);
     }
 
     /// The first vertex, in pop order, that violates (1) or (2): where the
@@ -447,8 +459,8 @@ impl<'a> Growth<'a> {
             self.set_dist(s.idx(), 0.0);
             self.set_parent(s.idx(), VertexId::INVALID);
             self.set_label(s.idx(), t);
-            // (Its tile changed even if it settles only later.)
-            self.relabelled.push(s);
+            // Its tile changed even if it settles only later.
+            self.labelled_early.push(s);
             self.heap.push(Reverse(key(0.0, s.0)));
         }
         // The parent is tracked while relaxing: a vertex whose distance drops

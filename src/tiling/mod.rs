@@ -416,7 +416,13 @@ impl<'a> Tiler<'a> {
                 }
             }
         }
+        // The border face list stays as it always was (its order decides
+        // where closed cuts start); the cuts also hear of early labels.
+        let n = relabelled.len();
+        self.growth.take_labelled_early(&mut relabelled);
+        let labels = self.growth.labels();
         self.cache.update(conn, self.pos, labels, &relabelled);
+        relabelled.truncate(n);
         if SELF_CHECK.load(std::sync::atomic::Ordering::Relaxed) {
             self.cache.debug_check(conn, labels, "update");
         }
