@@ -347,6 +347,9 @@ struct Tiler<'a> {
     /// (`None`), or removed from a slot.
     border_log: Option<Vec<(FaceId, Option<u32>)>>,
     cache: BorderCache,
+    /// Vertices whose tile changed since the cut cache's last update.
+    pending: Vec<VertexId>,
+    pending_mark: Vec<bool>,
     final_borders: Option<Borders>,
 }
 
@@ -368,6 +371,8 @@ impl<'a> Tiler<'a> {
             relabelled: Vec::new(),
             border_log: None,
             cache: BorderCache::new(conn),
+            pending: Vec::new(),
+            pending_mark: vec![false; conn.vertex_count()],
             final_borders: None,
         }
     }
@@ -420,13 +425,20 @@ impl<'a> Tiler<'a> {
         // where closed cuts start); the cuts also hear of early labels.
         let n = relabelled.len();
         self.growth.take_labelled_early(&mut relabelled);
-        let labels = self.growth.labels();
-        self.cache.update(conn, self.pos, labels, &relabelled);
+        self.mark_pending(&relabelled);
         relabelled.truncate(n);
-        if SELF_CHECK.load(std::sync::atomic::Ordering::Relaxed) {
-            self.cache.debug_check(conn, labels, "update");
-        }
         self.relabelled = relabelled;
+    }
+
+    /// Notes vertices whose tile changed, for the cut cache's next update
+    /// (done when the borders are needed: growth complete, every label set).
+    fn mark_pending(&mut self, vs: &[VertexId]) {
+        for &v in vs {
+            if !self.pending_mark[v.idx()] {
+                self.pending_mark[v.idx()] = true;
+                self.pending.push(v);
+            }
+        }
     }
 
     /// Opens a trial (see [`Growth::checkpoint`]).
@@ -467,8 +479,7 @@ impl<'a> Tiler<'a> {
                 }
             }
         }
-        self.cache
-            .update(self.conn, self.pos, self.growth.labels(), &relabelled);
+        self.mark_pending(&relabelled);
         self.relabelled = relabelled;
     }
 
@@ -611,6 +622,14 @@ impl<'a> Tiler<'a> {
     }
 
     fn borders(&mut self) -> Borders {
+        let labels = self.growth.labels();
+        self.cache.update(self.conn, self.pos, labels, &self.pending);
+        for v in self.pending.drain(..) {
+            self.pending_mark[v.idx()] = false;
+        }
+        if SELF_CHECK.load(std::sync::atomic::Ordering::Relaxed) {
+            self.cache.debug_check(self.conn, labels, "update");
+        }
         let b = self.cache.borders(
             self.conn,
             self.pos,
