@@ -570,3 +570,37 @@ fn tilings_are_those_of_the_whole_mesh_implementation() {
         assert_eq!(got, line, "the tiling changed");
     }
 }
+
+/// A mesh whose tiling cannot fit in memory is refused before anything is
+/// allocated for it (ignored by default: the mesh itself takes 840 MB; the
+/// machine must have less than 28 GB of memory and swap).
+#[test]
+#[ignore]
+fn a_mesh_too_large_for_memory_is_refused() {
+    let m = TriMesh {
+        positions: vec![glam::DVec3::ZERO; 3],
+        triangles: vec![[0, 1, 2]; 70_000_000],
+    };
+    match tile(&m, &Options::default()) {
+        Err(Error::Unsupported(msg)) => assert!(msg.contains("too large for memory"), "{msg}"),
+        other => panic!("{:?}", other.map(|t| t.tile_count())),
+    }
+}
+
+/// The benchmark's generators have the topology they claim.
+#[test]
+fn scan_like_cone_and_soup_generators() {
+    let topo = |m: &TriMesh| {
+        let c = validate(m).unwrap();
+        (c.component_count(), c.boundary_loops().len())
+    };
+    assert_eq!(topo(&shapes::scan_like(120, 16, 9, 1)), (10, 1 + 16 + 3));
+    assert_eq!(topo(&shapes::double_cone(500)), (1, 0));
+    assert_eq!(topo(&shapes::triangle_soup(40, 1)), (40, 40));
+    let cone = shapes::double_cone(500);
+    let c = validate(&cone).unwrap();
+    assert_eq!(c.ring(VertexId(0)).len(), 500);
+    check("scan_like", &shapes::scan_like(120, 16, 9, 1), &Options::default());
+    check("double_cone", &cone, &Options::default());
+    check("soup", &shapes::triangle_soup(40, 1), &Options::default());
+}

@@ -67,6 +67,34 @@ pub fn tile(mesh: &TriMesh, options: &Options) -> Result<Tiling, Error> {
     tile_with_progress(mesh, options, &mut |_, _| {})
 }
 
+/// Heap bytes the whole pipeline needs at least, per triangle and per vertex
+/// (measured peaks are higher: `cargo run --release --example bench`).
+const BYTES_PER_TRIANGLE: u64 = 400;
+const BYTES_PER_VERTEX: u64 = 100;
+
+/// Refuses a mesh whose tiling cannot fit in memory, before allocating for
+/// it: the least it needs is reserved once (address space only, no page is
+/// touched) and given back at once; if even that fails, the mesh is refused.
+fn check_memory(mesh: &TriMesh) -> Result<(), Error> {
+    let need = (mesh.triangles.len() as u64)
+        .saturating_mul(BYTES_PER_TRIANGLE)
+        .saturating_add((mesh.positions.len() as u64).saturating_mul(BYTES_PER_VERTEX));
+    let fits = usize::try_from(need)
+        .ok()
+        .filter(|&n| n <= isize::MAX as usize)
+        .is_some_and(|n| Vec::<u8>::new().try_reserve_exact(n).is_ok());
+    if fits {
+        Ok(())
+    } else {
+        Err(Error::Unsupported(format!(
+            "mesh too large for memory: {} triangles and {} vertices need at least {} MB",
+            mesh.triangles.len(),
+            mesh.positions.len(),
+            need / 1_000_000
+        )))
+    }
+}
+
 /// Edge length of every flat ring entry of `conn`.
 pub fn ring_weights(conn: &Connectivity, pos: &[DVec3]) -> Vec<f64> {
     let offs = conn.ring_offsets();
@@ -96,6 +124,7 @@ pub fn tile_with_progress(
             options.cut_ratio
         )));
     }
+    check_memory(mesh)?;
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::mesh::validate(mesh)?;
