@@ -163,6 +163,7 @@ struct Row {
     total_ms: f64,
     bare_bytes: usize,
     bytes: usize,
+    tile_bytes: usize,
     verified: bool,
 }
 
@@ -174,11 +175,15 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         (tiling, report)
     });
     let (tiling, report) = res;
+    let s = tiling.stats.clone();
+    drop(tiling);
+    // Again, apart: the tiler's own peak (the stage times are the first
+    // run's), then the verifier's time.
+    let (tiling, _, tile_bytes) = measure(|| tile(m, opts).expect("tiling failed"));
     let t = Instant::now();
     let _ = verify(m, &tiling, opts.cut_ratio);
     let verify_s = t.elapsed().as_secs_f64();
     let seeds: Vec<u32> = tiling.tile_seed.iter().map(|v| v.0).collect();
-    let s = tiling.stats.clone();
     drop(tiling);
     // The yardstick, best of three.
     let mut bare = f64::INFINITY;
@@ -201,22 +206,23 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         total_ms: total * 1e3,
         bare_bytes: bare_bytes + mesh_bytes,
         bytes: bytes + mesh_bytes,
+        tile_bytes: tile_bytes + mesh_bytes,
         verified: report.is_ok(),
     }
 }
 
 fn print_header() {
     println!(
-        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | µs/restart | bare B/tri | B/tri (×) | verified |"
+        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | µs/restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
 }
 
 fn print_row(r: &Row) {
     let x = |ms: f64| format!("{:.0} ({:.1}×)", ms, ms / r.bare_ms);
     let per_tri = |b: usize| b as f64 / r.triangles as f64;
     println!(
-        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {:.0} | {:.0} ({:.1}×) | {} |",
+        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
         r.name,
         r.triangles,
         r.tiles,
@@ -233,6 +239,7 @@ fn print_row(r: &Row) {
             "-".into()
         },
         per_tri(r.bare_bytes),
+        per_tri(r.tile_bytes),
         per_tri(r.bytes),
         r.bytes as f64 / r.bare_bytes as f64,
         if r.verified { "yes" } else { "NO" },
