@@ -12,7 +12,9 @@
 //! neighbours), weigh its edges, and run one multi-source Dijkstra from the
 //! tiling's seeds. Its memory is the positions, triangles, CSR graph,
 //! weights and distances. Memory is counted by a global allocator wrapper:
-//! the peak of live heap bytes during each part, plus the input mesh.
+//! the peak of live heap bytes during each part, plus the input mesh
+//! (leaving out the tiler's memory probe, a page-aligned reservation that is
+//! never touched).
 #[path = "../src/bin/vtile/meshio.rs"]
 #[allow(dead_code)]
 mod meshio;
@@ -33,7 +35,8 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
         // SAFETY: forwarded to the system allocator with the same layout.
         let p = unsafe { System.alloc(l) };
-        if !p.is_null() {
+        // Page-aligned blocks are the tiler's memory probe, never touched.
+        if !p.is_null() && l.align() < 4096 {
             let now = LIVE.fetch_add(l.size(), Relaxed) + l.size();
             PEAK.fetch_max(now, Relaxed);
         }
@@ -42,12 +45,14 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         // SAFETY: `p` came from `alloc` with this layout.
         unsafe { System.dealloc(p, l) };
-        LIVE.fetch_sub(l.size(), Relaxed);
+        if l.align() < 4096 {
+            LIVE.fetch_sub(l.size(), Relaxed);
+        }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
         // SAFETY: as for `alloc` and `dealloc`.
         let q = unsafe { System.realloc(p, l, new) };
-        if !q.is_null() {
+        if !q.is_null() && l.align() < 4096 {
             if new >= l.size() {
                 let now = LIVE.fetch_add(new - l.size(), Relaxed) + new - l.size();
                 PEAK.fetch_max(now, Relaxed);

@@ -184,6 +184,10 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
         r.fail("retriangulated face tiles are missing or out of range".into());
         return r;
     }
+    // The input's invariants, then its connectivity is let go: the
+    // retriangulated mesh's is built next (the peak memory of the check).
+    let mut topo_in = topology::components(&conn_in);
+    drop(conn_in);
     let conn_r = match validate(retri) {
         Ok(c) => c,
         Err(e) => {
@@ -205,7 +209,6 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
             }
         }
     }
-    let mut topo_in = topology::components(&conn_in);
     let mut topo_r = topology::components(&conn_r);
     topo_in.sort_unstable();
     topo_r.sort_unstable();
