@@ -107,37 +107,62 @@ pub fn bare_dijkstra(conn: &Connectivity, weights: &[f64], sources: &[VertexId])
 }
 
 /// Farthest-point seeding for `target_tiles`: distances only, kept up to date
-/// as seeds are added, with a lazy max-heap of (distance, vertex).
+/// as seeds are added. The farthest vertex is the largest `(distance,
+/// vertex)` among reached non-seed vertices, kept in a tournament tree over
+/// the vertices: each vertex a batch improves is updated once, in time
+/// logarithmic in the mesh, and no stale entry is ever popped.
 pub fn farthest_points(
     conn: &Connectivity,
     weights: &[f64],
     seeds: &[VertexId],
     target: usize,
 ) -> Vec<VertexId> {
-    let mut dist = vec![f64::INFINITY; conn.vertex_count()];
-    let mut far: BinaryHeap<(u64, u32)> = BinaryHeap::new();
+    let n = conn.vertex_count();
+    let mut dist = vec![f64::INFINITY; n];
+    let size = n.next_power_of_two();
+    // Leaves `size + v`: (distance bits, v), or (0, 0) for none (seeds and
+    // unreached vertices); every inner node the larger of its children.
+    let mut tree: Vec<(u64, u32)> = vec![(0, 0); 2 * size];
     let mut heap = BinaryHeap::new();
     let mut added = Vec::new();
     let mut count = seeds.len();
     let mut batch: Vec<VertexId> = seeds.to_vec();
+    let mut improved: Vec<u32> = Vec::new();
+    let mut marked = vec![false; n];
     loop {
-        dijkstra_from(conn, weights, &mut dist, &batch, &mut heap, |x, d| {
-            far.push((d.to_bits(), x))
+        dijkstra_from(conn, weights, &mut dist, &batch, &mut heap, |x, _| {
+            if !marked[x as usize] {
+                marked[x as usize] = true;
+                improved.push(x);
+            }
         });
+        for &x in batch.iter().map(|s| &s.0).chain(improved.iter()) {
+            marked[x as usize] = false;
+            let d = dist[x as usize];
+            let mut i = size + x as usize;
+            tree[i] = if d > 0.0 && d.is_finite() {
+                (d.to_bits(), x)
+            } else {
+                (0, 0)
+            };
+            while i > 1 {
+                i /= 2;
+                let m = tree[2 * i].max(tree[2 * i + 1]);
+                if tree[i] == m {
+                    break;
+                }
+                tree[i] = m;
+            }
+        }
+        improved.clear();
         if count >= target {
             return added;
         }
-        // The farthest vertex whose entry is current (seeds have distance 0).
-        let next = loop {
-            match far.pop() {
-                Some((db, v)) if dist[v as usize].to_bits() == db && db != 0 => {
-                    break Some(VertexId(v))
-                }
-                Some(_) => continue,
-                None => break None,
-            }
-        };
-        let Some(v) = next else { return added };
+        let (db, v) = tree[1];
+        if db == 0 {
+            return added;
+        }
+        let v = VertexId(v);
         added.push(v);
         count += 1;
         batch.clear();
