@@ -10,6 +10,10 @@
 //! (where three cuts end); a boundary edge with two tiles is where a cut meets
 //! the mesh boundary. Every other node has two segments, so the segments form
 //! chains: the cuts.
+//!
+//! [`Borders::compute`] builds them from scratch; [`BorderCache`] keeps them
+//! up to date as tiles change, walking again only the cuts through faces
+//! whose corners changed tile, and lists exactly what `compute` would.
 
 use crate::connectivity::Connectivity;
 use crate::ids::{EdgeId, FaceId, TileId, VertexId};
@@ -481,7 +485,9 @@ impl BorderCache {
         }
     }
 
-    /// Debug: every live cut owns its faces.
+    /// For the tiler's self-check: every kept cut owns its faces, and each of
+    /// its edges is a border.
+    #[doc(hidden)]
     pub fn debug_check(&self, conn: &Connectivity, label: &[TileId], what: &str) {
         for (id, c) in self.cuts.iter().enumerate() {
             let Some(c) = c else { continue };
@@ -618,7 +624,7 @@ impl BorderCache {
         }
         // Closed cuts: from the first face (in the border face list) of each.
         let lab = |v: VertexId| label[v.idx()];
-        let mut closed: Vec<(u32, u32, usize)> = self
+        let mut closed: Vec<(u32, u32, usize, FaceId)> = self
             .closed
             .iter()
             .map(|&id| {
@@ -636,20 +642,12 @@ impl BorderCache {
                         lab(x) != lab(y)
                     })
                     .unwrap_or(0);
-                (slot, id, i)
+                (slot, id, i, f)
             })
             .collect();
-        closed.sort_unstable();
-        for (slot, id, i) in closed {
-            let _ = slot;
+        closed.sort_unstable_by_key(|c| c.0);
+        for (_, id, i, f) in closed {
             let c = self.cuts[id as usize].as_mut().expect("listed cut");
-            let f = c
-                .segs
-                .iter()
-                .map(|&(g, _)| (border_slot[g.idx()], g))
-                .min()
-                .expect("a cut has segments")
-                .1;
             c.segs.clear();
             let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
             c.length = len;
