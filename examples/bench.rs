@@ -260,10 +260,22 @@ const CASES: &[(&str, &str)] = &[
         "scan",
         "shapes::scan_like(708, 400, 150, 1): 1 M triangles, 400 holes, 150 floating parts",
     ),
-    ("strip-10k", "shapes::strip(4999, 1): 10 k vertices, all on the boundary"),
-    ("strip", "shapes::strip(49999, 1): 100 k vertices, all on the boundary"),
-    ("cone", "shapes::double_cone(100000): two poles of valence 100 k"),
-    ("soup", "shapes::triangle_soup(400000, 1): 400 k separate triangles"),
+    (
+        "strip-10k",
+        "shapes::strip(4999, 1): 10 k vertices, all on the boundary",
+    ),
+    (
+        "strip",
+        "shapes::strip(49999, 1): 100 k vertices, all on the boundary",
+    ),
+    (
+        "cone",
+        "shapes::double_cone(100000): two poles of valence 100 k",
+    ),
+    (
+        "soup",
+        "shapes::triangle_soup(400000, 1): 400 k separate triangles",
+    ),
 ];
 
 fn main() {

@@ -528,11 +528,7 @@ fn check_tiles(
             );
             for &t in ring_tiles(vid) {
                 mine.clear();
-                mine.extend(
-                    cuts.iter()
-                        .copied()
-                        .filter(|&c| cut_tiles[c].contains(&t)),
-                );
+                mine.extend(cuts.iter().copied().filter(|&c| cut_tiles[c].contains(&t)));
                 if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
                     continue;
                 }

@@ -527,8 +527,14 @@ fn fingerprint_cases() -> Vec<(String, vtile::TriMesh, vtile::Options)> {
         .into_iter()
         .map(|(n, m)| (n.to_string(), m))
         .collect();
-    meshes.push(("scan_like(40,12,9,3)".into(), shapes::scan_like(40, 12, 9, 3)));
-    meshes.push(("scan_like(90,30,20,5)".into(), shapes::scan_like(90, 30, 20, 5)));
+    meshes.push((
+        "scan_like(40,12,9,3)".into(),
+        shapes::scan_like(40, 12, 9, 3),
+    ));
+    meshes.push((
+        "scan_like(90,30,20,5)".into(),
+        shapes::scan_like(90, 30, 20, 5),
+    ));
     meshes.push(("double_cone(300)".into(), shapes::double_cone(300)));
     meshes.push(("triangle_soup(50,2)".into(), shapes::triangle_soup(50, 2)));
     meshes.push(("strip(400,1)".into(), shapes::strip(400, 1)));
@@ -538,7 +544,9 @@ fn fingerprint_cases() -> Vec<(String, vtile::TriMesh, vtile::Options)> {
     }
     let mut out = Vec::new();
     for (i, (name, m)) in meshes.into_iter().enumerate() {
-        for (seed, target_tiles, cut_ratio) in [(0u64, 0u32, 0.1), (i as u64 + 5, 0, 0.0), (3, 25, 0.2)] {
+        for (seed, target_tiles, cut_ratio) in
+            [(0u64, 0u32, 0.1), (i as u64 + 5, 0, 0.0), (3, 25, 0.2)]
+        {
             out.push((
                 format!("{name} seed {seed} tiles {target_tiles} ratio {cut_ratio}"),
                 m.clone(),
@@ -600,7 +608,11 @@ fn scan_like_cone_and_soup_generators() {
     let cone = shapes::double_cone(500);
     let c = validate(&cone).unwrap();
     assert_eq!(c.ring(VertexId(0)).len(), 500);
-    check("scan_like", &shapes::scan_like(120, 16, 9, 1), &Options::default());
+    check(
+        "scan_like",
+        &shapes::scan_like(120, 16, 9, 1),
+        &Options::default(),
+    );
     check("double_cone", &cone, &Options::default());
     check("soup", &shapes::triangle_soup(40, 1), &Options::default());
 }

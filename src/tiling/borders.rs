@@ -497,54 +497,73 @@ impl BorderCache {
                     None => self.face_cut[g.idx()] == id as u32,
                 };
                 let [x, y] = conn.edge(e);
-                assert!(owned && label[x.idx()] != label[y.idx()], "{what}: cut {id} lost face {g:?} (owned {owned}) {c:?}");
+                assert!(
+                    owned && label[x.idx()] != label[y.idx()],
+                    "{what}: cut {id} lost face {g:?} (owned {owned}) {c:?}"
+                );
             }
         }
     }
 
     /// Finds the cut through slot `i` of border face `f`, walks it from where
     /// [`Borders::compute`] would, and records it.
-    fn add_cut(&mut self, conn: &Connectivity, pos: &[DVec3], label: &[TileId], f: FaceId, i: usize) {
+    fn add_cut(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        f: FaceId,
+        i: usize,
+    ) {
         let mut segs = std::mem::take(&mut self.scratch);
         segs.clear();
         let triple = self.triple_cuts.contains_key(&f.0);
         // One direction, then (from a face inside the cut) the other.
         let (end1, _) = walk_cut(conn, pos, label, f, i, false, &mut segs);
         let last1 = *segs.last().expect("a walk has a segment");
-        let start = if end1.is_none() {
-            None // closed: walked again from its start when listed
-        } else {
-            // Ends as (kind, face, slot): a triple end by its arrival slot,
-            // a boundary end by the slot of its boundary edge.
-            let end_of = |end: CutEnd, last: (FaceId, EdgeId)| match end {
-                CutEnd::Triple(g) => (0u8, g.0, slot_of(conn, g, last.1) as u32),
-                CutEnd::Boundary(e) => (1u8, last.0 .0, slot_of(conn, last.0, e) as u32),
-            };
-            let e1 = end_of(end1.expect("open"), last1);
-            let e2 = if triple {
-                (0u8, f.0, i as u32)
-            } else {
-                let fe = conn.face_edges(f);
-                let lab = |v: VertexId| label[v.idx()];
-                let other = (0..3)
-                    .find(|&k| {
-                        let [x, y] = conn.edge(fe[k]);
-                        k != i && lab(x) != lab(y)
-                    })
-                    .unwrap_or(i);
-                segs.clear();
-                let (end2, _) = walk_cut(conn, pos, label, f, other, false, &mut segs);
-                let last2 = *segs.last().expect("a walk has a segment");
-                end_of(end2.unwrap_or(CutEnd::Triple(f)), last2)
-            };
-            Some(e1.min(e2))
+        let start = match end1 {
+            None => None, // closed: walked again from its start when listed
+            Some(end1) => {
+                // Ends as (kind, face, slot): a triple end by its arrival slot,
+                // a boundary end by the slot of its boundary edge.
+                let end_of = |end: CutEnd, last: (FaceId, EdgeId)| match end {
+                    CutEnd::Triple(g) => (0u8, g.0, slot_of(conn, g, last.1) as u32),
+                    CutEnd::Boundary(e) => (1u8, last.0 .0, slot_of(conn, last.0, e) as u32),
+                };
+                let e1 = end_of(end1, last1);
+                let e2 = if triple {
+                    (0u8, f.0, i as u32)
+                } else {
+                    let fe = conn.face_edges(f);
+                    let lab = |v: VertexId| label[v.idx()];
+                    let other = (0..3)
+                        .find(|&k| {
+                            let [x, y] = conn.edge(fe[k]);
+                            k != i && lab(x) != lab(y)
+                        })
+                        .unwrap_or(i);
+                    segs.clear();
+                    let (end2, _) = walk_cut(conn, pos, label, f, other, false, &mut segs);
+                    let last2 = *segs.last().expect("a walk has a segment");
+                    end_of(end2.unwrap_or(CutEnd::Triple(f)), last2)
+                };
+                Some(e1.min(e2))
+            }
         };
         segs.clear();
         let (kind, key, (end, length)) = match start {
             Some((kind, g, j)) => (
                 kind,
                 Some((g, j)),
-                walk_cut(conn, pos, label, FaceId(g), j as usize, kind == 1, &mut segs),
+                walk_cut(
+                    conn,
+                    pos,
+                    label,
+                    FaceId(g),
+                    j as usize,
+                    kind == 1,
+                    &mut segs,
+                ),
             ),
             None => (2, None, walk_cut(conn, pos, label, f, i, false, &mut segs)),
         };

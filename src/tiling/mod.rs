@@ -664,7 +664,8 @@ impl<'a> Tiler<'a> {
 
     fn borders(&mut self) -> Borders {
         let labels = self.growth.labels();
-        self.cache.update(self.conn, self.pos, labels, &self.pending);
+        self.cache
+            .update(self.conn, self.pos, labels, &self.pending);
         for v in self.pending.drain(..) {
             self.pending_mark[v.idx()] = false;
         }
@@ -695,18 +696,22 @@ impl<'a> Tiler<'a> {
             &mut self.visited,
         );
         let same_cuts = b.cuts.len() == full.cuts.len()
-            && b.cuts.iter().zip(&full.cuts).enumerate().all(|(i, (x, y))| {
-                x.tiles == y.tiles
-                    && x.ends == y.ends
-                    && x.length.to_bits() == y.length.to_bits()
-                    && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()]
-            });
+            && b.cuts
+                .iter()
+                .zip(&full.cuts)
+                .enumerate()
+                .all(|(i, (x, y))| {
+                    x.tiles == y.tiles
+                        && x.ends == y.ends
+                        && x.length.to_bits() == y.length.to_bits()
+                        && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()]
+                });
         let same_rest = b.triples == full.triples
             && b.boundary_arcs == full.boundary_arcs
-            && b.boundary_length.iter().map(|x| x.to_bits()).eq(full
-                .boundary_length
+            && b.boundary_length
                 .iter()
-                .map(|x| x.to_bits()));
+                .map(|x| x.to_bits())
+                .eq(full.boundary_length.iter().map(|x| x.to_bits()));
         if !(same_cuts && same_rest) {
             let first = (0..b.cuts.len().min(full.cuts.len())).find(|&i| {
                 let (x, y) = (&b.cuts[i], &full.cuts[i]);
