@@ -382,6 +382,7 @@ struct Tiler<'a> {
     /// Faces with corners in more than one tile, and each face's slot in it.
     border_faces: Vec<FaceId>,
     border_slot: Vec<u32>,
+    /// Scratch for borders from scratch (the self-check only).
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
     /// Changes to `border_faces` since the open trial began: a face pushed
@@ -408,7 +409,7 @@ impl<'a> Tiler<'a> {
             options,
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
-            visited: vec![0; conn.face_count()],
+            visited: Vec::new(),
             relabelled: Vec::new(),
             border_log: None,
             cache: BorderCache::new(conn),
@@ -687,6 +688,9 @@ impl<'a> Tiler<'a> {
 
     /// Compares the kept borders with borders computed from scratch.
     fn check_borders(&mut self, b: &Borders) {
+        if self.visited.is_empty() {
+            self.visited = vec![0; self.conn.face_count()];
+        }
         let full = Borders::compute(
             self.conn,
             self.pos,
