@@ -28,6 +28,8 @@ pub struct ArcView<S> {
     pub whole: bool,
     /// Where to seed to split it off: a non-seed element near its middle;
     /// `None` for the arc that holds the tile's seed (or when none is free).
+    /// The checks read it only for tiles with several arcs or a whole loop,
+    /// so a method may leave it `None` for a tile's only, partial arc.
     pub candidate: Option<S>,
 }
 

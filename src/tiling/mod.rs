@@ -765,11 +765,21 @@ impl<'a> Tiler<'a> {
             .enumerate()
             .map(|(t, arcs)| {
                 let seed = self.growth.seeds()[t];
+                // The checks look at a tile's arcs only when it has several
+                // or a whole loop: a single arc needs no seed candidate.
+                let single = arcs.len() == 1 && arcs[0].2 < loops[arcs[0].0].len();
                 arcs.iter()
                     .map(|&(li, start, len)| {
                         let lp = &loops[li];
                         let at = |k: usize| lp[(start + k) % lp.len()];
                         let whole = len == lp.len();
+                        if single {
+                            return ArcView {
+                                len,
+                                whole,
+                                candidate: None,
+                            };
+                        }
                         let has_seed = (0..len).any(|k| at(k) == seed);
                         let candidate = if has_seed && !whole {
                             None
