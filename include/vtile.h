@@ -158,9 +158,9 @@ typedef enum vt_status {
      */
     VT_ERR_METHOD_FAILED = 15,
     /**
-     * What was asked would not fit in memory (a remesh level too high for
-     * `vt_remesh_options.max_bytes` or 32-bit indices); refused before
-     * anything is allocated.
+     * What was asked would not fit in memory (a mesh too large to tile on
+     * this machine, a remesh level too high for `vt_remesh_options.max_bytes`
+     * or 32-bit indices); refused before anything is allocated.
      */
     VT_ERR_TOO_LARGE = 16,
 } vt_status;

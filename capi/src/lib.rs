@@ -98,9 +98,9 @@ pub enum vt_status {
     /// failure (condition (3) at a vertex whose faces are all seeds); the
     /// vertex-based method does not fail so.
     VT_ERR_METHOD_FAILED = 15,
-    /// What was asked would not fit in memory (a remesh level too high for
-    /// `vt_remesh_options.max_bytes` or 32-bit indices); refused before
-    /// anything is allocated.
+    /// What was asked would not fit in memory (a mesh too large to tile on
+    /// this machine, a remesh level too high for `vt_remesh_options.max_bytes`
+    /// or 32-bit indices); refused before anything is allocated.
     VT_ERR_TOO_LARGE = 16,
 }
 
@@ -490,6 +490,7 @@ fn error_status(e: &Error) -> vt_status {
         Error::InvalidMesh(m) => mesh_status(m),
         Error::InvalidOption(_) => vt_status::VT_ERR_INVALID_ARGUMENT,
         Error::MethodFailed(_) => vt_status::VT_ERR_METHOD_FAILED,
+        Error::TooLarge(_) => vt_status::VT_ERR_TOO_LARGE,
         Error::Internal(_) => vt_status::VT_ERR_INTERNAL,
     }
 }

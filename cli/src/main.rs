@@ -3,7 +3,8 @@
 //!
 //! Exit codes: 0 success, 1 internal error or failed verification, 2 usage
 //! error, 3 invalid mesh, 4 I/O or parse error, 5 the method cannot tile the
-//! mesh (the face-based method's known failure).
+//! mesh (the face-based method's known failure), 6 too large for memory (the
+//! mesh, or the remesh at the level asked for; refused before allocating).
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -341,6 +342,7 @@ fn run(args: &Args) -> ExitCode {
                 Error::InvalidMesh(_) => 3,
                 Error::InvalidOption(_) => 2,
                 Error::MethodFailed(_) => 5,
+                Error::TooLarge(_) => 6,
                 Error::Internal(_) => 1,
             });
         }
@@ -436,8 +438,8 @@ fn run(args: &Args) -> ExitCode {
 }
 
 /// The remesh at `level`, checked from its outputs alone; on failure the
-/// message is printed and the exit code returned: 2 for a level too large or
-/// a method without parametrization, 1 for a remesh the checker rejects.
+/// message is printed and the exit code returned: 6 for a level too large, 2
+/// for a method without parametrization, 1 for a remesh the checker rejects.
 fn remesh_checked(
     name: &str,
     mesh: &TriMesh,
@@ -449,7 +451,8 @@ fn remesh_checked(
     let r = vtile::param::remesh(mesh, tiling, &options).map_err(|e| {
         eprintln!("vtile: {name}: --remesh-level {level}: {e}");
         ExitCode::from(match e {
-            E::TooLarge { .. } | E::OutOfMemory(_) | E::Unsupported(_) => 2,
+            E::TooLarge { .. } | E::OutOfMemory(_) => 6,
+            E::Unsupported(_) => 2,
             E::InvalidMesh(_) => 3,
             E::InvalidTiling(_) | E::Internal(_) => 1,
         })

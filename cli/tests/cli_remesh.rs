@@ -117,7 +117,7 @@ fn remesh_files_have_the_counts_topology_and_columns() {
 fn bad_remesh_levels_are_refused_clearly() {
     let out = tmp("bad");
     let (code, _, err) = vtile(&["-o", out.to_str().unwrap(), "--remesh-level", "20"]);
-    assert_eq!(code, 2, "{err}");
+    assert_eq!(code, 6, "{err}");
     assert!(
         err.contains("--remesh-level 20: remesh level 20 is too large"),
         "{err}"

@@ -21,34 +21,59 @@ pub struct Graph {
 
 impl Graph {
     /// Builds the graph from the triangles (each edge once per direction,
-    /// however many triangles share it). Indices must be in range.
+    /// however many triangles share it): counting sort into rows, then each
+    /// row sorted and deduplicated in place. Indices must be in range.
     pub fn new(mesh: &TriMesh) -> Graph {
-        let n = mesh.positions.len();
-        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(6 * mesh.triangles.len());
-        for t in &mesh.triangles {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                pairs.push((a, b));
-                pairs.push((b, a));
+        let nv = mesh.positions.len();
+        let mut off = vec![0u32; nv + 1];
+        for tri in &mesh.triangles {
+            for &v in tri {
+                off[v as usize + 1] += 2;
             }
         }
-        pairs.sort_unstable();
-        pairs.dedup();
-        let mut offsets = vec![0u32; n + 1];
-        for &(a, _) in &pairs {
-            offsets[a as usize + 1] += 1;
+        for v in 0..nv {
+            off[v + 1] += off[v];
         }
-        for v in 0..n {
-            offsets[v + 1] += offsets[v];
+        let mut fill = off.clone();
+        let mut adj = vec![0u32; off[nv] as usize];
+        for tri in &mesh.triangles {
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                adj[fill[a as usize] as usize] = b;
+                fill[a as usize] += 1;
+                adj[fill[b as usize] as usize] = a;
+                fill[b as usize] += 1;
+            }
         }
-        let neighbours: Vec<u32> = pairs.iter().map(|&(_, b)| b).collect();
-        let lengths = pairs
-            .iter()
-            .map(|&(a, b)| (mesh.positions[a as usize] - mesh.positions[b as usize]).length())
+        drop(fill);
+        // Sort and deduplicate each row, compacting in place.
+        let (mut w, mut start) = (0usize, 0usize);
+        for v in 0..nv {
+            let end = off[v + 1] as usize;
+            adj[start..end].sort_unstable();
+            off[v] = w as u32;
+            let mut last = u32::MAX;
+            for k in start..end {
+                if adj[k] != last {
+                    last = adj[k];
+                    adj[w] = last;
+                    w += 1;
+                }
+            }
+            start = end;
+        }
+        off[nv] = w as u32;
+        adj.truncate(w);
+        let p = &mesh.positions;
+        let lengths = (0..nv)
+            .flat_map(|v| {
+                let (adj, off) = (&adj, &off);
+                (off[v]..off[v + 1]).map(move |k| (p[v] - p[adj[k as usize] as usize]).length())
+            })
             .collect();
         Graph {
-            offsets,
-            neighbours,
+            offsets: off,
+            neighbours: adj,
             lengths,
         }
     }

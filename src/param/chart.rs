@@ -604,7 +604,11 @@ pub(crate) fn build_tile(
                     t = 1.0 - t;
                 }
                 // The arc's end on the cut (q), already set by the cut.
-                let at_q = if from_seed { j == cum.len() - 1 } else { j == 0 };
+                let at_q = if from_seed {
+                    j == cum.len() - 1
+                } else {
+                    j == 0
+                };
                 let w = if idx == 0 {
                     wa
                 } else if at_q {

@@ -21,7 +21,15 @@
 //!
 //! One seed is added per restart, as in the paper: batching seeds costs many
 //! more tiles. Restarts are cheap instead: [`growth::Growth`] updates only the
-//! region a new seed changes.
+//! region a new seed changes, and [`borders::BorderCache`] walks again only
+//! the cuts through faces whose tiles changed since the last check (the same
+//! cuts, in the same order and walked from the same starts as borders
+//! computed from scratch, which `tests/tiling.rs` checks at every step). A
+//! condition (5) trial that is undone is undone from logs of what it changed
+//! ([`growth::Growth::checkpoint`], and the border face list's own), not by
+//! copying the state. What is still proportional to the number of tiles at
+//! each check: listing the borders for [`checks`] and the checks themselves
+//! (see `docs/performance.md`).
 //!
 //! # Termination
 //!
@@ -46,15 +54,66 @@ use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{Borders, Cut};
+use borders::{BorderCache, Borders};
 use checks::{ArcView, BorderView, CutView, Seeder};
 use glam::DVec3;
 use growth::{Growth, Violation};
 use std::time::Instant;
 
+// Unit tests only: the tiler compares the borders it keeps up to date with
+// borders computed from scratch at every check, panicking on any difference
+// (slow: the from-scratch cost at every restart). Per thread, so that other
+// tests running at the same time are not slowed down.
+#[cfg(test)]
+thread_local! {
+    static SELF_CHECK: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+#[cfg(test)]
+fn border_self_check() -> bool {
+    SELF_CHECK.with(|c| c.get())
+}
+
+#[cfg(not(test))]
+fn border_self_check() -> bool {
+    false
+}
+
 /// Tiles `mesh` (see the crate documentation).
 pub fn tile(mesh: &TriMesh, options: &Options) -> Result<Tiling, Error> {
     tile_with_progress(mesh, options, &mut |_, _| {})
+}
+
+/// Heap bytes the whole pipeline needs at least, per triangle and per vertex
+/// (measured peaks are higher: `cargo run --release --example bench`).
+const BYTES_PER_TRIANGLE: u64 = 400;
+const BYTES_PER_VERTEX: u64 = 100;
+
+/// Refuses a mesh whose tiling cannot fit in memory, before allocating for
+/// it: the least it needs is reserved once (address space only, no page is
+/// touched) and given back at once; if even that fails, the mesh is refused.
+fn check_memory(mesh: &TriMesh) -> Result<(), Error> {
+    let need = (mesh.triangles.len() as u64)
+        .saturating_mul(BYTES_PER_TRIANGLE)
+        .saturating_add((mesh.positions.len() as u64).saturating_mul(BYTES_PER_VERTEX));
+    // In pages, so that the probe is told apart from real data (the
+    // benchmark's allocation counter leaves page-aligned blocks out).
+    #[repr(align(4096))]
+    struct Page(#[allow(dead_code)] [u8; 4096]);
+    let fits = usize::try_from(need.div_ceil(4096))
+        .ok()
+        .filter(|&n| n <= isize::MAX as usize / 4096)
+        .is_some_and(|n| Vec::<Page>::new().try_reserve_exact(n).is_ok());
+    if fits {
+        Ok(())
+    } else {
+        Err(Error::TooLarge(format!(
+            "mesh too large for memory: {} triangles and {} vertices need at least {} MB",
+            mesh.triangles.len(),
+            mesh.positions.len(),
+            need / 1_000_000
+        )))
+    }
 }
 
 /// Edge length of every flat ring entry of `conn`.
@@ -81,6 +140,7 @@ pub fn tile_with_progress(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
     options.check()?;
+    check_memory(mesh)?;
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::mesh::validate(mesh)?;
@@ -312,10 +372,9 @@ impl Seeder for VertexSeeder<'_, '_> {
     }
 }
 
-/// A condition (5) repair on trial: the state to go back to.
-struct Trial<'a> {
-    growth: Growth<'a>,
-    border_faces: Vec<FaceId>,
+/// A condition (5) repair on trial: what to go back to (the growth state
+/// and the border face list keep logs of their changes since).
+struct Trial {
     stats: RunStats,
     violations_before: usize,
     vertex: VertexId,
@@ -329,8 +388,16 @@ struct Tiler<'a> {
     /// Faces with corners in more than one tile, and each face's slot in it.
     border_faces: Vec<FaceId>,
     border_slot: Vec<u32>,
+    /// Scratch for borders from scratch (the self-check only).
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
+    /// Changes to `border_faces` since the open trial began: a face pushed
+    /// (`None`), or removed from a slot.
+    border_log: Option<Vec<(FaceId, Option<u32>)>>,
+    cache: BorderCache,
+    /// Vertices whose tile changed since the cut cache's last update.
+    pending: Vec<VertexId>,
+    pending_mark: Vec<bool>,
     final_borders: Option<Borders>,
 }
 
@@ -348,8 +415,12 @@ impl<'a> Tiler<'a> {
             options,
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
-            visited: vec![0; conn.face_count()],
+            visited: Vec::new(),
             relabelled: Vec::new(),
+            border_log: None,
+            cache: BorderCache::new(conn),
+            pending: Vec::new(),
+            pending_mark: vec![false; conn.vertex_count()],
             final_borders: None,
         }
     }
@@ -382,6 +453,9 @@ impl<'a> Tiler<'a> {
                 if is && slot == u32::MAX {
                     self.border_slot[f.idx()] = self.border_faces.len() as u32;
                     self.border_faces.push(f);
+                    if let Some(log) = &mut self.border_log {
+                        log.push((f, None));
+                    }
                 } else if !is && slot != u32::MAX {
                     let last = *self.border_faces.last().expect("non-empty");
                     self.border_faces.swap_remove(slot as usize);
@@ -389,9 +463,71 @@ impl<'a> Tiler<'a> {
                         self.border_slot[last.idx()] = slot;
                     }
                     self.border_slot[f.idx()] = u32::MAX;
+                    if let Some(log) = &mut self.border_log {
+                        log.push((f, Some(slot)));
+                    }
                 }
             }
         }
+        // The border face list stays as it always was (its order decides
+        // where closed cuts start); the cuts also hear of early labels.
+        let n = relabelled.len();
+        self.growth.take_labelled_early(&mut relabelled);
+        self.mark_pending(&relabelled);
+        relabelled.truncate(n);
+        self.relabelled = relabelled;
+    }
+
+    /// Notes vertices whose tile changed, for the cut cache's next update
+    /// (done when the borders are needed: growth complete, every label set).
+    fn mark_pending(&mut self, vs: &[VertexId]) {
+        for &v in vs {
+            if !self.pending_mark[v.idx()] {
+                self.pending_mark[v.idx()] = true;
+                self.pending.push(v);
+            }
+        }
+    }
+
+    /// Opens a trial (see [`Growth::checkpoint`]).
+    fn checkpoint(&mut self) {
+        self.growth.checkpoint();
+        self.border_log = Some(Vec::new());
+    }
+
+    /// Keeps the open trial's changes.
+    fn commit(&mut self) {
+        self.growth.commit();
+        self.border_log = None;
+    }
+
+    /// Goes back to the open trial's start: the growth state from its log,
+    /// the border face list (in the same order) from its own, the cuts
+    /// through the faces whose tiles changed back walked again.
+    fn undo(&mut self) {
+        let mut relabelled = std::mem::take(&mut self.relabelled);
+        self.growth.undo(&mut relabelled);
+        for (f, op) in self.border_log.take().unwrap_or_default().into_iter().rev() {
+            match op {
+                None => {
+                    self.border_faces.pop();
+                    self.border_slot[f.idx()] = u32::MAX;
+                }
+                Some(slot) => {
+                    let slot = slot as usize;
+                    if slot == self.border_faces.len() {
+                        self.border_faces.push(f);
+                    } else {
+                        let moved = self.border_faces[slot];
+                        self.border_slot[moved.idx()] = self.border_faces.len() as u32;
+                        self.border_faces.push(moved);
+                        self.border_faces[slot] = f;
+                    }
+                    self.border_slot[f.idx()] = slot as u32;
+                }
+            }
+        }
+        self.mark_pending(&relabelled);
         self.relabelled = relabelled;
     }
 
@@ -500,13 +636,13 @@ impl<'a> Tiler<'a> {
             let mut b = b;
             if let Some(t) = trial.take() {
                 if violations.len() >= t.violations_before {
-                    self.growth = t.growth;
-                    self.border_faces = t.border_faces;
-                    self.rebuild_border_slots();
+                    self.undo();
                     *stats = t.stats;
                     hopeless.push(t.vertex);
                     b = self.borders();
                     violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
+                } else {
+                    self.commit();
                 }
             }
             let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
@@ -516,9 +652,8 @@ impl<'a> Tiler<'a> {
                 .find(|v| v.is_valid() && !hopeless.contains(v));
             if let (Some(v), true) = (next, *budget > 0) {
                 *budget -= 1;
+                self.checkpoint();
                 trial = Some(Trial {
-                    growth: self.growth.clone(),
-                    border_faces: self.border_faces.clone(),
                     stats: stats.clone(),
                     violations_before: violations.len(),
                     vertex: v,
@@ -535,21 +670,78 @@ impl<'a> Tiler<'a> {
     }
 
     fn borders(&mut self) -> Borders {
-        Borders::compute(
+        let labels = self.growth.labels();
+        self.cache
+            .update(self.conn, self.pos, labels, &self.pending);
+        for v in self.pending.drain(..) {
+            self.pending_mark[v.idx()] = false;
+        }
+        if border_self_check() {
+            self.cache.debug_check(self.conn, labels, "update");
+        }
+        let b = self.cache.borders(
+            self.conn,
+            self.pos,
+            self.growth.labels(),
+            self.growth.seeds().len(),
+            &self.border_slot,
+        );
+        if border_self_check() {
+            self.check_borders(&b);
+        }
+        b
+    }
+
+    /// Compares the kept borders with borders computed from scratch.
+    fn check_borders(&mut self, b: &Borders) {
+        if self.visited.is_empty() {
+            self.visited = vec![0; self.conn.face_count()];
+        }
+        let full = Borders::compute(
             self.conn,
             self.pos,
             self.growth.labels(),
             self.growth.seeds().len(),
             &self.border_faces,
             &mut self.visited,
-        )
-    }
-
-    /// `border_slot` from `border_faces`, after a restore.
-    fn rebuild_border_slots(&mut self) {
-        self.border_slot.iter_mut().for_each(|s| *s = u32::MAX);
-        for (i, f) in self.border_faces.iter().enumerate() {
-            self.border_slot[f.idx()] = i as u32;
+        );
+        let same_cuts = b.cuts.len() == full.cuts.len()
+            && b.cuts
+                .iter()
+                .zip(&full.cuts)
+                .enumerate()
+                .all(|(i, (x, y))| {
+                    x.tiles == y.tiles
+                        && x.ends == y.ends
+                        && x.length.to_bits() == y.length.to_bits()
+                        && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()]
+                });
+        let same_rest = b.triples == full.triples
+            && b.boundary_arcs == full.boundary_arcs
+            && b.boundary_length
+                .iter()
+                .map(|x| x.to_bits())
+                .eq(full.boundary_length.iter().map(|x| x.to_bits()));
+        if !(same_cuts && same_rest) {
+            let first = (0..b.cuts.len().min(full.cuts.len())).find(|&i| {
+                let (x, y) = (&b.cuts[i], &full.cuts[i]);
+                !(x.tiles == y.tiles
+                    && x.ends == y.ends
+                    && x.length.to_bits() == y.length.to_bits()
+                    && self.cache.segments(b.ids[i]) == &full.segments[y.segments.clone()])
+            });
+            panic!(
+                "kept borders differ from borders computed from scratch: {} and {} cuts, first differing {:?}: {:?} {:?} / {:?} {:?}; triples equal {}, arcs equal {}",
+                b.cuts.len(),
+                full.cuts.len(),
+                first,
+                first.map(|i| &b.cuts[i]),
+                first.map(|i| self.cache.segments(b.ids[i])),
+                first.map(|i| &full.cuts[i]),
+                first.map(|i| &full.segments[full.cuts[i].segments.clone()]),
+                b.triples == full.triples,
+                b.boundary_arcs == full.boundary_arcs,
+            );
         }
     }
 
@@ -579,11 +771,21 @@ impl<'a> Tiler<'a> {
             .enumerate()
             .map(|(t, arcs)| {
                 let seed = self.growth.seeds()[t];
+                // The checks look at a tile's arcs only when it has several
+                // or a whole loop: a single arc needs no seed candidate.
+                let single = arcs.len() == 1 && arcs[0].2 < loops[arcs[0].0].len();
                 arcs.iter()
                     .map(|&(li, start, len)| {
                         let lp = &loops[li];
                         let at = |k: usize| lp[(start + k) % lp.len()];
                         let whole = len == lp.len();
+                        if single {
+                            return ArcView {
+                                len,
+                                whole,
+                                candidate: None,
+                            };
+                        }
                         let has_seed = (0..len).any(|k| at(k) == seed);
                         let candidate = if has_seed && !whole {
                             None
@@ -636,8 +838,8 @@ impl<'a> Tiler<'a> {
 
     /// A non-seed vertex near the middle of cut `c`.
     fn seed_on_cut(&self, b: &Borders, c: usize) -> Result<VertexId, Error> {
-        let cut: &Cut = &b.cuts[c];
-        let segs = &b.segments[cut.segments.clone()];
+        let cut = &b.cuts[c];
+        let segs = self.cache.segments(b.ids[c]);
         let n = segs.len();
         // The segment where half the length is reached.
         let mut acc = 0.0;
@@ -700,3 +902,7 @@ impl<'a> Tiler<'a> {
         })
     }
 }
+
+#[cfg(test)]
+#[path = "border_tests.rs"]
+mod border_tests;

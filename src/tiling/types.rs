@@ -202,6 +202,9 @@ pub enum Error {
     InvalidMesh(MeshError),
     /// An option has a value out of its range.
     InvalidOption(String),
+    /// The mesh is too large for this machine's memory: refused before the
+    /// tiler allocates.
+    TooLarge(String),
     /// The method cannot tile this mesh (the face-based method's known
     /// failure: condition (3) at a vertex whose faces are all seeds).
     MethodFailed(String),
@@ -214,6 +217,7 @@ impl std::fmt::Display for Error {
         match self {
             Error::InvalidMesh(e) => write!(f, "invalid mesh: {e}"),
             Error::InvalidOption(m) => write!(f, "invalid option: {m}"),
+            Error::TooLarge(m) => write!(f, "{m}"),
             Error::MethodFailed(m) => write!(f, "{m}"),
             Error::Internal(m) => write!(f, "internal error (a bug in vtile): {m}"),
         }

@@ -1,0 +1,47 @@
+//! The borders the tiler keeps up to date across restarts (only the cuts
+//! through faces whose tiles changed are walked again, and a condition (5)
+//! trial is undone from a log) are, at every check, exactly the borders
+//! computed from scratch: same cuts in the same order, walked from the same
+//! starts, same lengths to the bit, same triple points and boundary arcs.
+
+use super::{tile, Options, SELF_CHECK};
+use crate::shapes;
+use crate::verify::verify;
+
+#[test]
+fn kept_borders_equal_borders_from_scratch() {
+    SELF_CHECK.with(|c| c.set(true));
+    let mut several = shapes::torus(20, 8, 1.0, 0.3);
+    several.append(&shapes::disc(3, 12));
+    several.append(&shapes::moebius(30, 2));
+    let cases = [
+        ("icosphere(2)", shapes::icosphere(2)),
+        ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("disc_with_holes(6)", shapes::disc_with_holes(6)),
+        ("annulus(5,30)", shapes::annulus(5, 30, 0.3, 1.0)),
+        ("strip(120,1)", shapes::strip(120, 1)),
+        ("moebius(50,3)", shapes::moebius(50, 3)),
+        ("klein(30,16)", shapes::klein_bottle(30, 16)),
+        ("several", several),
+        (
+            "jittered icosphere(3)",
+            shapes::jitter(&shapes::icosphere(3), 0.3, 4),
+        ),
+        ("scan_like(60,20,12,7)", shapes::scan_like(60, 20, 12, 7)),
+        ("double_cone(200)", shapes::double_cone(200)),
+        ("eck_failure", shapes::eck_failure()),
+    ];
+    for (name, m) in cases {
+        for (seed, target_tiles, cut_ratio) in [(1u64, 0u32, 0.1), (9, 30, 0.25), (4, 7, 0.0)] {
+            let o = Options::default()
+                .with_seed(seed)
+                .with_target_tiles(target_tiles)
+                .with_cut_ratio(cut_ratio);
+            let t = tile(&m, &o).unwrap_or_else(|e| panic!("{name} {o:?}: {e}"));
+            let r = verify(&m, &t);
+            assert!(r.is_ok(), "{name} {o:?}: {r}");
+        }
+    }
+    SELF_CHECK.with(|c| c.set(false));
+}
