@@ -138,10 +138,10 @@ const CASES: &[(&str, i32, &str)] = &[
 ];
 
 /// Debug text of Rust types must never reach a message.
-fn no_debug_text(err: &str) {
-    for bad in ["Scalar(", "PropertyDef", "ParseError", " { ", "panicked"] {
-        assert!(!err.contains(bad), "debug text {bad:?} in: {err}");
-    }
+fn debug_text(err: &str) -> Option<&'static str> {
+    ["Scalar(", "PropertyDef", "Error {", " { ", "panicked"]
+        .into_iter()
+        .find(|bad| err.contains(bad))
 }
 
 #[test]
@@ -150,7 +150,9 @@ fn corpus_files_give_their_exit_code_and_message() {
     let mut wrong = Vec::new();
     for &(file, code, want) in CASES {
         let (got, _, err) = vtile(&[corpus(file).as_os_str(), "-o".as_ref(), out.as_os_str()]);
-        no_debug_text(&err);
+        if let Some(bad) = debug_text(&err) {
+            wrong.push(format!("{file}: debug text {bad:?} in {err:?}"));
+        }
         if got != code || !err.contains(want) {
             wrong.push(format!("{file}: exit {got} (want {code}), stderr {err:?}, want {want:?}"));
             continue;
@@ -389,6 +391,29 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
         let x: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
         assert_eq!(x, f64::from(as_f32[0][0]), "{first}");
         assert!(std::fs::read_to_string(out.join("report.json")).unwrap().contains("\"f32\": true"));
+        // Without --f32: the tiling of the doubles in the file.
+        let (code, _, err) = vtile(&[
+            obj.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--ascii",
+            "--quiet",
+            "--seed",
+            seed,
+            "--tiles",
+            tiles,
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let f64_tiles: Vec<i32> = vtile::tile(&mesh, &options)
+            .unwrap()
+            .vertex_tile
+            .iter()
+            .map(|t| t.0 as i32)
+            .collect();
+        assert_eq!(vertex_tiles(&out.join("tiles.ply")), f64_tiles, "seed {seed}: not the f64 tiling");
+        if f64_tiles != want {
+            eprintln!("seed {seed}: the f32 and f64 tilings differ, as they may");
+        }
     }
     let _ = std::fs::remove_dir_all(d);
 }

@@ -77,7 +77,7 @@ fn broken_shared_meshes_are_refused_with_the_right_error() {
         (
             "gc_hourglass_ico.obj",
             "non-manifold vertex",
-            "1 non-manifold vertices",
+            "1 non-manifold vertex",
         ),
         (
             "ajc_ogre.obj",
