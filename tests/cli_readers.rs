@@ -154,7 +154,9 @@ fn corpus_files_give_their_exit_code_and_message() {
             wrong.push(format!("{file}: debug text {bad:?} in {err:?}"));
         }
         if got != code || !err.contains(want) {
-            wrong.push(format!("{file}: exit {got} (want {code}), stderr {err:?}, want {want:?}"));
+            wrong.push(format!(
+                "{file}: exit {got} (want {code}), stderr {err:?}, want {want:?}"
+            ));
             continue;
         }
         if code == 0 {
@@ -212,7 +214,10 @@ fn files_without_line_breaks_and_huge_tokens_stay_bounded() {
     std::fs::write(&obj, format!("v 0 0 {}x\n", "7".repeat(100_000))).unwrap();
     let (code, _, err) = vtile(&[obj.as_os_str(), "-o".as_ref(), d.join("o").as_os_str()]);
     assert_eq!(code, 4, "{err}");
-    assert!(err.contains("line 1: invalid coordinate '7777") && err.contains("…'"), "{err}");
+    assert!(
+        err.contains("line 1: invalid coordinate '7777") && err.contains("…'"),
+        "{err}"
+    );
     assert!(err.len() < 400, "{} bytes of message", err.len());
     let _ = std::fs::remove_dir_all(d);
 }
@@ -267,12 +272,19 @@ fn outputs_never_replace_the_input_and_a_failed_run_leaves_none() {
     let garbage = d.join("garbage.off");
     std::fs::write(&garbage, "OFF\n3 1\n0 0 0\n").unwrap();
     for (input, code) in [(&bad, 3), (&garbage, 4)] {
-        let (c, _, err) = vtile(&[tetra_obj(&d, "t.obj").as_os_str(), "-o".as_ref(), out.as_os_str()]);
+        let (c, _, err) = vtile(&[
+            tetra_obj(&d, "t.obj").as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ]);
         assert_eq!(c, 0, "{err}");
         let (c, _, err) = vtile(&[input.as_os_str(), "-o".as_ref(), out.as_os_str()]);
         assert_eq!(c, code, "{err}");
         for f in OUTPUTS {
-            assert!(!out.join(f).exists(), "{f} of the earlier run is still there");
+            assert!(
+                !out.join(f).exists(),
+                "{f} of the earlier run is still there"
+            );
         }
     }
     let _ = std::fs::remove_dir_all(d);
@@ -283,14 +295,27 @@ fn more_tiles_asked_than_possible_is_reported() {
     let d = tmp("tiles");
     let t = tetra_obj(&d, "t.obj");
     let out = d.join("out");
-    let (code, _, err) = vtile(&[t.as_os_str(), "-o".as_ref(), out.as_os_str(), "--tiles".as_ref(), "50".as_ref()]);
+    let (code, _, err) = vtile(&[
+        t.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--tiles".as_ref(),
+        "50".as_ref(),
+    ]);
     assert_eq!(code, 0, "{err}");
     let want = "--tiles 50: got 4 tiles, fewer than asked: each tile grows from one vertex, and the mesh has 4 vertices with faces";
     assert!(err.contains(want), "{err}");
     let report = std::fs::read_to_string(out.join("report.json")).unwrap();
     assert!(report.contains(want), "{report}");
     // Said even with --quiet: the result is not what was asked for.
-    let (_, _, err) = vtile(&[t.as_os_str(), "-o".as_ref(), out.as_os_str(), "--tiles".as_ref(), "50".as_ref(), "--quiet".as_ref()]);
+    let (_, _, err) = vtile(&[
+        t.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+        "--tiles".as_ref(),
+        "50".as_ref(),
+        "--quiet".as_ref(),
+    ]);
     assert!(err.contains(want), "{err}");
     let _ = std::fs::remove_dir_all(d);
 }
@@ -302,7 +327,13 @@ fn double_dash_ends_the_options() {
     let out = d.join("out");
     let (code, out_text, err) = Command::new(bin())
         .current_dir(&d)
-        .args(["-o", out.to_str().unwrap(), "--quiet", "--", "-odd name.obj"])
+        .args([
+            "-o",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--",
+            "-odd name.obj",
+        ])
         .output()
         .map(|o| {
             (
@@ -384,13 +415,26 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
         assert_eq!(code, 0, "{err}");
         let want = vtile::tile(&f32_mesh, &options).unwrap();
         let want: Vec<i32> = want.vertex_tile.iter().map(|t| t.0 as i32).collect();
-        assert_eq!(vertex_tiles(&out.join("tiles.ply")), want, "seed {seed}: --f32 is not the f32 tiling");
+        assert_eq!(
+            vertex_tiles(&out.join("tiles.ply")),
+            want,
+            "seed {seed}: --f32 is not the f32 tiling"
+        );
         // The written coordinates are the f32 ones.
         let l = std::fs::read_to_string(out.join("tiles.ply")).unwrap();
-        let first = l.split_once("end_header\n").unwrap().1.lines().next().unwrap().to_string();
+        let first = l
+            .split_once("end_header\n")
+            .unwrap()
+            .1
+            .lines()
+            .next()
+            .unwrap()
+            .to_string();
         let x: f64 = first.split_whitespace().next().unwrap().parse().unwrap();
         assert_eq!(x, f64::from(as_f32[0][0]), "{first}");
-        assert!(std::fs::read_to_string(out.join("report.json")).unwrap().contains("\"f32\": true"));
+        assert!(std::fs::read_to_string(out.join("report.json"))
+            .unwrap()
+            .contains("\"f32\": true"));
         // Without --f32: the tiling of the doubles in the file.
         let (code, _, err) = vtile(&[
             obj.to_str().unwrap(),
@@ -410,7 +454,11 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
             .iter()
             .map(|t| t.0 as i32)
             .collect();
-        assert_eq!(vertex_tiles(&out.join("tiles.ply")), f64_tiles, "seed {seed}: not the f64 tiling");
+        assert_eq!(
+            vertex_tiles(&out.join("tiles.ply")),
+            f64_tiles,
+            "seed {seed}: not the f64 tiling"
+        );
         if f64_tiles != want {
             eprintln!("seed {seed}: the f32 and f64 tilings differ, as they may");
         }

@@ -46,7 +46,13 @@ fuzz_target!(|data: &[u8]| {
     let modulus = nv as u32 + u32::from(head[6] % 3);
     let mut indices: Vec<u32> = ibytes
         .iter()
-        .map(|&b| if modulus == 0 { u32::from(b) } else { u32::from(b) % modulus })
+        .map(|&b| {
+            if modulus == 0 {
+                u32::from(b)
+            } else {
+                u32::from(b) % modulus
+            }
+        })
         .collect();
     if head[7] & 1 == 0 {
         indices.truncate(indices.len() / 3 * 3);
@@ -56,10 +62,18 @@ fuzz_target!(|data: &[u8]| {
     let status = unsafe {
         vt_tile(
             &o,
-            if positions.is_empty() { std::ptr::null() } else { positions.as_ptr() },
+            if positions.is_empty() {
+                std::ptr::null()
+            } else {
+                positions.as_ptr()
+            },
             nv,
             0,
-            if indices.is_empty() { std::ptr::null() } else { indices.as_ptr() },
+            if indices.is_empty() {
+                std::ptr::null()
+            } else {
+                indices.as_ptr()
+            },
             indices.len(),
             None,
             std::ptr::null_mut(),
@@ -67,7 +81,9 @@ fuzz_target!(|data: &[u8]| {
         )
     };
     // SAFETY: vt_last_error never returns NULL.
-    let msg = unsafe { CStr::from_ptr(vt_last_error()) }.to_string_lossy().into_owned();
+    let msg = unsafe { CStr::from_ptr(vt_last_error()) }
+        .to_string_lossy()
+        .into_owned();
     assert!(
         status != vt_status::VT_ERR_PANIC && status != vt_status::VT_ERR_INTERNAL,
         "status {status:?}: {msg}"
@@ -81,10 +97,16 @@ fuzz_target!(|data: &[u8]| {
     // SAFETY: `r` is a live handle.
     unsafe {
         let v = vt_result_verify(r, o.cut_ratio);
-        let vmsg = CStr::from_ptr(vt_last_error()).to_string_lossy().into_owned();
+        let vmsg = CStr::from_ptr(vt_last_error())
+            .to_string_lossy()
+            .into_owned();
         let mut stats = std::mem::zeroed::<vt_run_stats>();
         assert_eq!(vt_result_run_stats(r, &mut stats), vt_status::VT_OK);
-        assert_eq!(v, vt_status::VT_OK, "vt_tile returned VT_OK for a result the verifier rejects: {vmsg}");
+        assert_eq!(
+            v,
+            vt_status::VT_OK,
+            "vt_tile returned VT_OK for a result the verifier rejects: {vmsg}"
+        );
         assert_eq!(stats.verified, 1, "VT_OK with stats.verified = 0");
         vt_result_free(r);
     }

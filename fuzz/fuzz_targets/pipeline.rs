@@ -31,7 +31,11 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let options = Options {
         seed: u64::from(k >> 4),
         target_tiles: u32::from((k >> 2) & 3) * 3,
-        method: if k & 0x80 != 0 { Method::FaceBased } else { Method::VertexBased },
+        method: if k & 0x80 != 0 {
+            Method::FaceBased
+        } else {
+            Method::VertexBased
+        },
         ..Options::default()
     };
     if k & 0x40 != 0 {

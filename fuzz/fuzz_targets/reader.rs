@@ -16,7 +16,11 @@ pub fn check(format: Format, data: &[u8]) {
     match meshio::read_bytes(format, data, name) {
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.len() < MAX_MESSAGE, "message of {} bytes: {msg}", msg.len());
+            assert!(
+                msg.len() < MAX_MESSAGE,
+                "message of {} bytes: {msg}",
+                msg.len()
+            );
             assert!(!msg.contains("{ "), "debug text in the message: {msg}");
         }
         Ok(l) => {

@@ -226,7 +226,10 @@ fn remove_old_outputs(out: &Path) -> Result<(), String> {
         let p = out.join(f);
         match std::fs::symlink_metadata(&p) {
             Ok(m) if m.is_dir() => {
-                return Err(format!("{} is a folder, where vtile writes a file", p.display()))
+                return Err(format!(
+                    "{} is a folder, where vtile writes a file",
+                    p.display()
+                ))
             }
             Ok(_) => std::fs::remove_file(&p)
                 .map_err(|e| format!("cannot remove the earlier output {}: {e}", p.display()))?,

@@ -250,7 +250,9 @@ pub fn write_atomic(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 ) -> Result<(), IoError> {
-    let name = path.file_name().map_or_else(Default::default, |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(Default::default, |n| n.to_string_lossy().into_owned());
     let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
     let io_err = |source| IoError::Io {
         path: path.into(),
@@ -395,9 +397,7 @@ impl Builder {
             self.triangles
                 .extend(c[1..].windows(2).map(|w| [c[0], w[0], w[1]]));
         }
-        self.n
-            .tri_face
-            .resize(self.triangles.len(), f as u32);
+        self.n.tri_face.resize(self.triangles.len(), f as u32);
         if let Some(l) = line {
             self.n.face_line.push(line32(l));
         }
@@ -625,7 +625,11 @@ impl Loaded {
     /// [`Loaded::explain`] for `mesh`, the loaded mesh taken out of `self`
     /// (and perhaps rounded to `f32`).
     pub fn explain_in(&self, mesh: &vtile::TriMesh, e: &MeshError) -> String {
-        Ctx { mesh, numbering: &self.numbering }.explain(e)
+        Ctx {
+            mesh,
+            numbering: &self.numbering,
+        }
+        .explain(e)
     }
 
     /// The library's message for `e`, with the file's face, vertex and line
@@ -637,7 +641,11 @@ impl Loaded {
 
     /// [`Loaded::repeated_corner`] for `mesh`, taken out of `self`.
     pub fn repeated_corner_in(&self, mesh: &vtile::TriMesh) -> Option<String> {
-        Ctx { mesh, numbering: &self.numbering }.repeated_corner()
+        Ctx {
+            mesh,
+            numbering: &self.numbering,
+        }
+        .repeated_corner()
     }
 
     /// A face with a repeated corner (`4 0 1 0 2`): the library would see
@@ -661,7 +669,11 @@ impl Loaded {
                 .unwrap_or(p.x);
             format!(
                 "{} has coordinate {} beyond the range of a 32-bit float (--f32)",
-                Ctx { mesh, numbering: &self.numbering }.vertex_ref(v),
+                Ctx {
+                    mesh,
+                    numbering: &self.numbering
+                }
+                .vertex_ref(v),
                 show_f64(c)
             )
         })
@@ -713,7 +725,9 @@ impl Ctx<'_> {
                 plural(nv, "vertex"),
                 plural(n.faces, &format!("{}", n.face_word_or_face()))
             ),
-            MeshError::IndexOutOfRange { triangle, index, .. } => {
+            MeshError::IndexOutOfRange {
+                triangle, index, ..
+            } => {
                 let faces = self.faces_where(|t| t.iter().any(|&i| i as usize >= nv));
                 format!(
                     "{} refers to vertex {}, but the file has {} ({} with an index out of range)",
@@ -744,7 +758,11 @@ impl Ctx<'_> {
             }
             MeshError::RepeatedIndex { triangle, .. } => {
                 let t = m.triangles[triangle.idx()];
-                let v = if t[0] == t[1] || t[0] == t[2] { t[0] } else { t[1] };
+                let v = if t[0] == t[1] || t[0] == t[2] {
+                    t[0]
+                } else {
+                    t[1]
+                };
                 let faces = self.faces_where(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]);
                 format!(
                     "{} uses {} twice ({})",
@@ -753,7 +771,9 @@ impl Ctx<'_> {
                     plural(faces, "such face")
                 )
             }
-            MeshError::DuplicateTriangle { triangle, first, .. } => {
+            MeshError::DuplicateTriangle {
+                triangle, first, ..
+            } => {
                 let (fa, fb) = (self.face_of(triangle.idx()), self.face_of(first.idx()));
                 // Faces holding a triangle that an earlier face holds too.
                 let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(m.triangles.len());
@@ -817,7 +837,11 @@ impl Ctx<'_> {
                     plural(*count, "non-manifold edge")
                 )
             }
-            MeshError::NonManifoldVertex { vertex, fans, count } => format!(
+            MeshError::NonManifoldVertex {
+                vertex,
+                fans,
+                count,
+            } => format!(
                 "non-manifold {}: its faces form {fans} separate fans ({})",
                 self.vertex_ref(vertex.0),
                 plural(*count, "non-manifold vertex")
@@ -1507,8 +1531,14 @@ fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
         }
     }
     let (nv, nf) = (
-        elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count),
-        elements.iter().find(|e| e.name == "face").map_or(0, |e| e.count),
+        elements
+            .iter()
+            .find(|e| e.name == "vertex")
+            .map_or(0, |e| e.count),
+        elements
+            .iter()
+            .find(|e| e.name == "face")
+            .map_or(0, |e| e.count),
     );
     if nv > u64::from(u32::MAX) || nf > u64::from(u32::MAX) {
         return parse_fail(format!(
@@ -1555,7 +1585,12 @@ fn check_ply_header(elements: &mut [Element]) -> Result<(), Fail> {
         return parse_fail("ply header has no 'face' element (point clouds are not meshes)".into());
     };
     let lists: Vec<usize> = (0..face.props.len())
-        .filter(|&i| matches!(face.props[i].name.as_str(), "vertex_indices" | "vertex_index"))
+        .filter(|&i| {
+            matches!(
+                face.props[i].name.as_str(),
+                "vertex_indices" | "vertex_index"
+            )
+        })
         .collect();
     match lists.as_slice() {
         [] => parse_fail(
@@ -1622,7 +1657,14 @@ struct Rec {
     corners: Vec<i64>,
 }
 
-fn finish_element(e: &Element, i: u64, rec: &mut Rec, at: &str, line: Option<u64>, b: &mut Builder) -> Result<(), Fail> {
+fn finish_element(
+    e: &Element,
+    i: u64,
+    rec: &mut Rec,
+    at: &str,
+    line: Option<u64>,
+    b: &mut Builder,
+) -> Result<(), Fail> {
     match e.name.as_str() {
         "vertex" => b.vertex(DVec3::from_array(rec.p), line),
         "face" => {
@@ -1900,7 +1942,10 @@ fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
         ));
     }
     if read > u64::from(u32::MAX) {
-        return parse_fail(format!("{read} triangles: more than {} are not supported", u32::MAX));
+        return parse_fail(format!(
+            "{read} triangles: more than {} are not supported",
+            u32::MAX
+        ));
     }
     let mut rest = rest;
     io::copy(&mut rest.by_ref().take(84), &mut io::sink())?;
@@ -2036,7 +2081,10 @@ fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
                     St::Outside | St::InSolid => String::new(),
                     _ => format!("facet {facet}: "),
                 };
-                parse_fail::<()>(format!("line {line}: {at}expected {what}, found {}", q(tok)))
+                parse_fail::<()>(format!(
+                    "line {line}: {at}expected {what}, found {}",
+                    q(tok)
+                ))
             };
             match st {
                 St::Outside if is("solid") => {

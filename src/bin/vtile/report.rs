@@ -108,7 +108,12 @@ pub fn json(i: &Inputs) -> String {
         ps = i.polygons_split,
         tt = i.options.target_tiles,
         f32 = i.f32,
-        warn = i.warnings.iter().map(|w| esc(w)).collect::<Vec<_>>().join(", "),
+        warn = i
+            .warnings
+            .iter()
+            .map(|w| esc(w))
+            .collect::<Vec<_>>()
+            .join(", "),
         seed = i.options.seed,
         cr = i.options.cut_ratio,
         tiles = s.tiles,
