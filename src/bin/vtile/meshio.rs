@@ -186,7 +186,7 @@ pub fn read_mesh(path: &Path) -> Result<Loaded, IoError> {
     }
     // Only a regular file's size is known in advance (not a pipe's or a
     // device's).
-    let len = meta.is_file().then(|| meta.len());
+    let len = meta.is_file().then_some(meta.len());
     parse(format, BufReader::with_capacity(1 << 16, file), len).map_err(|e| e.at(path))
 }
 
@@ -723,7 +723,7 @@ impl Ctx<'_> {
             MeshError::Empty { .. } => format!(
                 "empty mesh: {} and {} (need at least one face)",
                 plural(nv, "vertex"),
-                plural(n.faces, &format!("{}", n.face_word_or_face()))
+                plural(n.faces, n.face_word_or_face())
             ),
             MeshError::IndexOutOfRange {
                 triangle, index, ..
