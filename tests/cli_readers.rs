@@ -103,6 +103,13 @@ const CASES: &[(&str, i32, &str)] = &[
     ("both-index-lists.ply", 4, "both 'vertex_indices' and 'vertex_index'"),
     ("bad-value.ply", 4, "line 12: vertex 2: invalid float value 'one' for property 'y'"),
     ("float-index.ply", 4, "line 17: face 3: invalid int value '2.5' for property 'vertex_indices'"),
+    // Found by the fuzzer (`ply` target): an oracle that took the echoed
+    // `{ ` for debug text; the message is right.
+    (
+        "fuzz-ply-braces-in-magic.ply",
+        4,
+        "line 1: expected the magic word 'ply', found '\\u{0}\\u{0}shor{ tp11e' (is this a ply file?)",
+    ),
     // Binary STL: the size decides; the count and the size must agree.
     ("solid-header-exact.stl", 0, ""),
     (
@@ -139,7 +146,7 @@ const CASES: &[(&str, i32, &str)] = &[
 
 /// Debug text of Rust types must never reach a message.
 fn debug_text(err: &str) -> Option<&'static str> {
-    ["Scalar(", "PropertyDef", "Error {", " { ", "panicked"]
+    ["Scalar(", "PropertyDef", "Error {", "kind:", "panicked"]
         .into_iter()
         .find(|bad| err.contains(bad))
 }

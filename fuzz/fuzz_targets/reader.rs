@@ -21,7 +21,11 @@ pub fn check(format: Format, data: &[u8]) {
                 "message of {} bytes: {msg}",
                 msg.len()
             );
-            assert!(!msg.contains("{ "), "debug text in the message: {msg}");
+            // No Rust debug text (unless the file itself holds it, echoed).
+            for debug in ["Scalar(", "PropertyDef", "Error {", "kind:"] {
+                let echoed = data.windows(debug.len()).any(|w| w == debug.as_bytes());
+                assert!(echoed || !msg.contains(debug), "debug text in the message: {msg}");
+            }
         }
         Ok(l) => {
             let nv = l.mesh.positions.len();
