@@ -377,13 +377,10 @@ fn vertex_tiles(ply: &Path) -> Vec<i32> {
 
 #[test]
 fn f32_gives_the_tiling_of_f32_coordinates() {
-    // A bumpy torus written with 17 significant digits, so that rounding to
-    // f32 moves every vertex.
-    let mut mesh = vtile::shapes::torus(24, 12, 1.0, 0.4);
-    for (i, p) in mesh.positions.iter_mut().enumerate() {
-        let k = i as f64;
-        *p += glam::DVec3::new((k * 0.37).sin(), (k * 0.11).cos(), (k * 0.73).sin()) * 0.013;
-    }
+    // An icosphere, written with 17 significant digits: its exact
+    // symmetries make distance ties that rounding to f32 breaks otherwise,
+    // so the double and the float tilings differ (seed 2: 5 tiles and 4).
+    let mesh = vtile::shapes::icosphere(3);
     let d = tmp("f32");
     let obj = d.join("torus.obj");
     let mut s = String::new();
@@ -400,7 +397,8 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
         .map(|p| [p.x as f32, p.y as f32, p.z as f32])
         .collect();
     let f32_mesh = vtile::TriMesh::from_f32(&as_f32, &mesh.triangles);
-    for (seed, tiles) in [("3", "40"), ("11", "0")] {
+    let mut differ = 0;
+    for (seed, tiles) in [("2", "0"), ("0", "20")] {
         let options = vtile::Options {
             seed: seed.parse().unwrap(),
             target_tiles: tiles.parse().unwrap(),
@@ -466,9 +464,11 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
             f64_tiles,
             "seed {seed}: not the f64 tiling"
         );
-        if f64_tiles != want {
-            eprintln!("seed {seed}: the f32 and f64 tilings differ, as they may");
-        }
+        differ += usize::from(f64_tiles != want);
     }
+    assert_eq!(
+        differ, 2,
+        "the test mesh no longer shows the f32/f64 difference"
+    );
     let _ = std::fs::remove_dir_all(d);
 }
