@@ -1907,8 +1907,8 @@ fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
         ""
     };
     let need = 84 + 50 * u64::from(n);
-    let room = (len - 84) / 50;
-    let extra = (len - 84) % 50;
+    let room = len.saturating_sub(84) / 50;
+    let extra = len.saturating_sub(84) % 50;
     let mut notes = Vec::new();
     let read = if len == need {
         u64::from(n)
