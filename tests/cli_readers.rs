@@ -77,6 +77,17 @@ const CASES: &[(&str, i32, &str)] = &[
         3,
         "non-manifold edge between vertex 1 (line 1) and vertex 2 (line 2) lies in 3 faces: face 1 (line 6), face 2 (line 7), face 5 (line 10) (1 non-manifold edge)",
     ),
+    (
+        "duplicate-face.off",
+        3,
+        "invalid mesh: face 4 (line 11) has the same three vertices (3, 1, 2) as face 3 (line 10) (1 face repeating an earlier one)",
+    ),
+    // STL vertices are welded corners: named by position and first facet.
+    (
+        "bowtie-ascii.stl",
+        3,
+        "invalid mesh: non-manifold vertex at (0, 0, 0) (first in facet 0, line 2): its faces form 2 separate fans (1 non-manifold vertex)",
+    ),
     // Non-finite coordinates: exit 3 and the same message in every format.
     ("nan.obj", 3, "vertex 2 (line 2) has a non-finite coordinate, y = NaN (1 such vertex)"),
     ("inf.off", 3, "vertex 2 (line 5) has a non-finite coordinate, y = inf (1 such vertex)"),

@@ -900,13 +900,13 @@ impl Ctx<'_> {
     }
 
     /// `vertex 501 (line 503)`; for STL, whose vertices are welded corners,
-    /// `the vertex at (x, y, z) (first in facet 3, line 20)`.
+    /// `vertex at (x, y, z) (first in facet 3, line 20)`.
     fn vertex_ref(&self, v: u32) -> String {
         let n = &self.numbering;
         if let Some(&f) = n.vertex_facet.get(v as usize) {
             let p = self.mesh.positions[v as usize];
             let mut s = format!(
-                "the vertex at ({}, {}, {}) (first in facet {}",
+                "vertex at ({}, {}, {}) (first in facet {}",
                 show_f64(p.x),
                 show_f64(p.y),
                 show_f64(p.z),
