@@ -279,6 +279,13 @@ fn outputs_never_replace_the_input_and_a_failed_run_leaves_none() {
             assert_eq!(std::fs::read(&input).unwrap(), before, "{f} was changed");
         }
     }
+    // A hard link to an output, elsewhere, is the same file.
+    let link = d.join("hard-link.ply");
+    std::fs::hard_link(out.join("base.ply"), &link).unwrap();
+    let (code, _, err) = vtile(&[link.as_os_str(), "-o".as_ref(), out.as_os_str()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("(as base.ply)"), "{err}");
+    std::fs::remove_file(&link).unwrap();
     // An empty output folder name is a usage error, not the current folder.
     let (code, _, err) = vtile(&["-o", ""]);
     assert_eq!(code, 2, "{err}");

@@ -209,14 +209,25 @@ const OUTPUTS: [&str; 4] = ["tiles.ply", "retriangulated.ply", "base.ply", "repo
 /// The output that would replace `input`, if any: same canonical path, or
 /// the same file (a hard link, a symbolic link to it).
 fn output_over_input(input: &Path, out: &Path) -> Option<PathBuf> {
-    use std::os::unix::fs::MetadataExt;
     let canonical = std::fs::canonicalize(input).ok()?;
     let dir = std::fs::canonicalize(out).ok()?;
     let meta = std::fs::metadata(input).ok()?;
-    OUTPUTS.iter().map(|f| dir.join(f)).find(|p| {
-        *p == canonical
-            || std::fs::metadata(p).is_ok_and(|m| m.dev() == meta.dev() && m.ino() == meta.ino())
-    })
+    let same_file = |p: &Path| {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            std::fs::metadata(p).is_ok_and(|m| m.dev() == meta.dev() && m.ino() == meta.ino())
+        }
+        #[cfg(not(unix))]
+        {
+            let _ = (p, &meta);
+            false
+        }
+    };
+    OUTPUTS
+        .iter()
+        .map(|f| dir.join(f))
+        .find(|p| *p == canonical || same_file(p))
 }
 
 /// Removes the outputs of an earlier run, so that a failed run leaves none
