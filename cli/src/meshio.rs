@@ -186,7 +186,7 @@ pub fn read_mesh(path: &Path) -> Result<Loaded, IoError> {
     }
     // Only a regular file's size is known in advance (not a pipe's or a
     // device's).
-    let len = meta.is_file().then(|| meta.len());
+    let len = meta.is_file().then_some(meta.len());
     parse(format, BufReader::with_capacity(1 << 16, file), len).map_err(|e| e.at(path))
 }
 
@@ -725,7 +725,7 @@ impl Ctx<'_> {
             MeshError::Empty { .. } => format!(
                 "empty mesh: {} and {} (need at least one face)",
                 plural(nv, "vertex"),
-                plural(n.faces, &format!("{}", n.face_word_or_face()))
+                plural(n.faces, n.face_word_or_face())
             ),
             MeshError::IndexOutOfRange {
                 triangle, index, ..
@@ -902,13 +902,13 @@ impl Ctx<'_> {
     }
 
     /// `vertex 501 (line 503)`; for STL, whose vertices are welded corners,
-    /// `the vertex at (x, y, z) (first in facet 3, line 20)`.
+    /// `vertex at (x, y, z) (first in facet 3, line 20)`.
     fn vertex_ref(&self, v: u32) -> String {
         let n = &self.numbering;
         if let Some(&f) = n.vertex_facet.get(v as usize) {
             let p = self.mesh.positions[v as usize];
             let mut s = format!(
-                "the vertex at ({}, {}, {}) (first in facet {}",
+                "vertex at ({}, {}, {}) (first in facet {}",
                 show_f64(p.x),
                 show_f64(p.y),
                 show_f64(p.z),
@@ -1909,8 +1909,8 @@ fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
         ""
     };
     let need = 84 + 50 * u64::from(n);
-    let room = (len - 84) / 50;
-    let extra = (len - 84) % 50;
+    let room = len.saturating_sub(84) / 50;
+    let extra = len.saturating_sub(84) % 50;
     let mut notes = Vec::new();
     let read = if len == need {
         u64::from(n)

@@ -77,6 +77,17 @@ const CASES: &[(&str, i32, &str)] = &[
         3,
         "non-manifold edge between vertex 1 (line 1) and vertex 2 (line 2) lies in 3 faces: face 1 (line 6), face 2 (line 7), face 5 (line 10) (1 non-manifold edge)",
     ),
+    (
+        "duplicate-face.off",
+        3,
+        "invalid mesh: face 4 (line 11) has the same three vertices (3, 1, 2) as face 3 (line 10) (1 face repeating an earlier one)",
+    ),
+    // STL vertices are welded corners: named by position and first facet.
+    (
+        "bowtie-ascii.stl",
+        3,
+        "invalid mesh: non-manifold vertex at (0, 0, 0) (first in facet 0, line 2): its faces form 2 separate fans (1 non-manifold vertex)",
+    ),
     // Non-finite coordinates: exit 3 and the same message in every format.
     ("nan.obj", 3, "vertex 2 (line 2) has a non-finite coordinate, y = NaN (1 such vertex)"),
     ("inf.off", 3, "vertex 2 (line 5) has a non-finite coordinate, y = inf (1 such vertex)"),
@@ -103,6 +114,13 @@ const CASES: &[(&str, i32, &str)] = &[
     ("both-index-lists.ply", 4, "both 'vertex_indices' and 'vertex_index'"),
     ("bad-value.ply", 4, "line 12: vertex 2: invalid float value 'one' for property 'y'"),
     ("float-index.ply", 4, "line 17: face 3: invalid int value '2.5' for property 'vertex_indices'"),
+    // Found by the fuzzer (`ply` target): an oracle that took the echoed
+    // `{ ` for debug text; the message is right.
+    (
+        "fuzz-ply-braces-in-magic.ply",
+        4,
+        "line 1: expected the magic word 'ply', found '\\u{0}\\u{0}shor{ tp11e' (is this a ply file?)",
+    ),
     // Binary STL: the size decides; the count and the size must agree.
     ("solid-header-exact.stl", 0, ""),
     (
@@ -138,10 +156,10 @@ const CASES: &[(&str, i32, &str)] = &[
 ];
 
 /// Debug text of Rust types must never reach a message.
-fn no_debug_text(err: &str) {
-    for bad in ["Scalar(", "PropertyDef", "ParseError", " { ", "panicked"] {
-        assert!(!err.contains(bad), "debug text {bad:?} in: {err}");
-    }
+fn debug_text(err: &str) -> Option<&'static str> {
+    ["Scalar(", "PropertyDef", "Error {", "kind:", "panicked"]
+        .into_iter()
+        .find(|bad| err.contains(bad))
 }
 
 #[test]
@@ -150,7 +168,9 @@ fn corpus_files_give_their_exit_code_and_message() {
     let mut wrong = Vec::new();
     for &(file, code, want) in CASES {
         let (got, _, err) = vtile(&[corpus(file).as_os_str(), "-o".as_ref(), out.as_os_str()]);
-        no_debug_text(&err);
+        if let Some(bad) = debug_text(&err) {
+            wrong.push(format!("{file}: debug text {bad:?} in {err:?}"));
+        }
         if got != code || !err.contains(want) {
             wrong.push(format!(
                 "{file}: exit {got} (want {code}), stderr {err:?}, want {want:?}"
@@ -259,6 +279,13 @@ fn outputs_never_replace_the_input_and_a_failed_run_leaves_none() {
             assert_eq!(std::fs::read(&input).unwrap(), before, "{f} was changed");
         }
     }
+    // A hard link to an output, elsewhere, is the same file.
+    let link = d.join("hard-link.ply");
+    std::fs::hard_link(out.join("base.ply"), &link).unwrap();
+    let (code, _, err) = vtile(&[link.as_os_str(), "-o".as_ref(), out.as_os_str()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("(as base.ply)"), "{err}");
+    std::fs::remove_file(&link).unwrap();
     // An empty output folder name is a usage error, not the current folder.
     let (code, _, err) = vtile(&["-o", ""]);
     assert_eq!(code, 2, "{err}");
@@ -368,13 +395,10 @@ fn vertex_tiles(ply: &Path) -> Vec<i32> {
 
 #[test]
 fn f32_gives_the_tiling_of_f32_coordinates() {
-    // A bumpy torus written with 17 significant digits, so that rounding to
-    // f32 moves every vertex.
-    let mut mesh = vtile_shapes::torus(24, 12, 1.0, 0.4);
-    for (i, p) in mesh.positions.iter_mut().enumerate() {
-        let k = i as f64;
-        *p += glam::DVec3::new((k * 0.37).sin(), (k * 0.11).cos(), (k * 0.73).sin()) * 0.013;
-    }
+    // An icosphere, written with 17 significant digits: its exact
+    // symmetries make distance ties that rounding to f32 breaks otherwise,
+    // so the double and the float tilings differ (seed 2: 5 tiles and 4).
+    let mesh = vtile_shapes::icosphere(3);
     let d = tmp("f32");
     let obj = d.join("torus.obj");
     let mut s = String::new();
@@ -391,7 +415,8 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
         .map(|p| [p.x as f32, p.y as f32, p.z as f32])
         .collect();
     let f32_mesh = vtile::TriMesh::from_f32(&as_f32, &mesh.triangles);
-    for (seed, tiles) in [("3", "40"), ("11", "0")] {
+    let mut differ = 0;
+    for (seed, tiles) in [("2", "0"), ("0", "20")] {
         let options = vtile::Options::default()
             .with_seed(seed.parse().unwrap())
             .with_target_tiles(tiles.parse().unwrap());
@@ -431,6 +456,35 @@ fn f32_gives_the_tiling_of_f32_coordinates() {
         assert!(std::fs::read_to_string(out.join("report.json"))
             .unwrap()
             .contains("\"f32\": true"));
+        // Without --f32: the tiling of the doubles in the file.
+        let (code, _, err) = vtile(&[
+            obj.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--ascii",
+            "--quiet",
+            "--seed",
+            seed,
+            "--tiles",
+            tiles,
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let f64_tiles: Vec<i32> = vtile::tile(&mesh, &options)
+            .unwrap()
+            .vertex_tile
+            .iter()
+            .map(|t| t.0 as i32)
+            .collect();
+        assert_eq!(
+            vertex_tiles(&out.join("tiles.ply")),
+            f64_tiles,
+            "seed {seed}: not the f64 tiling"
+        );
+        differ += usize::from(f64_tiles != want);
     }
+    assert_eq!(
+        differ, 2,
+        "the test mesh no longer shows the f32/f64 difference"
+    );
     let _ = std::fs::remove_dir_all(d);
 }

@@ -14,8 +14,16 @@ pub fn check(format: Format, data: &[u8]) {
     match meshio::read_bytes(format, data, name) {
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.len() < MAX_MESSAGE, "message of {} bytes: {msg}", msg.len());
-            assert!(!msg.contains("{ "), "debug text in the message: {msg}");
+            assert!(
+                msg.len() < MAX_MESSAGE,
+                "message of {} bytes: {msg}",
+                msg.len()
+            );
+            // No Rust debug text (unless the file itself holds it, echoed).
+            for debug in ["Scalar(", "PropertyDef", "Error {", "kind:"] {
+                let echoed = data.windows(debug.len()).any(|w| w == debug.as_bytes());
+                assert!(echoed || !msg.contains(debug), "debug text in the message: {msg}");
+            }
         }
         Ok(l) => {
             let nv = l.mesh.positions.len();
