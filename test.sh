@@ -52,7 +52,10 @@ run "cargo test" cargo test --release --no-fail-fast
 
 # ---------------------------------------------------------------------------
 # C and C++ (CMake builds the Rust static library itself).
-run "cmake configure" cmake -S cpp -B build/cpp -DCMAKE_BUILD_TYPE=Release
+# The CMake builds reuse the release build of `cargo test` (target/): one
+# build of the Rust dependencies, not two.
+run "cmake configure" cmake -S cpp -B build/cpp -DCMAKE_BUILD_TYPE=Release \
+    -DVTILE_CARGO_TARGET_DIR="$PWD/target"
 if [[ " ${failed[*]-} " != *" cmake configure "* ]]; then
     run "cmake build" cmake --build build/cpp -j2
     if [[ " ${failed[*]-} " != *" cmake build "* ]]; then
@@ -63,9 +66,9 @@ fi
 # ---------------------------------------------------------------------------
 # The MeshLab plugin and its end-to-end tests (meshlabserver under xvfb-run).
 # The configure fetches MeshLab's Debian source package (the headers) into
-# build/meshlab once; cargo's output of the C/C++ build is reused.
+# build/meshlab once; cargo's release build in target/ is reused.
 run "meshlab configure" cmake -S meshlab-plugin -B build/meshlab -DCMAKE_BUILD_TYPE=Release -DVTILE_MESHLAB_TESTS=ON \
-    -DVTILE_CARGO_TARGET_DIR="$PWD/build/cpp/cargo"
+    -DVTILE_CARGO_TARGET_DIR="$PWD/target"
 if [[ " ${failed[*]-} " != *" meshlab configure "* ]]; then
     run "meshlab build" cmake --build build/meshlab -j2
     if [[ " ${failed[*]-} " != *" meshlab build "* ]]; then
@@ -78,7 +81,7 @@ fi
 # and OpenMesh 11, in a Debian 13 root. The same CMake projects and tests,
 # with the Rust library and command line built above (VTILE_PREBUILT_RUST_DIR).
 root13=build/deb13/root
-rust_release=$PWD/build/cpp/cargo/release
+rust_release=$PWD/target/release
 # in13 NAME COMMAND...: runs one step inside the root (mounts cleaned up by
 # debian13-root.sh whatever happens).
 in13() {
