@@ -15,6 +15,7 @@
 //! up to date as tiles change, walking again only the cuts through faces
 //! whose corners changed tile, and lists exactly what `compute` would.
 
+use super::marks::Marks;
 use crate::connectivity::Connectivity;
 use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 use glam::DVec3;
@@ -354,8 +355,7 @@ pub struct BorderCache {
     free: Vec<u32>,
     order: std::collections::BTreeMap<(u8, u32, u32), u32>,
     closed: std::collections::BTreeSet<u32>,
-    stamp: Vec<u32>,
-    epoch: u32,
+    marks: Marks,
     faces: Vec<FaceId>,
     scratch: Vec<(FaceId, EdgeId)>,
 }
@@ -370,23 +370,13 @@ impl BorderCache {
             free: Vec::new(),
             order: Default::default(),
             closed: Default::default(),
-            stamp: vec![0; conn.face_count()],
-            epoch: 0,
+            marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
             scratch: Vec::new(),
         }
     }
 
-    fn next_epoch(&mut self) -> u32 {
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
-            self.epoch = 1;
-        }
-        self.epoch
-    }
-
-    fn remove_cut(&mut self, c: u32, ep: u32) {
+    fn remove_cut(&mut self, c: u32) {
         let Some(rec) = self.cuts[c as usize].take() else {
             return;
         };
@@ -399,8 +389,7 @@ impl BorderCache {
                     *x = NONE;
                 }
             }
-            if self.stamp[g.idx()] != ep {
-                self.stamp[g.idx()] = ep;
+            if self.marks.mark(g.idx()) {
                 self.faces.push(g);
             }
         }
@@ -434,12 +423,11 @@ impl BorderCache {
             let [x, y] = conn.edge(e);
             lab(x) != lab(y)
         };
-        let ep = self.next_epoch();
+        self.marks.new_pass();
         self.faces.clear();
         for &v in changed {
             for &f in conn.ring_faces(v) {
-                if f.is_valid() && self.stamp[f.idx()] != ep {
-                    self.stamp[f.idx()] = ep;
+                if f.is_valid() && self.marks.mark(f.idx()) {
                     self.faces.push(f);
                 }
             }
@@ -450,12 +438,12 @@ impl BorderCache {
             let f = self.faces[k];
             let c = self.face_cut[f.idx()];
             if c != NONE {
-                self.remove_cut(c, ep);
+                self.remove_cut(c);
             }
             if let Some(t) = self.triple_cuts.remove(&f.0) {
                 for c in t {
                     if c != NONE {
-                        self.remove_cut(c, ep);
+                        self.remove_cut(c);
                     }
                 }
             }

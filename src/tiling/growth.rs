@@ -24,6 +24,7 @@
 //! distance the earliest popped is the parent, as in a full Dijkstra with a
 //! strict-less relaxation. The result depends on the seed set only.
 
+use super::marks::Marks;
 use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
 use std::cmp::Reverse;
@@ -187,8 +188,7 @@ pub struct Growth<'a> {
     labelled_early: Vec<VertexId>,
     // Scratch, reused across updates (no allocation per vertex).
     heap: BinaryHeap<Reverse<(u64, u32)>>,
-    stamp: Vec<u32>,
-    epoch: u32,
+    marks: Marks,
     touched: Vec<u32>,
     ties: Vec<u32>,
     recheck: Vec<u32>,
@@ -234,8 +234,7 @@ impl<'a> Growth<'a> {
             relabelled: Vec::new(),
             labelled_early: Vec::new(),
             heap: BinaryHeap::new(),
-            stamp: vec![0; n],
-            epoch: 0,
+            marks: Marks::new(n),
             touched: Vec::new(),
             ties: Vec::new(),
             recheck: Vec::new(),
@@ -435,15 +434,6 @@ impl<'a> Growth<'a> {
         }
     }
 
-    fn next_epoch(&mut self) -> u32 {
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
-            self.epoch = 1;
-        }
-        self.epoch
-    }
-
     #[inline]
     fn is_behind_frontier(&self, k: (u64, u32)) -> bool {
         self.frontier_key.is_some_and(|f| k <= f)
@@ -458,7 +448,7 @@ impl<'a> Growth<'a> {
 
         // 1. Distances: Dijkstra from the new seeds over the settled vertices
         // they improve; improved vertices beyond the frontier wait there.
-        let ep = self.next_epoch();
+        self.marks.new_pass();
         self.touched.clear();
         for &s in new_seeds {
             debug_assert!(!self.is_seed[s.idx()]);
@@ -492,8 +482,7 @@ impl<'a> Growth<'a> {
                 self.frontier.push(Reverse((db, u)));
                 continue;
             }
-            if self.stamp[ui] != ep {
-                self.stamp[ui] = ep;
+            if self.marks.mark(ui) {
                 self.touched.push(u);
             }
             let ku = (db, u);
@@ -507,7 +496,7 @@ impl<'a> Growth<'a> {
                     self.set_dist(x, nd);
                     self.set_parent(x, VertexId(u));
                     self.heap.push(Reverse(key(nd, x as u32)));
-                } else if nd == self.dist[x] && self.stamp[x] != ep {
+                } else if nd == self.dist[x] && !self.marks.is_marked(x) {
                     let p = self.parent[x];
                     if p.0 == u || ku < key(self.dist[p.idx()], p.0) {
                         self.set_parent(x, VertexId(u));
@@ -537,10 +526,9 @@ impl<'a> Growth<'a> {
         }
         // 3. Ties: the new tile passes down to settled children, in pop order.
         let tie_relabels = self.relabelled.len();
-        let ep2 = self.next_epoch();
+        self.marks.new_pass();
         for &x in &ties {
-            if self.stamp[x as usize] != ep2 {
-                self.stamp[x as usize] = ep2;
+            if self.marks.mark(x as usize) {
                 self.heap.push(Reverse(key(self.dist[x as usize], x)));
             }
         }
@@ -552,8 +540,7 @@ impl<'a> Growth<'a> {
                 self.relabelled.push(VertexId(v as u32));
                 for k in offs[v] as usize..offs[v + 1] as usize {
                     let x = ring[k].idx();
-                    if self.settled[x] && self.parent[x].idx() == v && self.stamp[x] != ep2 {
-                        self.stamp[x] = ep2;
+                    if self.settled[x] && self.parent[x].idx() == v && self.marks.mark(x) {
                         self.heap.push(Reverse(key(self.dist[x], x as u32)));
                     }
                 }
@@ -562,28 +549,27 @@ impl<'a> Growth<'a> {
         self.ties = ties;
 
         // 4. Violations wherever a vertex's or a neighbour's key or tile moved.
-        let ep3 = self.next_epoch();
+        self.marks.new_pass();
         let mut recheck = std::mem::take(&mut self.recheck);
         recheck.clear();
-        let mark = |v: u32, stamp: &mut [u32], recheck: &mut Vec<u32>| {
-            if stamp[v as usize] != ep3 {
-                stamp[v as usize] = ep3;
+        let mark = |v: u32, marks: &mut Marks, recheck: &mut Vec<u32>| {
+            if marks.mark(v as usize) {
                 recheck.push(v);
             }
         };
         for i in 0..changed {
             let u = self.touched[i];
-            mark(u, &mut self.stamp, &mut recheck);
+            mark(u, &mut self.marks, &mut recheck);
             for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
-                mark(ring[k].0, &mut self.stamp, &mut recheck);
+                mark(ring[k].0, &mut self.marks, &mut recheck);
             }
         }
         // (Vertices relabelled in step 2 are changed ones, marked above.)
         for i in tie_relabels..self.relabelled.len() {
             let u = self.relabelled[i].0;
-            mark(u, &mut self.stamp, &mut recheck);
+            mark(u, &mut self.marks, &mut recheck);
             for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
-                mark(ring[k].0, &mut self.stamp, &mut recheck);
+                mark(ring[k].0, &mut self.marks, &mut recheck);
             }
         }
         for &v in &recheck {

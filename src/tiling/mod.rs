@@ -47,6 +47,7 @@ pub mod borders;
 pub mod checks;
 pub mod face_based;
 pub mod growth;
+mod marks;
 mod types;
 pub use types::*;
 
