@@ -40,7 +40,8 @@ pub use ids::{FaceId, TileId, VertexId};
 pub use mesh::{MeshError, TriMesh, MAX_COORDINATE};
 pub use rng::SplitMix64;
 pub use tiling::{
-    tile, tile_with_progress, Error, Method, NewVertex, Options, RunStats, TileStats, Tiling,
+    tile, tile_with_progress, Error, Method, NewVertex, Options, RunStats, Seeds, TileStats,
+    Tiling, TriplePoints,
 };
 pub use topology::{summarize, Summary};
 pub use verify::{verify, verify_at_cut_ratio, Report};

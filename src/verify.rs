@@ -18,7 +18,7 @@
 use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
 use crate::mesh::{validate, TriMesh};
-use crate::tiling::{Method, Tiling};
+use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
 use crate::topology;
 
 /// What [`verify`] found.
@@ -105,6 +105,30 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
     let nf = mesh.triangles.len();
     let nt = tiling.tile_count();
     let face_based = tiling.method == Method::FaceBased;
+    // The seeds and triple points are of the method's kind.
+    let kinds_match = match (&tiling.seeds, &tiling.triple_points) {
+        (Seeds::Vertices(_), TriplePoints::InFaces(_)) => !face_based,
+        (Seeds::Faces(_), TriplePoints::AtVertices(_)) => face_based,
+        _ => false,
+    };
+    if !kinds_match || tiling.options.method != tiling.method {
+        r.fail(format!(
+            "a {:?} tiling with {} seeds and {} triple points (options: {:?})",
+            tiling.method,
+            if matches!(tiling.seeds, Seeds::Vertices(_)) {
+                "vertex"
+            } else {
+                "face"
+            },
+            if matches!(tiling.triple_points, TriplePoints::InFaces(_)) {
+                "in-face"
+            } else {
+                "at-vertex"
+            },
+            tiling.options.method
+        ));
+        return r;
+    }
     // Outputs agree in size and with each other.
     if tiling.vertex_tile.len() != nv || tiling.face_tile.len() != nf {
         r.fail(format!(
@@ -125,14 +149,14 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
                     .into(),
             );
         }
-        if tiling.tile_seed_face.len() != nt {
+        if tiling.seeds.faces().len() != nt {
             r.fail(format!(
                 "{} seed faces for {nt} tiles",
-                tiling.tile_seed_face.len()
+                tiling.seeds.faces().len()
             ));
             return r;
         }
-        for (t, &s) in tiling.tile_seed_face.iter().enumerate() {
+        for (t, &s) in tiling.seeds.faces().iter().enumerate() {
             if s.idx() >= nf || tiling.face_tile[s.idx()] != TileId::from(t) {
                 r.fail(format!("seed face {s} of tile {t} is not in tile {t}"));
             }
@@ -147,11 +171,14 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
                 ));
             }
         }
-        if tiling.tile_seed.len() != nt {
-            r.fail(format!("{} seeds for {nt} tiles", tiling.tile_seed.len()));
+        if tiling.seeds.vertices().len() != nt {
+            r.fail(format!(
+                "{} seeds for {nt} tiles",
+                tiling.seeds.vertices().len()
+            ));
             return r;
         }
-        for (t, &s) in tiling.tile_seed.iter().enumerate() {
+        for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
             if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
                 r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
             }
@@ -497,9 +524,9 @@ fn check_tiles(
         }
         // The seed (a vertex, or a face for the face-based method) on the arc.
         let on_arc = match tiling.method {
-            Method::VertexBased => bdeg[tiling.tile_seed[t.idx()].idx()] > 0,
+            Method::VertexBased => bdeg[tiling.seeds.vertices()[t.idx()].idx()] > 0,
             Method::FaceBased => {
-                let f = tiling.tile_seed_face[t.idx()];
+                let f = tiling.seeds.faces()[t.idx()];
                 let tri = m.triangles[f.idx()];
                 tri.iter().any(|&v| bdeg[v as usize] > 0)
             }
@@ -587,13 +614,14 @@ fn check_base(
     if tiling.method == Method::FaceBased {
         check_face_based_base(r, mesh, tiling);
     } else {
-        for (t, &s) in tiling.tile_seed.iter().enumerate() {
+        for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
             if base.positions[t] != mesh.positions[s.idx()] {
                 r.fail(format!("base vertex {t} is not at its seed {s}"));
             }
         }
     }
-    if tiling.method == Method::VertexBased && tiling.base_face_source.len() != base.triangles.len()
+    if tiling.method == Method::VertexBased
+        && tiling.triple_points.in_faces().len() != base.triangles.len()
     {
         r.fail("the base mesh's face sources are missing".into());
         return;
@@ -601,7 +629,7 @@ fn check_base(
     for (i, (bt, f)) in base
         .triangles
         .iter()
-        .zip(&tiling.base_face_source)
+        .zip(tiling.triple_points.in_faces())
         .enumerate()
     {
         let t = mesh
@@ -647,14 +675,14 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
             + mesh.positions[t[2] as usize])
             / 3.0
     };
-    for (t, &s) in tiling.tile_seed_face.iter().enumerate() {
+    for (t, &s) in tiling.seeds.faces().iter().enumerate() {
         if tiling.base.positions[t] != centroid(s) {
             r.fail(format!(
                 "base vertex {t} is not at the centroid of its seed face {s}"
             ));
         }
     }
-    if tiling.base_vertex_source.len() != tiling.base.triangles.len() {
+    if tiling.triple_points.at_vertices().len() != tiling.base.triangles.len() {
         r.fail("the base mesh's vertex sources are missing".into());
         return;
     }
@@ -668,7 +696,7 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
         .base
         .triangles
         .iter()
-        .zip(&tiling.base_vertex_source)
+        .zip(tiling.triple_points.at_vertices())
         .enumerate()
     {
         let Some(a) = around.get_mut(v.idx()) else {

@@ -31,7 +31,7 @@ fn face_based_results_verify() {
             t.face_tile.iter().all(|x| x.idx() < t.tile_count()),
             "{name}"
         );
-        assert_eq!(t.tile_seed_face.len(), t.tile_count());
+        assert_eq!(t.seeds.faces().len(), t.tile_count());
     }
 }
 

@@ -117,7 +117,7 @@ fn every_vertex_a_seed_gives_the_input_as_base_mesh() {
             .base
             .triangles
             .iter()
-            .map(|tri| tri.map(|b| t.tile_seed[b as usize].0))
+            .map(|tri| tri.map(|b| t.seeds.vertices()[b as usize].0))
             .collect();
         let mut input = m.triangles.clone();
         base.sort_unstable();
@@ -345,7 +345,7 @@ fn fingerprint(t: &vtile::Tiling) -> u64 {
             h = h.wrapping_mul(0x0100_0000_01b3);
         }
     };
-    for s in &t.tile_seed {
+    for s in t.seeds.vertices() {
         eat(s.0 as u64);
     }
     for l in &t.vertex_tile {

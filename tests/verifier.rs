@@ -20,7 +20,7 @@ fn moved_vertex_tile_is_caught() {
     let (m, mut t) = good();
     // Move one non-seed vertex to another tile without touching the rest.
     let v = (0..m.positions.len())
-        .find(|&v| !t.tile_seed.contains(&vtile::VertexId(v as u32)))
+        .find(|&v| !t.seeds.vertices().contains(&vtile::VertexId(v as u32)))
         .unwrap();
     t.vertex_tile[v] = TileId((t.vertex_tile[v].0 + 1) % t.stats.tiles);
     fails(&m, &t, "a vertex in another tile than its triangles");
@@ -48,11 +48,17 @@ fn broken_base_mesh_is_caught() {
     let (m, mut t) = good();
     let tri = t.base.triangles[0];
     t.base.triangles.push([tri[1], tri[0], tri[2]]);
-    t.base_face_source.push(t.base_face_source[0]);
+    let vtile::TriplePoints::InFaces(sources) = &mut t.triple_points else {
+        panic!("a vertex-based tiling")
+    };
+    sources.push(sources[0]);
     fails(&m, &t, "a doubled base triangle");
     let (m, mut t) = good();
     t.base.triangles.pop();
-    t.base_face_source.pop();
+    let vtile::TriplePoints::InFaces(sources) = &mut t.triple_points else {
+        panic!("a vertex-based tiling")
+    };
+    sources.pop();
     fails(&m, &t, "a missing base triangle");
 }
 
@@ -87,7 +93,10 @@ fn interior_seed_on_boundary_tile_is_caught() {
     let v = (0..m.positions.len())
         .find(|&v| t.vertex_tile[v].0 == 0 && !boundary[v])
         .unwrap();
-    t.tile_seed[0] = vtile::VertexId(v as u32);
+    let vtile::Seeds::Vertices(seeds) = &mut t.seeds else {
+        panic!("a vertex-based tiling")
+    };
+    seeds[0] = vtile::VertexId(v as u32);
     t.base.positions[0] = m.positions[v];
     fails(&m, &t, "a boundary tile with an interior seed");
 }
@@ -115,4 +124,17 @@ fn a_retriangulation_that_is_not_a_subdivision_is_caught() {
             "the verifier accepted {what}"
         );
     }
+}
+
+#[test]
+fn seeds_of_the_other_method_are_caught() {
+    let (m, mut t) = good();
+    t.seeds = vtile::Seeds::Faces(
+        t.seeds
+            .vertices()
+            .iter()
+            .map(|v| vtile::FaceId(v.0))
+            .collect(),
+    );
+    fails(&m, &t, "face seeds in a vertex-based tiling");
 }

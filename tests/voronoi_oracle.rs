@@ -51,7 +51,7 @@ fn voronoi_violations(mesh: &TriMesh, vertex_tile: &[TileId], seeds: &[u32]) -> 
 
 fn check(name: &str, mesh: &TriMesh, options: &Options) {
     let t = tile(mesh, options).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let seeds: Vec<u32> = t.tile_seed.iter().map(|s| s.0).collect();
+    let seeds: Vec<u32> = t.seeds.vertices().iter().map(|s| s.0).collect();
     let bad = voronoi_violations(mesh, &t.vertex_tile, &seeds);
     assert!(
         bad.is_empty(),
@@ -84,7 +84,7 @@ fn every_vertex_is_in_the_tile_of_a_nearest_seed() {
 fn the_oracle_sees_a_vertex_in_the_wrong_tile() {
     let m = vtile_shapes::torus(40, 16, 1.0, 0.35);
     let t = tile(&m, &Options::default().with_target_tiles(8)).unwrap();
-    let seeds: Vec<u32> = t.tile_seed.iter().map(|s| s.0).collect();
+    let seeds: Vec<u32> = t.seeds.vertices().iter().map(|s| s.0).collect();
     assert!(voronoi_violations(&m, &t.vertex_tile, &seeds).is_empty());
     // A seed's ring neighbour moved to another tile: it cannot be nearer to
     // that tile's seed, and the tile it left lost a shortest path.

@@ -1009,9 +1009,7 @@ pub unsafe extern "C" fn vt_result_tile_seeds(
             "the tile seeds",
             |r| {
                 let t = &r.tiling;
-                let faces = t.tile_seed_face.iter().map(|f| f.0);
-                let verts = t.tile_seed.iter().map(|v| v.0);
-                (t.tile_count(), verts.chain(faces))
+                (t.tile_count(), t.seeds.indices())
             },
         )
     }
@@ -1117,9 +1115,7 @@ pub unsafe extern "C" fn vt_result_base_face_source(
             "the base face sources",
             |r| {
                 let t = &r.tiling;
-                let faces = t.base_face_source.iter().map(|f| f.0);
-                let verts = t.base_vertex_source.iter().map(|v| v.0);
-                (t.base.triangles.len(), faces.chain(verts))
+                (t.base.triangles.len(), t.triple_points.indices())
             },
         )
     }
@@ -1880,8 +1876,8 @@ mod tests {
         // SAFETY: `out` is live and not shared.
         let r = unsafe { &mut *out };
         let t = r.tiling.vertex_tile[0];
-        let other = TileId((t.0 + 1) % r.tiling.tile_seed.len() as u32);
-        r.tiling.vertex_tile[0] = if r.tiling.tile_seed.len() > 1 {
+        let other = TileId((t.0 + 1) % r.tiling.seeds.vertices().len() as u32);
+        r.tiling.vertex_tile[0] = if r.tiling.seeds.vertices().len() > 1 {
             other
         } else {
             TileId::INVALID

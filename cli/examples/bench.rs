@@ -121,7 +121,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let t = Instant::now();
     let _ = verify(m, &tiling);
     let verify_s = t.elapsed().as_secs_f64();
-    let seeds: Vec<u32> = tiling.tile_seed.iter().map(|v| v.0).collect();
+    let seeds: Vec<u32> = tiling.seeds.vertices().iter().map(|v| v.0).collect();
     drop(tiling);
     // The yardstick, best of three.
     let mut bare = f64::INFINITY;

@@ -594,11 +594,8 @@ fn write_outputs(
         },
         args.ascii,
     )?;
-    let seeds: Vec<i32> = if face_based {
-        t.tile_seed_face.iter().map(|s| s.0 as i32).collect()
-    } else {
-        t.tile_seed.iter().map(|s| s.0 as i32).collect()
-    };
+    let seeds: Vec<i32> = t.seeds.indices().map(|s| s as i32).collect();
+
     write_ply(
         &args.out.join("base.ply"),
         &PlyOut {

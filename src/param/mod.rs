@@ -371,7 +371,7 @@ pub fn remesh(
         }
     }
     let mut triple_face = vec![u32::MAX; nr];
-    for (bi, f) in tiling.base_face_source.iter().enumerate() {
+    for (bi, f) in tiling.triple_points.in_faces().iter().enumerate() {
         let c = centroid_of[f.idx()];
         if c == u32::MAX {
             return Err(RemeshError::InvalidTiling(format!(
@@ -392,7 +392,7 @@ pub fn remesh(
         rsrc: &tiling.retriangulated_face_source,
         triple_face,
         base: &tiling.base,
-        seeds: &tiling.tile_seed,
+        seeds: &tiling.seeds.vertices(),
     };
     let mut refined = chart::Refined {
         positions: retri.positions.clone(),
@@ -528,7 +528,7 @@ fn sample_remesh(
         for (k, &x) in t.iter().enumerate() {
             let x = x as usize;
             if bp[x].face == u32::MAX {
-                let seed = tiling.tile_seed[x];
+                let seed = tiling.seeds.vertices()[x];
                 pos[x] = mesh.positions[seed.idx()];
                 let ring = conn_in.ring_faces(seed);
                 src[x] = ring

@@ -71,7 +71,7 @@ fn incremental_growth_equals_growth_from_scratch() {
             let conn = validate(&m).unwrap();
             let w = ring_weights(&conn, &m.positions);
             let mut g = Growth::new(&conn, &w);
-            g.add_seeds(&t.tile_seed);
+            g.add_seeds(&t.seeds.vertices());
             assert!(
                 g.first_violation().is_none(),
                 "{name} {opts:?}: from scratch a vertex violates (1) or (2)"

@@ -149,6 +149,93 @@ pub struct RunStats {
     pub ms_retriangulate: f64,
 }
 
+/// The seeds of a tiling, by tile id: tile `i` grew from `seeds[i]`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Seeds {
+    /// Vertex-based method: seed vertices.
+    Vertices(Vec<VertexId>),
+    /// Face-based method: seed faces.
+    Faces(Vec<FaceId>),
+}
+
+/// Where each base triangle's triple point lies, by base triangle.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TriplePoints {
+    /// Vertex-based method: the input triangle holding it (three tiles meet
+    /// at its centroid).
+    InFaces(Vec<FaceId>),
+    /// Face-based method: the input vertex where three tiles meet.
+    AtVertices(Vec<VertexId>),
+}
+
+impl Seeds {
+    /// Number of seeds (of tiles).
+    pub fn len(&self) -> usize {
+        match self {
+            Seeds::Vertices(v) => v.len(),
+            Seeds::Faces(f) => f.len(),
+        }
+    }
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The seed vertices; empty for the face-based method.
+    pub fn vertices(&self) -> &[VertexId] {
+        match self {
+            Seeds::Vertices(v) => v,
+            Seeds::Faces(_) => &[],
+        }
+    }
+    /// The seed faces; empty for the vertex-based method.
+    pub fn faces(&self) -> &[FaceId] {
+        match self {
+            Seeds::Vertices(_) => &[],
+            Seeds::Faces(f) => f,
+        }
+    }
+    /// Every seed as its index (a vertex or a face, as the method seeds).
+    pub fn indices(&self) -> impl Iterator<Item = u32> + '_ {
+        // One of the two is empty.
+        let (v, f) = (self.vertices(), self.faces());
+        v.iter().map(|x| x.0).chain(f.iter().map(|x| x.0))
+    }
+}
+
+impl TriplePoints {
+    /// Number of triple points (of base triangles).
+    pub fn len(&self) -> usize {
+        match self {
+            TriplePoints::InFaces(f) => f.len(),
+            TriplePoints::AtVertices(v) => v.len(),
+        }
+    }
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The input triangles holding them; empty for the face-based method.
+    pub fn in_faces(&self) -> &[FaceId] {
+        match self {
+            TriplePoints::InFaces(f) => f,
+            TriplePoints::AtVertices(_) => &[],
+        }
+    }
+    /// The input vertices they are at; empty for the vertex-based method.
+    pub fn at_vertices(&self) -> &[VertexId] {
+        match self {
+            TriplePoints::InFaces(_) => &[],
+            TriplePoints::AtVertices(v) => v,
+        }
+    }
+    /// Every triple point as its index (an input face or vertex).
+    pub fn indices(&self) -> impl Iterator<Item = u32> + '_ {
+        // One of the two is empty.
+        let (f, v) = (self.in_faces(), self.at_vertices());
+        f.iter().map(|x| x.0).chain(v.iter().map(|x| x.0))
+    }
+}
+
 /// The result of [`crate::tile`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tiling {
@@ -164,22 +251,16 @@ pub struct Tiling {
     /// the vertex-based method, the tile holding all three corners, or
     /// `INVALID` for a face split between tiles.
     pub face_tile: Vec<TileId>,
-    /// Seed vertex of every tile, by tile id (vertex-based method; empty for
-    /// the face-based one).
-    pub tile_seed: Vec<VertexId>,
-    /// Seed face of every tile, by tile id (face-based method; empty for the
-    /// vertex-based one).
-    pub tile_seed_face: Vec<FaceId>,
+    /// The seed of every tile, by tile id: vertices (vertex-based method) or
+    /// faces (face-based method).
+    pub seeds: Seeds,
     /// The Delaunay base mesh: vertex `i` stands for tile `i`, at its seed's
     /// position (the centroid of a seed face); one triangle per triple point,
     /// oriented like the input around it.
     pub base: TriMesh,
-    /// For each base triangle, the input triangle holding its triple point
-    /// (vertex-based method; empty for the face-based one).
-    pub base_face_source: Vec<FaceId>,
-    /// For each base triangle, the input vertex that is its triple point
-    /// (face-based method; empty for the vertex-based one).
-    pub base_vertex_source: Vec<VertexId>,
+    /// Where the triple point of each base triangle is: in an input triangle
+    /// (vertex-based method) or at an input vertex (face-based method).
+    pub triple_points: TriplePoints,
     /// The retriangulated mesh: the input vertices first (same order, unmoved),
     /// then edge midpoints, then face centroids; every triangle in one tile.
     pub retriangulated: TriMesh,

@@ -16,7 +16,7 @@ pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
 /// Everything of a result but the timings.
 pub fn same_output(a: &Tiling, b: &Tiling) -> bool {
     a.vertex_tile == b.vertex_tile
-        && a.tile_seed == b.tile_seed
+        && a.seeds == b.seeds
         && a.base == b.base
         && a.retriangulated == b.retriangulated
         && a.retriangulated_face_tile == b.retriangulated_face_tile
