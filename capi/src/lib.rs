@@ -1937,3 +1937,84 @@ mod tests {
 
 #[cfg(test)]
 mod header_test;
+
+#[cfg(test)]
+mod corpus_test {
+    //! The meshes of the command line's corpus of bad and odd files
+    //! (`cli/tests/corpus/`), read as the command line reads them, through
+    //! `vt_tile_f64` and `vt_tile` as buffers: the same verdict as the core's,
+    //! as a status, with the same message, never a panic.
+    use super::*;
+
+    fn status_of(mesh: &TriMesh, f32_buffers: bool) -> (vt_status, String) {
+        let p64: Vec<f64> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
+        let p32: Vec<f32> = p64.iter().map(|&x| x as f32).collect();
+        let idx: Vec<u32> = mesh.triangles.as_flattened().to_vec();
+        let mut out: *mut vt_result = ptr::null_mut();
+        // SAFETY: every buffer matches its count; `out` is writable.
+        let status = unsafe {
+            if f32_buffers {
+                vt_tile(
+                    ptr::null(),
+                    p32.as_ptr(),
+                    mesh.positions.len(),
+                    0,
+                    idx.as_ptr(),
+                    idx.len(),
+                    None,
+                    ptr::null_mut(),
+                    &mut out,
+                )
+            } else {
+                vt_tile_f64(
+                    ptr::null(),
+                    p64.as_ptr(),
+                    mesh.positions.len(),
+                    0,
+                    idx.as_ptr(),
+                    idx.len(),
+                    None,
+                    ptr::null_mut(),
+                    &mut out,
+                )
+            }
+        };
+        // SAFETY: `vt_last_error` returns a valid NUL-terminated string.
+        let message = unsafe { CStr::from_ptr(vt_last_error()) }
+            .to_string_lossy()
+            .into_owned();
+        // SAFETY: NULL or a live handle, freed once.
+        unsafe { vt_result_free(out) };
+        (status, message)
+    }
+
+    #[test]
+    fn corpus_meshes_through_the_c_api() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../cli/tests/corpus");
+        let mut read = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let Ok(loaded) = vtile_cli::meshio::read_mesh(&path) else {
+                continue; // a parse error: the command line's own (exit 4)
+            };
+            read += 1;
+            let name = path.display();
+            let core = vtile_core::tile(&loaded.mesh, &Options::default());
+            let (status, message) = status_of(&loaded.mesh, false);
+            match &core {
+                Ok(_) => assert_eq!(status, vt_status::VT_OK, "{name}: {message}"),
+                Err(e) => {
+                    assert_eq!(status, error_status(e), "{name}: {message}");
+                    assert_eq!(message, format!("vt_tile_f64: {e}"), "{name}");
+                }
+            }
+            // Float buffers: the same verdict where rounding keeps the mesh valid.
+            let (status32, message32) = status_of(&loaded.mesh, true);
+            assert!(
+                status32 == status || status32 == vt_status::VT_ERR_NON_FINITE_COORDINATE,
+                "{name}: {status32:?} ({message32}) against {status:?}"
+            );
+        }
+        assert!(read >= 20, "only {read} corpus files read");
+    }
+}
