@@ -1,7 +1,7 @@
 //! The parametrization and the remesh on generated meshes: every result goes
 //! through the tiling verifier and the remesh checker (`param::check`).
 mod common;
-use common::{check as tile_checked, random_mesh, Rng};
+use common::{check as tile_checked, families, random_mesh, Rng};
 use vtile::param::{self, RemeshError, RemeshOptions};
 use vtile::{Options, TriMesh};
 use vtile_shapes as shapes;
@@ -38,36 +38,6 @@ fn remesh_checked_with(
         "{name}: triangle count"
     );
     r
-}
-
-fn families() -> Vec<(&'static str, TriMesh)> {
-    let mut several = shapes::torus(24, 10, 1.0, 0.3);
-    several.append(&shapes::disc(4, 16));
-    several.append(&shapes::moebius(30, 3));
-    several.append(&shapes::tetrahedron());
-    vec![
-        ("icosphere(3)", shapes::icosphere(3)),
-        ("uv_sphere(12,40)", shapes::uv_sphere(12, 40)),
-        ("torus(48,24)", shapes::torus(48, 24, 1.0, 0.4)),
-        ("thin torus(80,6)", shapes::torus(80, 6, 1.0, 0.05)),
-        ("genus(2,3)", shapes::genus(2, 3)),
-        ("genus(3,2)", shapes::genus(3, 2)),
-        ("genus(4,2)", shapes::genus(4, 2)),
-        ("genus(5,2)", shapes::genus(5, 2)),
-        ("disc(10,32)", shapes::disc(10, 32)),
-        ("annulus(6,40)", shapes::annulus(6, 40, 0.3, 1.0)),
-        ("disc_with_holes(12)", shapes::disc_with_holes(12)),
-        ("cylinder(30,20)", shapes::cylinder(30, 20)),
-        ("strip(200,1)", shapes::strip(200, 1)),
-        ("strip(60,3)", shapes::strip(60, 3)),
-        ("moebius(80,4)", shapes::moebius(80, 4)),
-        ("klein_bottle(40,20)", shapes::klein_bottle(40, 20)),
-        ("several components", several),
-        ("single_triangle", shapes::single_triangle()),
-        ("tetrahedron", shapes::tetrahedron()),
-        ("eck_failure", shapes::eck_failure()),
-        ("demo", shapes::demo()),
-    ]
 }
 
 #[test]

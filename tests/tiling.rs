@@ -1,38 +1,8 @@
 //! The tiler on generated meshes; every result goes through the verifier.
 mod common;
-use common::{check, random_mesh, same_output, Rng};
+use common::{check, families, random_mesh, same_output, Rng};
 use vtile::{tile, Error, MeshError, Options, TileId, TriMesh, VertexId};
 use vtile_shapes as shapes;
-
-fn families() -> Vec<(&'static str, TriMesh)> {
-    let mut several = shapes::torus(24, 10, 1.0, 0.3);
-    several.append(&shapes::disc(4, 16));
-    several.append(&shapes::moebius(30, 3));
-    several.append(&shapes::tetrahedron());
-    vec![
-        ("icosphere(3)", shapes::icosphere(3)),
-        ("uv_sphere(12,40)", shapes::uv_sphere(12, 40)),
-        ("torus(48,24)", shapes::torus(48, 24, 1.0, 0.4)),
-        ("thin torus(80,6)", shapes::torus(80, 6, 1.0, 0.05)),
-        ("genus(2,3)", shapes::genus(2, 3)),
-        ("genus(3,2)", shapes::genus(3, 2)),
-        ("genus(4,2)", shapes::genus(4, 2)),
-        ("genus(5,2)", shapes::genus(5, 2)),
-        ("disc(10,32)", shapes::disc(10, 32)),
-        ("annulus(6,40)", shapes::annulus(6, 40, 0.3, 1.0)),
-        ("disc_with_holes(12)", shapes::disc_with_holes(12)),
-        ("cylinder(30,20)", shapes::cylinder(30, 20)),
-        ("strip(200,1)", shapes::strip(200, 1)),
-        ("strip(60,3)", shapes::strip(60, 3)),
-        ("moebius(80,4)", shapes::moebius(80, 4)),
-        ("klein_bottle(40,20)", shapes::klein_bottle(40, 20)),
-        ("several components", several),
-        ("single_triangle", shapes::single_triangle()),
-        ("tetrahedron", shapes::tetrahedron()),
-        ("eck_failure", shapes::eck_failure()),
-        ("demo", shapes::demo()),
-    ]
-}
 
 #[test]
 fn every_family_verifies_with_and_without_condition_5() {

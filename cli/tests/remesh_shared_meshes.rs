@@ -3,36 +3,12 @@
 //! independent checker, with 0 flipped parameter triangles.
 //!
 //! The files are read by the command line's readers.
-use std::path::{Path, PathBuf};
+#[path = "../../tests/common/mod.rs"]
+mod common;
+use common::{shared_meshes as shared, VALID_SHARED_MESHES as VALID};
+use std::path::Path;
 use vtile::param::{self, RemeshOptions};
 use vtile::{Options, TriMesh};
-
-fn shared() -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes");
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!(
-            "skipped: {} not found (it is only present in vtile's own workspace)",
-            d.display()
-        );
-        None
-    }
-}
-
-const VALID: &[&str] = &[
-    "hoppe_mechpart_coarse.ply",
-    "gc_cat_head.obj",
-    "gc_moebius_tri.off",
-    "libigl_3holes.off",
-    "hoppe_mechpart.ply",
-    "libigl_fertility.off",
-    "ajc_rocker_arm.obj",
-    "libigl_beetle.off",
-    "stanford_bun_zipper.ply",
-    "hoppe_bunny_holefilled.ply",
-    "cyberware_horse.ply",
-];
 
 /// The mesh in `path`, read as the command line reads it.
 fn read(path: &Path) -> TriMesh {

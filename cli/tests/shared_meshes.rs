@@ -4,35 +4,7 @@
 //! refused with exit code 3 and the right error.
 #[path = "../../tests/common/mod.rs"]
 mod common;
-use common::vtile_cli as vtile;
-use std::path::{Path, PathBuf};
-
-fn shared() -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/meshes");
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!(
-            "skipped: {} not found (it is only present in vtile's own workspace)",
-            d.display()
-        );
-        None
-    }
-}
-
-const VALID: &[&str] = &[
-    "hoppe_mechpart_coarse.ply",
-    "gc_cat_head.obj",
-    "gc_moebius_tri.off",
-    "libigl_3holes.off",
-    "hoppe_mechpart.ply",
-    "libigl_fertility.off",
-    "ajc_rocker_arm.obj",
-    "libigl_beetle.off",
-    "stanford_bun_zipper.ply",
-    "hoppe_bunny_holefilled.ply",
-    "cyberware_horse.ply",
-];
+use common::{shared_meshes as shared, vtile_cli as vtile, VALID_SHARED_MESHES as VALID};
 
 #[test]
 fn valid_shared_meshes_tile_and_verify() {

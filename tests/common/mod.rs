@@ -1,6 +1,7 @@
 //! Shared by the integration tests: tile, then verify from the outputs alone.
 #![allow(dead_code)]
 
+use std::path::{Path, PathBuf};
 use vtile::{tile, verify, Options, SplitMix64, Tiling, TriMesh};
 use vtile_shapes as shapes;
 
@@ -153,4 +154,69 @@ pub fn boundary_vertices(mesh: &TriMesh) -> Vec<bool> {
         }
     }
     boundary
+}
+
+/// Every generated family, once, with its name.
+pub fn families() -> Vec<(&'static str, TriMesh)> {
+    let mut several = shapes::torus(24, 10, 1.0, 0.3);
+    several.append(&shapes::disc(4, 16));
+    several.append(&shapes::moebius(30, 3));
+    several.append(&shapes::tetrahedron());
+    vec![
+        ("icosphere(3)", shapes::icosphere(3)),
+        ("uv_sphere(12,40)", shapes::uv_sphere(12, 40)),
+        ("torus(48,24)", shapes::torus(48, 24, 1.0, 0.4)),
+        ("thin torus(80,6)", shapes::torus(80, 6, 1.0, 0.05)),
+        ("genus(2,3)", shapes::genus(2, 3)),
+        ("genus(3,2)", shapes::genus(3, 2)),
+        ("genus(4,2)", shapes::genus(4, 2)),
+        ("genus(5,2)", shapes::genus(5, 2)),
+        ("disc(10,32)", shapes::disc(10, 32)),
+        ("annulus(6,40)", shapes::annulus(6, 40, 0.3, 1.0)),
+        ("disc_with_holes(12)", shapes::disc_with_holes(12)),
+        ("cylinder(30,20)", shapes::cylinder(30, 20)),
+        ("strip(200,1)", shapes::strip(200, 1)),
+        ("strip(60,3)", shapes::strip(60, 3)),
+        ("moebius(80,4)", shapes::moebius(80, 4)),
+        ("klein_bottle(40,20)", shapes::klein_bottle(40, 20)),
+        ("several components", several),
+        ("single_triangle", shapes::single_triangle()),
+        ("tetrahedron", shapes::tetrahedron()),
+        ("eck_failure", shapes::eck_failure()),
+        ("demo", shapes::demo()),
+    ]
+}
+
+/// The valid meshes of `../shared/meshes` (see its MANIFEST.md).
+pub const VALID_SHARED_MESHES: &[&str] = &[
+    "hoppe_mechpart_coarse.ply",
+    "gc_cat_head.obj",
+    "gc_moebius_tri.off",
+    "libigl_3holes.off",
+    "hoppe_mechpart.ply",
+    "libigl_fertility.off",
+    "ajc_rocker_arm.obj",
+    "libigl_beetle.off",
+    "stanford_bun_zipper.ply",
+    "hoppe_bunny_holefilled.ply",
+    "cyberware_horse.ply",
+];
+
+/// `../shared/meshes` beside the repository, or `None` with a message saying
+/// the tests that need it are skipped (a user's clone has no `../shared`).
+pub fn shared_meshes() -> Option<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .find(|d| d.join("Cargo.lock").is_file())
+        .expect("the workspace root holds Cargo.lock");
+    let d = root.join("../shared/meshes");
+    if d.is_dir() {
+        Some(d)
+    } else {
+        eprintln!(
+            "skipped: {} not found (it is only present in vtile's own workspace)",
+            d.display()
+        );
+        None
+    }
 }
