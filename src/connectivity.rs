@@ -42,45 +42,53 @@ fn first_and_count<T: Copy>(found: &mut Option<T>, count: &mut usize, item: T) {
     *count += 1;
 }
 
+/// The first checks of any triangle list over `vertex_count` vertices: not
+/// empty, sizes that fit 32-bit indices, every index in range.
+pub fn check_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), MeshError> {
+    let (nv, nf) = (vertex_count, triangles.len());
+    if nv == 0 || nf == 0 {
+        return Err(MeshError::Empty {
+            vertices: nv,
+            triangles: nf,
+        });
+    }
+    if nv >= u32::MAX as usize || nf >= u32::MAX as usize / 3 {
+        // Indices are u32 with u32::MAX reserved; report as out of range.
+        return Err(MeshError::IndexOutOfRange {
+            triangle: FaceId(0),
+            index: u32::MAX,
+            vertex_count: nv,
+            count: nf,
+        });
+    }
+    let mut bad = triangles
+        .iter()
+        .enumerate()
+        .filter_map(|(f, t)| t.iter().find(|&&i| i as usize >= nv).map(|&i| (f, i)));
+    if let Some((f, index)) = bad.next() {
+        return Err(MeshError::IndexOutOfRange {
+            triangle: FaceId::from(f),
+            index,
+            vertex_count: nv,
+            count: 1 + bad.count(),
+        });
+    }
+    Ok(())
+}
+
 impl Connectivity {
     /// Builds the connectivity of `triangles` over `vertex_count` vertices,
     /// refusing anything that is not a manifold simplicial surface (with
     /// boundary). Unreferenced vertices are allowed: they have an empty ring.
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Self, MeshError> {
-        let nv = vertex_count;
-        let nf = triangles.len();
-        if nv == 0 || nf == 0 {
-            return Err(MeshError::Empty {
-                vertices: nv,
-                triangles: nf,
-            });
-        }
-        if nv >= u32::MAX as usize || nf >= u32::MAX as usize / 3 {
-            // Indices are u32 with u32::MAX reserved; report as out of range.
-            return Err(MeshError::IndexOutOfRange {
-                triangle: FaceId(0),
-                index: u32::MAX,
-                vertex_count: nv,
-                count: nf,
-            });
-        }
-        // Indices and repeated corners.
-        let (mut oor, mut oor_n) = (None, 0);
+        let (nv, nf) = (vertex_count, triangles.len());
+        check_indices(nv, triangles)?;
+        // Repeated corners.
         let (mut rep, mut rep_n) = (None, 0);
         for (f, t) in triangles.iter().enumerate() {
-            if let Some(&bad) = t.iter().find(|&&i| i as usize >= nv) {
-                first_and_count(&mut oor, &mut oor_n, (f, bad));
-            } else if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
                 first_and_count(&mut rep, &mut rep_n, f);
             }
-        }
-        if let Some((f, index)) = oor {
-            return Err(MeshError::IndexOutOfRange {
-                triangle: FaceId::from(f),
-                index,
-                vertex_count: nv,
-                count: oor_n,
-            });
         }
         if let Some(f) = rep {
             return Err(MeshError::RepeatedIndex {

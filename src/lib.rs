@@ -33,6 +33,7 @@ mod retriangulate;
 mod rng;
 mod tiling;
 mod topology;
+mod validate;
 mod verify;
 
 pub use colors::{tile_colors, NO_TILE_COLOR};

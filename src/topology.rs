@@ -127,5 +127,5 @@ pub fn summary(conn: &Connectivity) -> Summary {
 /// Validates `mesh` and returns its invariants: what the tiling must keep
 /// (the base mesh is homeomorphic to the input).
 pub fn summarize(mesh: &crate::mesh::TriMesh) -> Result<Summary, crate::mesh::MeshError> {
-    Ok(summary(&crate::mesh::validate(mesh)?))
+    Ok(summary(&crate::validate::validate(mesh)?))
 }

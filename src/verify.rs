@@ -17,9 +17,10 @@
 
 use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
-use crate::mesh::{validate, TriMesh};
+use crate::mesh::TriMesh;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
 use crate::topology;
+use crate::validate::validate;
 
 /// What [`verify`] found.
 #[derive(Debug, Default, Clone)]

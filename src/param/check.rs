@@ -23,9 +23,10 @@
 
 use super::Remesh;
 use crate::ids::VertexId;
-use crate::mesh::{validate, TriMesh};
+use crate::mesh::TriMesh;
 use crate::tiling::Tiling;
 use crate::topology;
+use crate::validate::validate;
 use glam::{DVec2, DVec3};
 use std::collections::{HashMap, HashSet};
 

@@ -78,8 +78,9 @@ pub use measure::Measures;
 
 use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId};
-use crate::mesh::{validate, MeshError, TriMesh};
+use crate::mesh::{MeshError, TriMesh};
 use crate::tiling::{Method, NewVertex, Tiling};
+use crate::validate::validate;
 use glam::{DVec2, DVec3};
 use std::time::Instant;
 

@@ -3,9 +3,10 @@
 
 use super::Growth;
 use crate::ids::VertexId;
-use crate::mesh::{validate, TriMesh};
+use crate::mesh::TriMesh;
 use crate::shapes;
 use crate::tiling::{ring_weights, tile, Options};
+use crate::validate::validate;
 
 fn meshes() -> Vec<(&'static str, TriMesh)> {
     vec![

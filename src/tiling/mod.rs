@@ -144,7 +144,7 @@ pub fn tile_with_progress(
     check_memory(mesh)?;
     progress(0.0, "validating");
     let t0 = Instant::now();
-    let conn = crate::mesh::validate(mesh)?;
+    let conn = crate::validate::validate(mesh)?;
     let mut stats = RunStats {
         components: conn.component_count() as u32,
         boundary_loops: conn.boundary_loops().len() as u32,

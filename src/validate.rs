@@ -1,0 +1,28 @@
+//! The one gate into the pipeline: a mesh is checked once, here, and the
+//! connectivity it yields is what every later stage trusts.
+
+use crate::connectivity::{check_indices, Connectivity};
+use crate::ids::VertexId;
+use crate::mesh::{MeshError, TriMesh, MAX_COORDINATE};
+
+/// Validates `mesh` and builds its connectivity. Checks, in this order: empty
+/// mesh, index out of range, non-finite coordinate, repeated index, duplicate
+/// triangle, non-manifold edge, non-manifold vertex. Unreferenced vertices,
+/// several components, boundaries, any genus, inconsistent orientation and
+/// non-orientable surfaces are all valid.
+pub fn validate(mesh: &TriMesh) -> Result<Connectivity, MeshError> {
+    let nv = mesh.positions.len();
+    check_indices(nv, &mesh.triangles)?;
+    let mut nonfinite = mesh
+        .positions
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| !(p.is_finite() && p.abs().max_element() <= MAX_COORDINATE));
+    if let Some((v, _)) = nonfinite.next() {
+        return Err(MeshError::NonFiniteCoordinate {
+            vertex: VertexId::from(v),
+            count: 1 + nonfinite.count(),
+        });
+    }
+    Connectivity::build(nv, &mesh.triangles)
+}
