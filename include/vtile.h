@@ -167,7 +167,7 @@ typedef enum vt_status {
 
 /**
  * A parametrization of a result's input over its base mesh and the remesh
- * with subdivision connectivity: an opaque handle from `vt_remesh`, freed
+ * with subdivision connectivity: an opaque handle from `vt_remesh_new`, freed
  * with `vt_remesh_free`. It does not refer to the `vt_result` it was made
  * from, which may be freed first.
  */
@@ -350,7 +350,7 @@ typedef struct vt_run_stats {
 } vt_run_stats;
 
 /**
- * Options of `vt_remesh`. Get the defaults from `vt_remesh_options_default`.
+ * Options of `vt_remesh_new`. Get the defaults from `vt_remesh_options_default`.
  */
 typedef struct vt_remesh_options {
     /**
@@ -365,7 +365,7 @@ typedef struct vt_remesh_options {
     uint64_t max_bytes;
     /**
      * 1: compute the distances, the stretch and the angles of
-     * `vt_remesh_measures`; 0: only the count of flipped parameter
+     * `vt_remesh_get_measures`; 0: only the count of flipped parameter
      * triangles. Default: 1.
      */
     uint32_t measure;
@@ -392,7 +392,7 @@ typedef struct vt_base_point {
 } vt_base_point;
 
 /**
- * Quality measures of a remesh (`vt_remesh_measures`). Distances are
+ * Quality measures of a remesh (`vt_remesh_get_measures`). Distances are
  * relative to the input's bounding-box diagonal.
  */
 typedef struct vt_remesh_measures {
@@ -799,15 +799,15 @@ struct vt_remesh_options vt_remesh_options_default(void);
  * `result` is NULL or a live handle; `opts` is NULL or readable; `out` is
  * NULL or writable.
  */
-enum vt_status vt_remesh(const struct vt_result *result,
-                         const struct vt_remesh_options *opts,
-                         struct vt_remesh **out);
+enum vt_status vt_remesh_new(const struct vt_result *result,
+                             const struct vt_remesh_options *opts,
+                             struct vt_remesh **out);
 
 /**
  * Frees a remesh; NULL is a no-op.
  *
  * # Safety
- * `remesh` is NULL or a live handle from `vt_remesh`, freed only once.
+ * `remesh` is NULL or a live handle from `vt_remesh_new`, freed only once.
  */
 void vt_remesh_free(struct vt_remesh *remesh);
 
@@ -880,8 +880,8 @@ enum vt_status vt_remesh_base_points(const struct vt_remesh *remesh,
  * # Safety
  * `remesh` is NULL or a live handle; `out` is NULL or writable.
  */
-enum vt_status vt_remesh_measures(const struct vt_remesh *remesh,
-                                  struct vt_remesh_measures *out);
+enum vt_status vt_remesh_get_measures(const struct vt_remesh *remesh,
+                                      struct vt_remesh_measures *out);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -1384,7 +1384,7 @@ pub unsafe extern "C" fn vt_result_verify(result: *const vt_result, cut_ratio: f
 // ---------------------------------------------------------------------------
 // Parametrization and remeshing.
 
-/// Options of `vt_remesh`. Get the defaults from `vt_remesh_options_default`.
+/// Options of `vt_remesh_new`. Get the defaults from `vt_remesh_options_default`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct vt_remesh_options {
@@ -1395,12 +1395,12 @@ pub struct vt_remesh_options {
     /// with `VT_ERR_TOO_LARGE` before anything is allocated. Default: 4 GiB.
     pub max_bytes: u64,
     /// 1: compute the distances, the stretch and the angles of
-    /// `vt_remesh_measures`; 0: only the count of flipped parameter
+    /// `vt_remesh_get_measures`; 0: only the count of flipped parameter
     /// triangles. Default: 1.
     pub measure: u32,
 }
 
-/// Quality measures of a remesh (`vt_remesh_measures`). Distances are
+/// Quality measures of a remesh (`vt_remesh_get_measures`). Distances are
 /// relative to the input's bounding-box diagonal.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -1428,7 +1428,7 @@ pub struct vt_remesh_measures {
 }
 
 /// A parametrization of a result's input over its base mesh and the remesh
-/// with subdivision connectivity: an opaque handle from `vt_remesh`, freed
+/// with subdivision connectivity: an opaque handle from `vt_remesh_new`, freed
 /// with `vt_remesh_free`. It does not refer to the `vt_result` it was made
 /// from, which may be freed first.
 pub struct vt_remesh {
@@ -1475,12 +1475,12 @@ fn remesh_status(e: &vtile_core::param::RemeshError) -> vt_status {
 /// `result` is NULL or a live handle; `opts` is NULL or readable; `out` is
 /// NULL or writable.
 #[no_mangle]
-pub unsafe extern "C" fn vt_remesh(
+pub unsafe extern "C" fn vt_remesh_new(
     result: *const vt_result,
     opts: *const vt_remesh_options,
     out: *mut *mut vt_remesh,
 ) -> vt_status {
-    boundary("vt_remesh", || {
+    boundary("vt_remesh_new", || {
         // SAFETY: the caller's contract is `result_ref`'s.
         let r = unsafe { result_ref(result) }?;
         require(out, "out")?;
@@ -1513,7 +1513,7 @@ pub unsafe extern "C" fn vt_remesh(
 /// Frees a remesh; NULL is a no-op.
 ///
 /// # Safety
-/// `remesh` is NULL or a live handle from `vt_remesh`, freed only once.
+/// `remesh` is NULL or a live handle from `vt_remesh_new`, freed only once.
 #[no_mangle]
 pub unsafe extern "C" fn vt_remesh_free(remesh: *mut vt_remesh) {
     boundary_or((), || {
@@ -1528,7 +1528,7 @@ pub unsafe extern "C" fn vt_remesh_free(remesh: *mut vt_remesh) {
 /// The remesh behind `remesh`, or `VT_ERR_NULL_ARGUMENT`.
 ///
 /// # Safety
-/// `remesh` is NULL or a live handle from `vt_remesh`.
+/// `remesh` is NULL or a live handle from `vt_remesh_new`.
 unsafe fn remesh_ref<'a>(
     remesh: *const vt_remesh,
 ) -> Result<&'a vtile_core::param::Remesh, Failure> {
@@ -1710,11 +1710,11 @@ pub unsafe extern "C" fn vt_remesh_base_points(
 /// # Safety
 /// `remesh` is NULL or a live handle; `out` is NULL or writable.
 #[no_mangle]
-pub unsafe extern "C" fn vt_remesh_measures(
+pub unsafe extern "C" fn vt_remesh_get_measures(
     remesh: *const vt_remesh,
     out: *mut vt_remesh_measures,
 ) -> vt_status {
-    boundary("vt_remesh_measures", || {
+    boundary("vt_remesh_get_measures", || {
         // SAFETY: the caller's contract is `remesh_ref`'s.
         let r = unsafe { remesh_ref(remesh) }?;
         require(out, "out")?;

@@ -926,9 +926,9 @@ static void test_remesh(void) {
     CHECK_STATUS(vt_tile(NULL, m.positions, nv, 0, m.indices, ni, NULL, NULL, &r), VT_OK);
     base_triangles = vt_result_base_triangle_count(r);
     ro.level = 2;
-    CHECK_STATUS(vt_remesh(NULL, &ro, &rm), VT_ERR_NULL_ARGUMENT);
-    CHECK_STATUS(vt_remesh(r, &ro, NULL), VT_ERR_NULL_ARGUMENT);
-    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_OK);
+    CHECK_STATUS(vt_remesh_new(NULL, &ro, &rm), VT_ERR_NULL_ARGUMENT);
+    CHECK_STATUS(vt_remesh_new(r, &ro, NULL), VT_ERR_NULL_ARGUMENT);
+    CHECK_STATUS(vt_remesh_new(r, &ro, &rm), VT_OK);
     CHECK(rm != NULL);
     rv = vt_remesh_vertex_count(rm);
     rt = vt_remesh_triangle_count(rm);
@@ -957,7 +957,7 @@ static void test_remesh(void) {
         CHECK(inb[i].face < base_triangles && inb[i].u >= 0 && inb[i].v >= 0 &&
               inb[i].u + inb[i].v <= 1.0 + 1e-12);
     }
-    CHECK_STATUS(vt_remesh_measures(rm, &mm), VT_OK);
+    CHECK_STATUS(vt_remesh_get_measures(rm, &mm), VT_OK);
     CHECK(mm.flipped == 0);
     CHECK(mm.rms > 0 && mm.rms < 0.05 && mm.hausdorff >= mm.rms);
     CHECK(mm.l2_stretch >= 1.0 - 1e-9);
@@ -968,17 +968,17 @@ static void test_remesh(void) {
     /* A level that would not fit is refused before allocating. */
     ro.level = 20;
     rm = NULL;
-    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_ERR_TOO_LARGE);
+    CHECK_STATUS(vt_remesh_new(r, &ro, &rm), VT_ERR_TOO_LARGE);
     CHECK(rm == NULL);
-    CHECK_MESSAGE("vt_remesh: remesh level 20 is too large");
+    CHECK_MESSAGE("vt_remesh_new: remesh level 20 is too large");
     ro.level = 1;
     ro.measure = 7;
-    CHECK_STATUS(vt_remesh(r, &ro, &rm), VT_ERR_INVALID_ARGUMENT);
+    CHECK_STATUS(vt_remesh_new(r, &ro, &rm), VT_ERR_INVALID_ARGUMENT);
 
     /* The face-based tiling has no parametrization. */
     face.method = VT_METHOD_FACE;
     if (vt_tile(&face, m.positions, nv, 0, m.indices, ni, NULL, NULL, &rf) == VT_OK) {
-        CHECK_STATUS(vt_remesh(rf, NULL, &rm), VT_ERR_UNSUPPORTED);
+        CHECK_STATUS(vt_remesh_new(rf, NULL, &rm), VT_ERR_UNSUPPORTED);
         CHECK(rm == NULL);
     }
 
