@@ -837,7 +837,7 @@ TEST(Errors, EmptyMesh) {
     Mesh m;
     expect_error([&] { vtile::tile(m); }, VT_ERR_EMPTY_MESH, "empty mesh");
     m.add_vertex(Mesh::Point(0, 0, 0));
-    expect_error([&] { vtile::tile(m); }, VT_ERR_EMPTY_MESH, "1 vertices and 0 triangles");
+    expect_error([&] { vtile::tile(m); }, VT_ERR_EMPTY_MESH, "1 vertex and 0 triangles");
 }
 
 TEST(Errors, BowTieVertex) {
@@ -939,6 +939,189 @@ TEST(Errors, BadCutRatio) {
     vtile::Options o;
     o.method = static_cast<vtile::Method>(7);
     expect_error([&] { vtile::tile(m, o); }, VT_ERR_INVALID_ARGUMENT, "method is 7");
+}
+
+// ---------------------------------------------------------------------------
+// The parametrization and the remesh (Options::remesh_level), checked with
+// OpenMesh's topology: F_base * 4^j faces, the input's Euler
+// characteristic, boundary loops (walked on halfedges) and components, a
+// manifold; every vertex of the input and of the remesh on a base triangle.
+
+// Checks property::base_face and property::base_uv on the first `n`
+// vertices of `m`: a base triangle of `base_faces` and (u, v) in it; -1 and
+// (0, 0) only for isolated vertices of an input.
+template <class M>
+void expect_base_points(const M& m, std::size_t base_faces, const char* what) {
+    ASSERT_TRUE((OpenMesh::hasProperty<OpenMesh::VertexHandle, int>(m, vtile::property::base_face)))
+        << what << " has no " << vtile::property::base_face;
+    ASSERT_TRUE((OpenMesh::hasProperty<OpenMesh::VertexHandle, OpenMesh::Vec2d>(
+        m, vtile::property::base_uv)))
+        << what << " has no " << vtile::property::base_uv;
+    auto face = OpenMesh::getProperty<OpenMesh::VertexHandle, int>(const_cast<M&>(m),
+                                                                   vtile::property::base_face);
+    auto uv = OpenMesh::getProperty<OpenMesh::VertexHandle, OpenMesh::Vec2d>(
+        const_cast<M&>(m), vtile::property::base_uv);
+    std::size_t bad = 0;
+    for (auto v : m.vertices()) {
+        const int f = face[v];
+        const OpenMesh::Vec2d p = uv[v];
+        const bool ok = m.is_isolated(v)
+                            ? f == -1
+                            : f >= 0 && static_cast<std::size_t>(f) < base_faces && p[0] >= 0 &&
+                                  p[1] >= 0 && p[0] + p[1] <= 1.0 + 1e-12 &&
+                                  std::isfinite(p[0]) && std::isfinite(p[1]);
+        if (!ok && bad++ == 0) {
+            ADD_FAILURE() << what << " vertex " << v.idx() << ": base face " << f << " of "
+                          << base_faces << ", (u, v) = (" << p[0] << ", " << p[1] << ")";
+        }
+    }
+    EXPECT_EQ(bad, 0u) << what << ": vertices with a base point out of range";
+}
+
+// Tiles and remeshes `mesh` at `level` and checks the remesh against the
+// input with OpenMesh.
+template <class M>
+vtile::Result<M> remesh_and_check(M& mesh, std::uint32_t level, vtile::Options options = {}) {
+    options.remesh_level = level;
+    const Topology in = manifold_topology(mesh, "input");
+    OmerrCapture omerr_text;
+    vtile::Result<M> r = vtile::tile(mesh, options);
+    EXPECT_EQ(omerr_text.text(), "") << "OpenMesh complained while the adapter built its meshes";
+    const std::size_t fb = r.base.n_faces();
+    std::size_t per_base = 1;
+    for (std::uint32_t j = 0; j < level; ++j) per_base *= 4;
+    EXPECT_EQ(r.remesh.n_faces(), fb * per_base) << "F_base * 4^" << level;
+    const Topology out = manifold_topology(r.remesh, "remesh");
+    EXPECT_EQ(out.euler(), in.euler()) << "Euler characteristic";
+    EXPECT_EQ(out.boundary_loops, in.boundary_loops) << "boundary loops";
+    EXPECT_EQ(out.components, in.components) << "components";
+    EXPECT_EQ(static_cast<long>(r.remesh.n_vertices()), out.vertices) << "isolated remesh vertices";
+    for (auto v : r.remesh.vertices()) {
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(r.remesh.point(v)[k]));
+    }
+    // The base vertices come first, at the seeds.
+    EXPECT_GE(r.remesh.n_vertices(), r.base.n_vertices());
+    if (r.remesh.n_vertices() < r.base.n_vertices()) return r;
+    for (auto v : r.base.vertices()) {
+        EXPECT_EQ(r.remesh.point(OpenMesh::VertexHandle(v.idx())), r.base.point(v))
+            << "remesh vertex " << v.idx() << " is not at base vertex " << v.idx();
+    }
+    expect_base_points(mesh, fb, "input");
+    expect_base_points(r.remesh, fb, "remesh");
+    EXPECT_EQ(r.remesh_measures.flipped, 0u) << "flipped parameter triangles";
+    if (options.remesh_measure) {
+        EXPECT_GT(r.remesh_measures.rms, 0.0);
+        EXPECT_GE(r.remesh_measures.hausdorff, r.remesh_measures.rms);
+        EXPECT_LT(r.remesh_measures.hausdorff, 0.5);
+        EXPECT_GE(r.remesh_measures.l2_stretch, 1.0 - 1e-9);
+    }
+    std::cout << "[ info     ] level " << level << ": " << fb << " base triangles, remesh "
+              << r.remesh.n_vertices() << " vertices, " << r.remesh.n_faces()
+              << " faces, rms " << r.remesh_measures.rms << ", hausdorff "
+              << r.remesh_measures.hausdorff << "\n";
+    return r;
+}
+
+TEST(Remesh, OptionsDefaultsAreTheCOptions) {
+    const vtile::Options o;
+    const vt_remesh_options c = vt_remesh_options_default();
+    EXPECT_EQ(o.remesh_level, 0u);  // 0: no remesh (the C default is 3)
+    EXPECT_EQ(o.remesh_max_bytes, c.max_bytes);
+    EXPECT_EQ(o.remesh_measure, c.measure == 1);
+}
+
+TEST(Remesh, LevelZeroIsNoRemesh) {
+    Mesh m = torus(30, 12);
+    const auto r = vtile::tile(m);
+    EXPECT_EQ(r.remesh.n_vertices(), 0u);
+    EXPECT_EQ(r.remesh.n_faces(), 0u);
+    EXPECT_FALSE((OpenMesh::hasProperty<OpenMesh::VertexHandle, int>(m, vtile::property::base_face)));
+}
+
+TEST(Remesh, TorusLevelsOneToThree) {
+    for (std::uint32_t level = 1; level <= 3; ++level) {
+        Mesh m = torus(40, 16);
+        remesh_and_check(m, level);
+    }
+}
+
+TEST(Remesh, GridHasOneBoundaryLoop) {
+    Mesh m = grid(24, 18);
+    remesh_and_check(m, 2);
+}
+
+TEST(Remesh, CylinderHasTwoBoundaryLoops) {
+    Mesh m = cylinder(32, 20);
+    vtile::Options o;
+    o.cut_ratio = 0.2;
+    remesh_and_check(m, 2, o);
+}
+
+TEST(Remesh, GenusTwoSurface) {
+    Mesh m = genus2(4);
+    vtile::Options o;
+    o.target_tiles = 30;
+    o.seed = 5;
+    remesh_and_check(m, 2, o);
+}
+
+TEST(Remesh, TwoComponentsAndAnIsolatedVertex) {
+    Mesh m = torus(30, 12);
+    const Mesh g = grid(10, 10);
+    const int offset = static_cast<int>(m.n_vertices());
+    for (auto v : g.vertices()) m.add_vertex(g.point(v) + Mesh::Point(10, 0, 0));
+    for (auto f : g.faces()) {
+        std::vector<OpenMesh::VertexHandle> vs;
+        for (auto v : g.fv_range(f)) vs.push_back(OpenMesh::VertexHandle(v.idx() + offset));
+        ASSERT_TRUE(m.add_face(vs).is_valid());
+    }
+    const auto lonely = m.add_vertex(Mesh::Point(0, 0, 9));
+    const auto r = remesh_and_check(m, 2);
+    EXPECT_EQ(r.stats.components, 2u);
+    auto base_face = OpenMesh::getProperty<OpenMesh::VertexHandle, int>(m, vtile::property::base_face);
+    EXPECT_EQ(base_face[lonely], -1);
+}
+
+TEST(Remesh, DoublePointsWithoutMeasures) {
+    MeshD m = torus<MeshD>(36, 14);
+    vtile::Options o;
+    o.remesh_measure = false;
+    const auto r = remesh_and_check(m, 1, o);
+    EXPECT_EQ(r.remesh_measures.rms, 0.0);
+}
+
+TEST(Remesh, SameSeedSameRemesh) {
+    Mesh a = torus(36, 14), b = torus(36, 14);
+    vtile::Options o;
+    o.seed = 9;
+    o.remesh_level = 2;
+    const auto ra = vtile::tile(a, o), rb = vtile::tile(b, o);
+    ASSERT_EQ(ra.remesh.n_vertices(), rb.remesh.n_vertices());
+    for (auto v : ra.remesh.vertices()) {
+        ASSERT_EQ(ra.remesh.point(v), rb.remesh.point(v)) << "vertex " << v.idx();
+    }
+}
+
+TEST(Remesh, TooLargeLevelIsRefusedAndTheMeshUnchanged) {
+    Mesh m = torus(30, 12);
+    vtile::Options o;
+    o.remesh_level = 20;
+    expect_error([&] { vtile::tile(m, o); }, VT_ERR_TOO_LARGE, "remesh level 20 is too large");
+    EXPECT_FALSE(has_tile_property(m));
+    o.remesh_level = 2;
+    o.remesh_max_bytes = 1000;  // far less than a level-2 remesh needs
+    expect_error([&] { vtile::tile(m, o); }, VT_ERR_TOO_LARGE, "remesh level 2 is too large");
+    EXPECT_FALSE(has_tile_property(m));
+    EXPECT_FALSE((OpenMesh::hasProperty<OpenMesh::VertexHandle, int>(m, vtile::property::base_face)));
+}
+
+TEST(Remesh, FaceMethodHasNoParametrization) {
+    Mesh m = torus(40, 16);
+    vtile::Options o;
+    o.method = vtile::Method::Face;
+    o.remesh_level = 1;
+    expect_error([&] { vtile::tile(m, o); }, VT_ERR_UNSUPPORTED, "");
+    EXPECT_FALSE(has_tile_property(m));
 }
 
 // ---------------------------------------------------------------------------
@@ -1289,6 +1472,9 @@ TEST_P(SharedMeshOpenMeshCannotHold, TiledOrRefusedCleanly) {
     try {
         const auto r = tile_and_check(m);
         std::cout << "[ info     ] tiled: " << r.tile_count << " tiles\n";
+        // What OpenMesh made of it remeshes with the same topology.
+        Mesh again = m;
+        remesh_and_check(again, 2);
     } catch (const vtile::Error& e) {
         std::cout << "[ info     ] refused: " << vt_status_str(e.status()) << ": " << e.what()
                   << "\n";

@@ -16,6 +16,12 @@
 //     // mesh now has OpenMesh::VProp<int>(mesh, "vtile:tile");
 //     // r.retriangulated, r.base are Meshes; r.stats are the run statistics.
 //
+//     vtile::Options o;
+//     o.remesh_level = 3;                 // also parametrize and remesh
+//     r = vtile::tile(mesh, o);
+//     // r.remesh: the base mesh subdivided 3 times, on the surface; mesh and
+//     // r.remesh have VProp<int> "vtile:base_face", VProp<Vec2d> "vtile:base_uv".
+//
 // Errors are thrown as vtile::Error (a std::runtime_error) with the C status
 // (vt_status) and the message naming the offending element.
 #ifndef VTILE_OPENMESH_HPP
@@ -70,6 +76,18 @@ struct Options {
     /// name, for long runs. An exception it throws stops nothing but is
     /// rethrown by vtile::tile once the C call has returned. Default: none.
     std::function<void(float fraction, const char* stage)> progress;
+    /// Also parametrize the input over the base mesh and remesh it with
+    /// subdivision connectivity (vt_remesh_new, Method::Vertex only): the base
+    /// mesh subdivided 1-to-4 this many times into Result::remesh, every
+    /// vertex on the input surface (Eck et al. 1995). 0: neither. Default: 0.
+    std::uint32_t remesh_level = 0;
+    /// A remesh that would need more than this many bytes is refused with
+    /// VT_ERR_TOO_LARGE before anything is allocated. Default: 4 GiB (the C
+    /// default, vt_remesh_options_default()).
+    std::uint64_t remesh_max_bytes = vt_remesh_options_default().max_bytes;
+    /// Compute Result::remesh_measures' distances, stretch and angles (the
+    /// count of flipped parameter triangles is always there). Default: true.
+    bool remesh_measure = true;
 };
 
 /// Statistics of the run (vt_run_stats: tiles, restarts, seeds added for
@@ -77,6 +95,9 @@ struct Options {
 using RunStats = vt_run_stats;
 /// Statistics of one tile (vt_tile_stats).
 using TileStats = vt_tile_stats;
+/// Quality of a remesh (vt_remesh_measures: flipped parameter triangles,
+/// distances relative to the bounding-box diagonal, L2 stretch, angles, time).
+using RemeshMeasures = vt_remesh_measures;
 
 /// Names of the OpenMesh properties vtile::tile writes. The int ones are
 /// persistent, so OpenMesh::IO writes them with IO::Options::Custom.
@@ -101,6 +122,19 @@ inline constexpr const char* source = "vtile:source";
 /// Base mesh, OpenMesh::FProp<OpenMesh::VertexHandle>: the input vertex that
 /// is the triple point (Method::Face).
 inline constexpr const char* source_vertex = "vtile:source_vertex";
+/// With Options::remesh_level > 0, on the input mesh's and the remesh's
+/// vertices, OpenMesh::VProp<int>: the base triangle (a face of
+/// Result::base) the vertex lies in; -1 for an input vertex in no face.
+/// Persistent.
+inline constexpr const char* base_face = "vtile:base_face";
+/// With Options::remesh_level > 0, on the input mesh's and the remesh's
+/// vertices, OpenMesh::VProp<OpenMesh::Vec2d>: (u, v), the place of the
+/// vertex in its base triangle (B0, B1, B2) of Result::base: the point
+/// (1 - u - v) B0 + u B1 + v B2. Doubles, as the C API gives them; (0, 0)
+/// for an input vertex in no face. Together with base_face on the input it
+/// is the parametrization: continuous across base edges and vertices,
+/// fold-free.
+inline constexpr const char* base_uv = "vtile:base_uv";
 }  // namespace property
 
 /// The output of vtile::tile. The tile of every input vertex and face is not
@@ -122,6 +156,16 @@ struct Result {
     /// FProp<FaceHandle> property::source (Method::Vertex) or
     /// FProp<VertexHandle> property::source_vertex (Method::Face).
     Mesh base;
+    /// With Options::remesh_level = j > 0: the remesh with subdivision
+    /// connectivity, F_base * 4^j triangles (4^j per base triangle, in base
+    /// triangle order: face f lies in base face f / 4^j, oriented like it),
+    /// with the input's topology, every vertex on an input triangle; the base
+    /// vertices first, at the seeds, then the points inside base edges, then
+    /// those inside base triangles. Vertices carry property::base_face and
+    /// property::base_uv. Empty when remesh_level is 0.
+    Mesh remesh;
+    /// The remesh's measures (zero when remesh_level is 0).
+    RemeshMeasures remesh_measures{};
     /// Number of tiles.
     std::size_t tile_count = 0;
     /// Display colour of each tile (red, green, blue); adjacent tiles differ.
@@ -268,6 +312,40 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
     return result;
 }
 
+/// Frees a vt_remesh (vt_remesh_free).
+struct RemeshDeleter {
+    void operator()(vt_remesh* r) const noexcept { vt_remesh_free(r); }
+};
+using RemeshPtr = std::unique_ptr<vt_remesh, RemeshDeleter>;
+
+// The remesh's copy-out getters have vt_result's shape with another handle.
+template <class T, class Getter>
+std::vector<T> fetch_remesh(const vt_remesh* r, Getter getter, std::size_t count) {
+    std::vector<T> out(count);
+    check(getter(r, out.data(), out.size()));
+    return out;
+}
+
+// Writes base points as property::base_face and property::base_uv on the
+// first points.size() vertices of `m`.
+template <class Mesh>
+void set_base_points(Mesh& m, const std::vector<vt_base_point>& points) {
+    auto face = OpenMesh::VProp<int>(m, property::base_face);
+    auto uv = OpenMesh::VProp<OpenMesh::Vec2d>(m, property::base_uv);
+    face.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const OpenMesh::VertexHandle v(static_cast<int>(i));
+        const vt_base_point& p = points[i];
+        if (p.face == VT_NO_INDEX) {
+            face[v] = -1;
+            uv[v] = OpenMesh::Vec2d(0, 0);
+        } else {
+            face[v] = static_cast<int>(p.face);
+            uv[v] = OpenMesh::Vec2d(p.u, p.v);
+        }
+    }
+}
+
 // prop[element i] = handle `indices[i]`, for a property of handles.
 template <class Prop>
 void set_all(Prop&& prop, const std::vector<std::uint32_t>& indices) {
@@ -324,6 +402,14 @@ void build_mesh(Mesh& out, const std::vector<double>& xyz, const std::vector<std
 /// an Error with VT_ERR_INVALID_ARGUMENT; an invalid mesh gives the C API's
 /// status (VT_ERR_NON_MANIFOLD_VERTEX, ...) and message, naming the element
 /// by its OpenMesh index.
+///
+/// With Options::remesh_level = j > 0 it also parametrizes the input over
+/// the base mesh and remeshes it (vt_remesh_new): Result::remesh, and
+/// property::base_face and property::base_uv on the input's vertices (the
+/// parametrization) and on the remesh's. A level whose remesh would not fit
+/// in Options::remesh_max_bytes (or 32-bit indices) throws vtile::Error with
+/// VT_ERR_TOO_LARGE before anything is allocated; with Method::Face, which
+/// has no parametrization, VT_ERR_UNSUPPORTED. The mesh is unchanged then.
 template <class Mesh>
 Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
     using OpenMesh::FaceHandle;
@@ -411,6 +497,43 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         }
     }
 
+    // The parametrization and the remesh (vt_remesh_new). Its input base points
+    // are written on the input below, with everything else.
+    std::vector<vt_base_point> input_base_points;
+    if (options.remesh_level > 0) {
+        vt_remesh_options ro = vt_remesh_options_default();
+        ro.level = options.remesh_level;
+        ro.max_bytes = options.remesh_max_bytes;
+        ro.measure = options.remesh_measure ? 1u : 0u;
+        vt_remesh* raw = nullptr;
+        const vt_status status = vt_remesh_new(r, &ro, &raw);
+        const detail::RemeshPtr remesh(raw);
+        check(status);
+        if (!remesh) throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
+        const vt_remesh* rm = remesh.get();
+        const std::size_t rv = vt_remesh_vertex_count(rm), rt = vt_remesh_triangle_count(rm);
+        detail::build_mesh(out.remesh, detail::fetch_remesh<double>(rm, vt_remesh_positions, 3 * rv),
+                           detail::fetch_remesh<std::uint32_t>(rm, vt_remesh_indices, 3 * rt),
+                           "remesh");
+        const std::size_t base_faces = out.base.n_faces();
+        auto check_points = [base_faces](const std::vector<vt_base_point>& points, const char* what) {
+            for (std::size_t i = 0; i < points.size(); ++i) {
+                if (points[i].face != VT_NO_INDEX && points[i].face >= base_faces) {
+                    throw Error(VT_ERR_INTERNAL, std::string("vtile::tile: ") + what + " vertex " +
+                                                     std::to_string(i) + " lies in base triangle " +
+                                                     std::to_string(points[i].face) + " of " +
+                                                     std::to_string(base_faces));
+                }
+            }
+        };
+        const auto remesh_points = detail::fetch_remesh<vt_base_point>(rm, vt_remesh_base_points, rv);
+        check_points(remesh_points, "remesh");
+        detail::set_base_points(out.remesh, remesh_points);
+        input_base_points = detail::fetch_remesh<vt_base_point>(rm, vt_remesh_input_base_points, nv);
+        check_points(input_base_points, "input");
+        check(vt_remesh_get_measures(rm, &out.remesh_measures));
+    }
+
     // The input, last, so that it stays unchanged if anything above throws.
     for (const auto* tiles : {&vertex_tiles, &face_tiles}) {
         for (const std::uint32_t t : *tiles) {
@@ -436,6 +559,7 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         ftile_prop[f] = t == VT_NO_TILE ? -1 : static_cast<int>(t);
         if (fcolors) mesh.set_color(f, t == VT_NO_TILE ? no_color : color_of(t));
     }
+    if (options.remesh_level > 0) detail::set_base_points(mesh, input_base_points);
     return out;
 }
 
