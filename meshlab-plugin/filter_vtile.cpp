@@ -16,6 +16,7 @@ const QStringList kMethods = {"vertex-based", "face-based (Eck et al.)"};
 FilterVtilePlugin::FilterVtilePlugin()
 {
 	typeList.push_back(FP_VORONOI_TILING);
+	typeList.push_back(FP_VORONOI_REMESHING);
 	for (FilterId tt : types())
 		actionList.push_back(new QAction(filterName(tt), this));
 }
@@ -30,6 +31,8 @@ QString FilterVtilePlugin::filterName(FilterId filterId) const
 	switch (filterId) {
 	case FP_VORONOI_TILING:
 		return "Vertex-based Voronoi Tiling";
+	case FP_VORONOI_REMESHING:
+		return "Vertex-based Voronoi Remeshing";
 	default:
 		assert(0);
 		return "";
@@ -62,6 +65,34 @@ QString FilterVtilePlugin::filterInfo(FilterId filterId) const
 			"<b>\"Multiresolution Analysis of Arbitrary Meshes\"</b><br>"
 			"SIGGRAPH '95, Computer Graphics Annual Conference Series, pages 173-182.")
 			.arg(vt_version());
+	case FP_VORONOI_REMESHING:
+		return QString(
+			"Remeshes a triangle mesh of any topological type with <b>subdivision "
+			"connectivity</b>: the Delaunay base mesh of the Vertex-based Voronoi Tiling "
+			"(with the same Target tiles, Random seed and Cut ratio), subdivided 1-to-4 "
+			"<i>Level</i> times, so F<sub>base</sub>&middot;4<sup>Level</sup> triangles, "
+			"every vertex placed on the input surface.<br>"
+			"vtile first parametrizes the mesh over the base mesh, fold-free (mean-value "
+			"coordinates inside each tile, pieced together across the tiles): every input "
+			"vertex gets a base triangle and barycentric coordinates in it. The remesh "
+			"has the input's Euler characteristic, boundary loops and components, also "
+			"for meshes with boundaries, several parts, any genus, or non-orientable; the "
+			"same seed gives the same remesh on every run.<br>"
+			"Output: a layer <i>&lt;mesh&gt;_subdivision_remesh</i> (face quality = base "
+			"triangle); the log has its distance to the input, its L2 stretch and its "
+			"angles. The input layer stays the current one and is not changed.<br>"
+			"The mesh must be manifold, without duplicate or degenerate faces; use "
+			"Filters &gt; Cleaning and Repairing first if it is not. A level whose remesh "
+			"would not fit in memory is refused.<br>"
+			"Computed by vtile %1.<br><br>"
+			"See: <br>"
+			"<i>M. Eck, T. DeRose, T. Duchamp, H. Hoppe, M. Lounsbery, W. Stuetzle</i><br>"
+			"<b>\"Multiresolution Analysis of Arbitrary Meshes\"</b><br>"
+			"SIGGRAPH '95, Computer Graphics Annual Conference Series, pages 173-182 "
+			"(the parametrization over the base mesh and the remesh), and<br>"
+			"<b>\"Vertex-based Delaunay Triangulation of Meshes of Arbitrary Topological "
+			"Type\"</b> (the vertex-based tiling that gives the base mesh).")
+			.arg(vt_version());
 	default:
 		assert(0);
 		return "Unknown Filter";
@@ -73,6 +104,8 @@ FilterVtilePlugin::FilterClass FilterVtilePlugin::getClass(Action *a) VTILE_MESH
 	switch (ID(a)) {
 	case FP_VORONOI_TILING:
 		return FilterClass(Remeshing | VertexColoring | FaceColoring);
+	case FP_VORONOI_REMESHING:
+		return Remeshing;
 	default:
 		assert(0);
 		return Generic;
@@ -94,8 +127,12 @@ int FilterVtilePlugin::getPreConditions(Action *) const
 	return MeshModel::MM_FACENUMBER;
 }
 
-int FilterVtilePlugin::postCondition(Action *) const
+int FilterVtilePlugin::postCondition(Action *a) const
 {
+	// The remeshing filter only adds a layer (see below for why the vertex
+	// and face numbers).
+	if (ID(a) == FP_VORONOI_REMESHING)
+		return MeshModel::MM_VERTNUMBER | MeshModel::MM_FACENUMBER;
 	// The input's colour and quality change: per vertex with the
 	// vertex-based method, per face with the face-based one (whose tiles are
 	// sets of faces). The filter also adds layers: declaring vertex and face
@@ -152,6 +189,24 @@ void FilterVtilePlugin::addParameters(FilterId id, RichParameterList &par) const
 			"Add a layer with the Delaunay base mesh: one vertex per tile, at its seed "
 			"(vertex quality = tile), one triangle per point where three tiles meet."));
 		break;
+	case FP_VORONOI_REMESHING:
+		// TargetTiles, Seed and CutRatio exactly as the tiling filter's.
+		par.addParam(RichInt("TargetTiles", int(d.target_tiles), "Target tiles",
+			"Add farthest-point seeds until there are at least this many tiles (the base "
+			"mesh's vertices).<br>0 gives as few tiles as the conditions allow."));
+		par.addParam(RichInt("Seed", int(d.seed), "Random seed",
+			"Seed of the random choices (0 or more). The same seed gives the same remesh on "
+			"every run, and the same as the vtile command line with --seed."));
+		par.addParam(RichFloat("CutRatio", float(d.cut_ratio), "Cut ratio",
+			"Condition (5) of Eck et al.: two adjacent cuts of a tile must together be longer "
+			"than this fraction of the tile's perimeter, else seeds are added. In [0, 1); "
+			"0 disables the condition."));
+		par.addParam(RichInt("Level", int(vt_remesh_options_default().level), "Level",
+			"Subdivision level j (1 or more): the base mesh's triangles are split 1-to-4 j "
+			"times, so the remesh has F<sub>base</sub>&middot;4<sup>j</sup> triangles. A "
+			"level whose remesh would not fit in memory is refused. Same as the vtile "
+			"command line's --remesh-level."));
+		break;
 	default:
 		assert(0);
 	}
@@ -183,7 +238,10 @@ bool FilterVtilePlugin::run(FilterId id, MeshDocument &md, const RichParameterLi
 	error.clear();
 	bool ok = false;
 	try {
-		ok = id == FP_VORONOI_TILING && applyVoronoiTiling(md, par, cb, error);
+		if (id == FP_VORONOI_TILING)
+			ok = applyVoronoiTiling(md, par, cb, error);
+		else if (id == FP_VORONOI_REMESHING)
+			ok = applyVoronoiRemeshing(md, par, cb, error);
 		if (!ok && error.isEmpty())
 			error = "Unknown filter.";
 	} catch (const std::exception &e) {
@@ -197,7 +255,7 @@ bool FilterVtilePlugin::run(FilterId id, MeshDocument &md, const RichParameterLi
 	if (!ok) {
 		// meshlabserver prints the log but not the error message: log it too.
 		vtile_meshlab::compat::logLine(*this, GLLogStream::WARNING,
-		                               "Vertex-based Voronoi Tiling failed: " + error);
+		                               filterName(id) + " failed: " + error);
 	}
 	return ok;
 }
@@ -212,9 +270,34 @@ bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameter
 	}
 
 	vtile_meshlab::Options opts;
+	if (!readTilingParameters(par, opts.core, error))
+		return false;
+	const int method = par.getEnum("Method");
+	if (method < 0 || method >= kMethods.size()) {
+		error = QString("Invalid parameter: Method is %1; it must be 0 (vertex-based) "
+		                "or 1 (face-based).").arg(method);
+		return false;
+	}
+	opts.core.method = method == 0 ? VT_METHOD_VERTEX : VT_METHOD_FACE;
+	opts.colorInput = par.getBool("ColorInput");
+	opts.addRetriangulated = par.getBool("AddRetriangulated");
+	opts.addBaseMesh = par.getBool("AddBaseMesh");
+
+	const vtile_meshlab::Result r = vtile_meshlab::tile(md, *input, opts, cb);
+	if (!r.ok) {
+		error = r.error;
+		return false;
+	}
+	for (const QString &line : r.log)
+		vtile_meshlab::compat::logLine(*this, GLLogStream::FILTER, line);
+	return true;
+}
+
+bool FilterVtilePlugin::readTilingParameters(const RichParameterList &par, vt_options &opts,
+                                             QString &error)
+{
 	const int targetTiles = par.getInt("TargetTiles");
 	const int seed = par.getInt("Seed");
-	const int method = par.getEnum("Method");
 	if (targetTiles < 0) {
 		error = QString("Invalid parameter: Target tiles (TargetTiles) is %1; it must "
 		                "be 0 or more.").arg(targetTiles);
@@ -225,18 +308,36 @@ bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameter
 		                "more.").arg(seed);
 		return false;
 	}
-	if (method < 0 || method >= kMethods.size()) {
-		error = QString("Invalid parameter: Method is %1; it must be 0 (vertex-based) "
-		                "or 1 (face-based).").arg(method);
+	opts.target_tiles = uint32_t(targetTiles);
+	opts.seed = uint64_t(seed);
+	opts.cut_ratio = vtile_meshlab::floatParameterToDouble(par.getFloat("CutRatio"));
+	return true;
+}
+
+bool FilterVtilePlugin::applyVoronoiRemeshing(MeshDocument &md, const RichParameterList &par,
+                                              vcg::CallBackPos *cb, QString &error)
+{
+	MeshModel *input = md.mm();
+	if (input == nullptr) {
+		error = "There is no mesh to remesh: open one first.";
 		return false;
 	}
-	opts.core.target_tiles = uint32_t(targetTiles);
-	opts.core.seed = uint64_t(seed);
-	opts.core.cut_ratio = vtile_meshlab::floatParameterToDouble(par.getFloat("CutRatio"));
-	opts.core.method = method == 0 ? VT_METHOD_VERTEX : VT_METHOD_FACE;
-	opts.colorInput = par.getBool("ColorInput");
-	opts.addRetriangulated = par.getBool("AddRetriangulated");
-	opts.addBaseMesh = par.getBool("AddBaseMesh");
+	vtile_meshlab::Options opts;
+	if (!readTilingParameters(par, opts.core, error))
+		return false;
+	const int level = par.getInt("Level");
+	if (level < 1) {
+		error = QString("Invalid parameter: Level is %1; it must be 1 or more (Vertex-based "
+		                "Voronoi Tiling with Add the Delaunay base mesh gives level 0, the "
+		                "base mesh itself).").arg(level);
+		return false;
+	}
+	opts.core.method = VT_METHOD_VERTEX;
+	opts.colorInput = false;
+	opts.addRetriangulated = false;
+	opts.addBaseMesh = false;
+	opts.remeshLevel = unsigned(level);
+	opts.filterName = filterName(FP_VORONOI_REMESHING);
 
 	const vtile_meshlab::Result r = vtile_meshlab::tile(md, *input, opts, cb);
 	if (!r.ok) {

@@ -1,5 +1,6 @@
 // vtile's MeshLab filter plugin: "Vertex-based Voronoi Tiling" in
-// Filters > Remeshing (and Color Creation), for MeshLab 2020.09 and 2022.02.
+// Filters > Remeshing (and Color Creation) and "Vertex-based Voronoi
+// Remeshing" in Filters > Remeshing, for MeshLab 2020.09 and 2022.02.
 //
 // The plugin only declares the filter and its parameters; the conversion
 // between MeshLab's mesh and vtile's C API is in meshlab_tiling.h, the
@@ -11,6 +12,8 @@
 #define VTILE_MESHLAB_FILTER_VTILE_H
 
 #include "meshlab_compat.h"
+
+#include <vtile.h>
 
 class FilterVtilePlugin : public QObject, public vtile_meshlab::compat::FilterBase
 {
@@ -27,7 +30,7 @@ public:
 	using Action = vtile_meshlab::compat::Action;
 	using FilterId = vtile_meshlab::compat::FilterId;
 
-	enum { FP_VORONOI_TILING };
+	enum { FP_VORONOI_TILING, FP_VORONOI_REMESHING };
 
 	FilterVtilePlugin();
 
@@ -67,6 +70,14 @@ private:
 	/// set on failure.
 	bool applyVoronoiTiling(MeshDocument &md, const RichParameterList &par,
 	                        vcg::CallBackPos *cb, QString &error);
+	/// Reads the parameters and runs vtile_meshlab::tile with a remesh level;
+	/// false with `error` set on failure.
+	bool applyVoronoiRemeshing(MeshDocument &md, const RichParameterList &par,
+	                           vcg::CallBackPos *cb, QString &error);
+	/// TargetTiles, Seed and CutRatio (both filters) into `opts`; false with
+	/// `error` set when one is out of range.
+	static bool readTilingParameters(const RichParameterList &par, vt_options &opts,
+	                                 QString &error);
 };
 
 #endif

@@ -58,8 +58,9 @@ struct ProgressToMeshLab
 QString lastError(bool dropInvalidMesh = false)
 {
 	QString e = QString::fromUtf8(vt_last_error());
-	if (e.startsWith("vt_tile: "))
-		e.remove(0, int(strlen("vt_tile: ")));
+	for (const char *who : {"vt_tile: ", "vt_remesh_new: "})
+		if (e.startsWith(who))
+			e.remove(0, int(strlen(who)));
 	if (dropInvalidMesh && e.startsWith("invalid mesh: "))
 		e.remove(0, int(strlen("invalid mesh: ")));
 	return e;
@@ -68,18 +69,18 @@ QString lastError(bool dropInvalidMesh = false)
 /// The message for a failed vt_tile: the problem in vtile's words (which
 /// name the offending element), what the filter needs, and for a bad mesh
 /// which of MeshLab's own filters repair it.
-QString tileFailure(vt_status status, vt_method method)
+QString tileFailure(vt_status status, vt_method method, const QString &filter)
 {
 	const QString bad = "The mesh cannot be tiled: " + lastError(true) + ". ";
 	const QString manifold =
-		"Vertex-based Voronoi Tiling needs a manifold triangle mesh (every edge in at most "
+		filter + " needs a manifold triangle mesh (every edge in at most "
 		"two triangles, the triangles around each vertex forming one fan), without "
 		"duplicate or degenerate triangles. ";
 	const QString repair =
 		"Repair it first with MeshLab's own filters in Filters > Cleaning and Repairing";
 	switch (status) {
 	case VT_ERR_EMPTY_MESH:
-		return bad + "Vertex-based Voronoi Tiling needs a triangle mesh; a point cloud has "
+		return bad + filter + " needs a triangle mesh; a point cloud has "
 		             "no triangles (Filters > Remeshing has surface reconstructions).";
 	case VT_ERR_NON_MANIFOLD_EDGE:
 		return bad + manifold + repair + ", for instance " + compat::kRepairNonManifoldEdges +
@@ -118,6 +119,64 @@ QString tileFailure(vt_status status, vt_method method)
 			           "vertex-based method does not: try the vertex-based method."
 			         : "");
 	}
+}
+
+/// The message for a failed vt_remesh_new.
+QString remeshFailure(vt_status status, unsigned level)
+{
+	switch (status) {
+	case VT_ERR_TOO_LARGE:
+		return QString("The remesh at Level %1 would not fit in memory: %2 (every level "
+		               "multiplies its triangles by 4).")
+		    .arg(level)
+		    .arg(lastError());
+	case VT_ERR_INVALID_ARGUMENT:
+		return "Invalid parameter: " + lastError() + ".";
+	case VT_ERR_UNSUPPORTED:
+		return "The remesh needs the vertex-based tiling: " + lastError() + ".";
+	default:
+		return QString("vtile failed to remesh (a bug: please report it with the mesh): "
+		               "%1: %2.")
+		    .arg(QString::fromUtf8(vt_status_str(uint32_t(status))), lastError());
+	}
+}
+
+/// Frees a vt_remesh.
+struct RemeshDeleter
+{
+	void operator()(vt_remesh *r) const noexcept { vt_remesh_free(r); }
+};
+
+/// The remesh, copied out of the C handle.
+struct CopiedRemesh
+{
+	std::vector<double> positions;
+	std::vector<uint32_t> indices;
+	vt_remesh_measures measures{};
+};
+
+/// Runs vt_remesh_new on `r` at `level` and copies its outputs into `c`; false
+/// with `error` set on failure.
+bool remesh(const vt_result *r, unsigned level, CopiedRemesh &c, QString &error)
+{
+	vt_remesh_options ro = vt_remesh_options_default();
+	ro.level = level;
+	vt_remesh *raw = nullptr;
+	const vt_status status = vt_remesh_new(r, &ro, &raw);
+	const std::unique_ptr<vt_remesh, RemeshDeleter> rm(raw);
+	if (status != VT_OK) {
+		error = remeshFailure(status, level);
+		return false;
+	}
+	c.positions.resize(3 * vt_remesh_vertex_count(rm.get()));
+	c.indices.resize(3 * vt_remesh_triangle_count(rm.get()));
+	if (vt_remesh_positions(rm.get(), c.positions.data(), c.positions.size()) != VT_OK ||
+	    vt_remesh_indices(rm.get(), c.indices.data(), c.indices.size()) != VT_OK ||
+	    vt_remesh_get_measures(rm.get(), &c.measures) != VT_OK) {
+		error = QString("vtile failed to return its remesh (a bug): %1").arg(lastError());
+		return false;
+	}
+	return true;
 }
 
 /// The tiling, copied out of the C result before the document is touched.
@@ -262,7 +321,7 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 	vtile::ResultPtr result(raw);
 	progress.rethrow(); // what MeshLab's callback threw, if it did
 	if (status != VT_OK) {
-		res.error = tileFailure(status, opts.core.method);
+		res.error = tileFailure(status, opts.core.method, opts.filterName);
 		return res;
 	}
 
@@ -280,6 +339,9 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 		                .arg(QString::fromUtf8(vt_last_error()));
 		return res;
 	}
+	CopiedRemesh remeshed;
+	if (opts.remeshLevel > 0 && !remesh(result.get(), opts.remeshLevel, remeshed, res.error))
+		return res;
 	result.reset();
 
 	// Write into the document: the input's vertex colour and quality, and
@@ -290,7 +352,7 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 	const QString base = QFileInfo(input.label()).completeBaseName();
 	std::vector<MeshModel *> added;
 	try {
-		added.reserve(2); // so that push_back cannot throw after a layer exists
+		added.reserve(3); // so that push_back cannot throw after a layer exists
 		if (opts.addRetriangulated) {
 			added.push_back(addLayer(md, input, base + "_voronoi_tiles.ply", [&](MeshModel &layer) {
 				layer.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
@@ -310,6 +372,19 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 					layer.cm.vert[t].C() = tileColor(c, uint32_t(t));
 					layer.cm.vert[t].Q() = Scalarm(t);
 				}
+			}));
+		}
+		if (opts.remeshLevel > 0) {
+			added.push_back(addLayer(md, input, base + "_subdivision_remesh.ply",
+			                         [&](MeshModel &layer) {
+				// Face quality: the base triangle (4^level faces each, in order).
+				layer.updateDataMask(MeshModel::MM_FACEQUALITY);
+				fillMesh(layer.cm, remeshed.positions, remeshed.indices);
+				size_t perBase = 1;
+				for (unsigned j = 0; j < opts.remeshLevel; ++j)
+					perBase *= 4;
+				for (size_t f = 0; f < layer.cm.face.size(); ++f)
+					layer.cm.face[f].Q() = Scalarm(f / perBase);
 			}));
 		}
 		if (opts.colorInput && opts.core.method == VT_METHOD_FACE) {
@@ -342,8 +417,8 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 	const vt_run_stats &s = c.stats;
 	// The filter's name, and which method ran when it was not the paper's.
 	const QString who = opts.core.method == VT_METHOD_FACE
-	                        ? "Vertex-based Voronoi Tiling, face-based method (Eck et al.)"
-	                        : "Vertex-based Voronoi Tiling";
+	                        ? opts.filterName + ", face-based method (Eck et al.)"
+	                        : opts.filterName;
 	res.log << QString("%1: %2 tiles on %3 vertices and %4 triangles "
 	                   "(%5 components, %6 boundary loops), %7 restarts")
 	               .arg(who)
@@ -374,6 +449,23 @@ Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vc
 		res.log << QString("Delaunay base mesh layer: %1 vertices, %2 triangles")
 		               .arg(c.basePositions.size() / 3)
 		               .arg(c.baseIndices.size() / 3);
+	if (opts.remeshLevel > 0) {
+		const vt_remesh_measures &q = remeshed.measures;
+		res.log << QString("Subdivision remesh layer (level %1): %2 vertices, %3 triangles "
+		                   "(face quality = base triangle)")
+		               .arg(opts.remeshLevel)
+		               .arg(remeshed.positions.size() / 3)
+		               .arg(remeshed.indices.size() / 3);
+		res.log << QString("Remesh: %1 flipped parameter triangles; distance to the input "
+		                   "(of the bounding-box diagonal) max %2, RMS %3; L2 stretch %4; "
+		                   "%5 % of triangles with an angle below 10 degrees; %6 ms")
+		               .arg(q.flipped)
+		               .arg(q.hausdorff, 0, 'g', 3)
+		               .arg(q.rms, 0, 'g', 3)
+		               .arg(q.l2_stretch, 0, 'g', 4)
+		               .arg(100.0 * q.min_angle_below_10, 0, 'f', 1)
+		               .arg(q.milliseconds, 0, 'f', 1);
+	}
 	res.log << QString("vtile %1, verified; %2 ms")
 	               .arg(vt_version())
 	               .arg(s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate,

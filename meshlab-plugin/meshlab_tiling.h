@@ -32,6 +32,14 @@ struct Options
 	/// seed, vertex quality = tile, vertex colour = the tile's colour.
 	/// Default: false.
 	bool addBaseMesh = false;
+	/// Also parametrize the mesh over the base mesh and add a layer
+	/// `<mesh>_subdivision_remesh` with the remesh: the base mesh subdivided
+	/// 1-to-4 this many times, every vertex on the surface (vt_remesh_new; the
+	/// vertex-based method only). 0: no remesh. Default: 0.
+	unsigned remeshLevel = 0;
+	/// The name of the filter, for the log and the messages.
+	/// Default: "Vertex-based Voronoi Tiling".
+	QString filterName = "Vertex-based Voronoi Tiling";
 };
 
 /// The outcome of tile().

@@ -15,6 +15,11 @@ same arguments, built against that MeshLab's libmeshlab-common). Checked:
 - the retriangulated and base-mesh layers are written, agree with the command
   line's, and are valid (indices in range, edge-manifold, same Euler
   characteristic as the input, colours those of the tiles);
+- Vertex-based Voronoi Remeshing adds one layer, the remesh: F_base * 4^Level
+  triangles (F_base from the command line's base mesh with the same
+  parameters), the command line's remesh triangles, a manifold with the
+  input's Euler characteristic, boundary loops and components; the input
+  layer stays current and unchanged;
 - bad input makes the filter fail cleanly: the front end reports the failure
   (exit status 255, never a signal), its log names the problem and points to
   MeshLab's Cleaning and Repairing filters, and nothing is saved.
@@ -37,6 +42,7 @@ import sys
 
 SKIP = 77
 FILTER = "Vertex-based Voronoi Tiling"
+REMESH_FILTER = "Vertex-based Voronoi Remeshing"
 METHODS = ["vertex-based", "face-based (Eck et al.)"]
 GREY = (128, 128, 128)
 
@@ -289,6 +295,10 @@ def params(target=0, seed=0, cut=0.1, method=0, color=True, retri=True, base=Tru
                 ColorInput=color, AddRetriangulated=retri, AddBaseMesh=base)
 
 
+def remesh_params(target=0, seed=0, cut=0.1, level=3):
+    return dict(TargetTiles=target, Seed=seed, CutRatio=cut, Level=level)
+
+
 CASES = {
     # Good input.
     "torus": dict(mesh=torus, params=params(seed=7)),
@@ -335,6 +345,28 @@ CASES = {
                                  expect=["non-manifold vertex", "Cleaning and Repairing"]),
     "bad_shared_vierbein": dict(mesh=("shared", "gc_triple_vierbein.obj"), params=params(),
                                 expect=["non-manifold edge", "Cleaning and Repairing"]),
+    # Vertex-based Voronoi Remeshing (filter=REMESH_FILTER).
+    "remesh_torus": dict(mesh=torus, filter=REMESH_FILTER, params=remesh_params(seed=7)),
+    "remesh_tube_level2": dict(mesh=tube, filter=REMESH_FILTER,
+                               params=remesh_params(target=14, seed=3, cut=0.2, level=2)),
+    "remesh_isolated_vertices": dict(mesh=lambda: with_isolated_vertices(torus()),
+                                     filter=REMESH_FILTER, params=remesh_params(seed=1, level=1)),
+    "remesh_shared_moebius": dict(mesh=("shared", "gc_moebius_tri.off"), filter=REMESH_FILTER,
+                                  params=remesh_params(seed=4, level=2)),
+    "bad_remesh_level_too_large": dict(mesh=torus, filter=REMESH_FILTER,
+                                       params=remesh_params(level=20),
+                                       expect=["Level 20 would not fit in memory",
+                                               "remesh level 20 is too large",
+                                               "choose a lower level"]),
+    "bad_remesh_level_zero": dict(mesh=torus, filter=REMESH_FILTER, params=remesh_params(level=0),
+                                  expect=["Level is 0", "1 or more"]),
+    "bad_remesh_non_manifold_edge": dict(mesh=non_manifold_edge, filter=REMESH_FILTER,
+                                         params=remesh_params(),
+                                         expect=["cannot be tiled", "non-manifold edge (",
+                                                 "Cleaning and Repairing",
+                                                 "Repair non Manifold Edges"]),
+    "bad_remesh_point_cloud": dict(mesh=point_cloud, filter=REMESH_FILTER,
+                                   params=remesh_params(), expect=["point cloud"]),
 }
 
 
@@ -349,7 +381,7 @@ def mlx(a, case):
         if a.meshlab_version.startswith("2022."):
             name = BEFORE_2022.get(name, name)
         lines.append(f' <filter name="{name}"/>')
-    lines.append(f' <filter name="{FILTER}">')
+    lines.append(f' <filter name="{case.get("filter", FILTER)}">')
     for name, value in case["params"].items():
         if isinstance(value, bool):
             lines.append(f'  <Param type="RichBool" value="{str(value).lower()}" name="{name}"/>')
@@ -581,6 +613,153 @@ def check_good(a, name, case, work, in_path, expected_input):
         print(f"base mesh layer: {len(bmesh.positions)} vertices, {len(bmesh.faces)} faces")
 
 
+def boundary_loops(faces):
+    """The number of boundary loops: cycles of edges in one triangle."""
+    nxt = {}
+    for (u, v), n in edges_of(faces).items():
+        if n == 1:
+            nxt.setdefault(u, []).append(v)
+            nxt.setdefault(v, []).append(u)
+    seen, loops = set(), 0
+    for start in nxt:
+        if start in seen:
+            continue
+        loops += 1
+        stack = [start]
+        while stack:
+            x = stack.pop()
+            if x not in seen:
+                seen.add(x)
+                stack += nxt[x]
+    return loops
+
+
+def components(faces):
+    parent = {}
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+    for t in faces:
+        for k in t[1:]:
+            parent[find(k)] = find(t[0])
+    return len({find(v) for t in faces for v in t})
+
+
+def non_manifold_vertices(faces):
+    """Vertices whose triangles do not form one fan (joined through edges)."""
+    around = {}
+    for t in faces:
+        for i in range(3):
+            around.setdefault(t[i], []).append((t[(i + 1) % 3], t[(i + 2) % 3]))
+    bad = []
+    for v, opp in around.items():
+        parent = {}
+
+        def find(x):
+            while parent.setdefault(x, x) != x:
+                x = parent[x]
+            return x
+        for b, c in opp:
+            parent[find(b)] = find(c)
+        if len({find(b) for b, _ in opp}) != 1:
+            bad.append(v)
+    return bad
+
+
+def orientable(faces):
+    """Whether the triangles can be oriented consistently (each component)."""
+    by_edge = {}
+    for k, t in enumerate(faces):
+        for i in range(3):
+            by_edge.setdefault(tuple(sorted((t[i], t[(i + 1) % 3]))), []).append(k)
+    sign = [0] * len(faces)
+
+    def same_way(k, u, v):  # +1 if triangle k has the directed edge u -> v
+        t = faces[k]
+        return 1 if any(t[i] == u and t[(i + 1) % 3] == v for i in range(3)) else -1
+    for start in range(len(faces)):
+        if sign[start]:
+            continue
+        sign[start] = 1
+        stack = [start]
+        while stack:
+            k = stack.pop()
+            t = faces[k]
+            for i in range(3):
+                u, v = t[i], t[(i + 1) % 3]
+                for n in by_edge[tuple(sorted((u, v)))]:
+                    if n == k:
+                        continue
+                    # Consistent when the neighbour runs the edge the other way.
+                    want = -sign[k] * same_way(k, u, v) * same_way(n, u, v)
+                    if sign[n] == 0:
+                        sign[n] = want
+                        stack.append(n)
+                    elif sign[n] != want:
+                        return False
+    return True
+
+
+def check_remesh(a, name, case, work, in_path, expected_input):
+    """Vertex-based Voronoi Remeshing: one layer, the remesh, with the
+    input's topology and the command line's triangles."""
+    p = case["params"]
+    outs = {k: os.path.join(work, f"out_{k}.ply") for k in ("input", "remesh", "extra")}
+    args = ["-i", in_path, "-o", outs["input"], "-o", outs["remesh"], "-l", "1", "-m", "fq",
+            "-o", outs["extra"], "-l", "2", "-s", os.path.join(work, "script.mlx")]
+    rc, log = run_meshlab(a, args, os.path.join(work, "meshlabserver.log"))
+    check(rc == 0, f"{front(a)} failed (exit status {rc}); log:\n{log}")
+    check(f"{REMESH_FILTER}: " in log, "the filter's statistics are not in the log")
+    check("Subdivision remesh layer (level " in log and " 0 flipped parameter triangles" in log,
+          f"the remesh's statistics are not in the log:\n{log}")
+    check(not os.path.exists(outs["extra"]), "the filter added more than one layer")
+    mesh = Mesh.from_ply(read_ply(outs["input"]))
+    if expected_input is not None:
+        check(mesh.positions == expected_input.positions and mesh.faces == expected_input.faces,
+              "the saved input layer is not the input mesh (the current layer changed?)")
+    rply = read_ply(outs["remesh"])
+    rmesh = Mesh.from_ply(rply)
+    check_valid_mesh("remesh layer", rmesh)
+    bad = non_manifold_vertices(rmesh.faces)
+    check(not bad, f"remesh layer: {len(bad)} non-manifold vertices, e.g. {bad[0] if bad else ''}")
+    check(len({v for t in rmesh.faces for v in t}) == len(rmesh.positions),
+          "remesh layer: a vertex in no triangle")
+    for what, f in (("Euler characteristic", euler), ("boundary loops", lambda m: boundary_loops(m.faces)),
+                    ("components", lambda m: components(m.faces)),
+                    ("orientability", lambda m: orientable(m.faces))):
+        check(f(rmesh) == f(mesh), f"remesh layer: {what} {f(rmesh)}, the input's {f(mesh)}")
+
+    # F_base from the command line's base mesh, and its remesh.
+    cli_in = in_path if expected_input is not None else outs["input"]
+    cli_out = os.path.join(work, "cli")
+    cmd = [a.cli, cli_in, "-o", cli_out, "--seed", str(p["Seed"]), "--tiles",
+           str(p["TargetTiles"]), "--cut-ratio", repr(p["CutRatio"]), "--remesh-level",
+           str(p["Level"]), "--quiet"]
+    print("$ " + " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True, timeout=300)
+    f_base = len(Mesh.from_ply(read_ply(os.path.join(cli_out, "base.ply"))).faces)
+    want = f_base * 4 ** p["Level"]
+    check(len(rmesh.faces) == want,
+          f"remesh layer: {len(rmesh.faces)} triangles, F_base * 4^{p['Level']} = {want}")
+    cremesh = Mesh.from_ply(read_ply(os.path.join(cli_out, "remesh.ply")))
+    check(rmesh.faces == cremesh.faces and len(rmesh.positions) == len(cremesh.positions),
+          "the remesh layer's triangles differ from the command line's remesh.ply")
+    worst = max(abs(x - y) for pm, pc in zip(rmesh.positions, cremesh.positions)
+                for x, y in zip(pm, pc))
+    check(worst <= 1e-5, f"remesh positions differ from the command line's by {worst}")
+    quality = rply["face"].data.get("quality")
+    check(quality is not None, "remesh layer saved without face quality")
+    per = 4 ** p["Level"]
+    check(all(q == k // per for k, q in enumerate(quality)), "face quality is not the base triangle")
+    print(f"remesh layer: {len(rmesh.positions)} vertices, {len(rmesh.faces)} triangles = "
+          f"{f_base} * 4^{p['Level']}, Euler characteristic {euler(rmesh)}, "
+          f"{boundary_loops(rmesh.faces)} boundary loops, {components(rmesh.faces)} components, "
+          f"{'orientable' if orientable(rmesh.faces) else 'non-orientable'}")
+
+
 def check_bad(a, name, case, work, in_path):
     out = os.path.join(work, "out_input.ply")
     rc, log = run_meshlab(a, ["-i", in_path, "-o", out, "-m", "vc", "vq",
@@ -591,8 +770,9 @@ def check_bad(a, name, case, work, in_path):
     # signal, or a negative status).
     check(rc == 255, f"expected {front(a)} to report the failure (exit status 255), "
                      f"got {rc}; log:\n{log}")
-    check(f"Problem with filter: {FILTER}" in log, f"no filter failure in the log:\n{log}")
-    failure = [l for l in log.splitlines() if "Vertex-based Voronoi Tiling failed: " in l]
+    filt = case.get("filter", FILTER)
+    check(f"Problem with filter: {filt}" in log, f"no filter failure in the log:\n{log}")
+    failure = [l for l in log.splitlines() if f"{filt} failed: " in l]
     check(failure, f"the filter's error message is not in the log:\n{log}")
     for text in case["expect"]:
         check(text.lower() in failure[0].lower(), f"the error message lacks {text!r}: {failure[0]}")
@@ -662,6 +842,8 @@ def run_case(a, name):
         check_face(a, name, case, work, in_path)
     elif "expect" in case:
         check_bad(a, name, case, work, in_path)
+    elif case.get("filter") == REMESH_FILTER:
+        check_remesh(a, name, case, work, in_path, expected)
     else:
         check_good(a, name, case, work, in_path, expected)
     return 0
@@ -674,6 +856,8 @@ def front(a):
 PARAMETERS = [("TargetTiles", "Int"), ("Seed", "Int"), ("CutRatio", "Float"),
               ("Method", "Enum"), ("ColorInput", "Bool"), ("AddRetriangulated", "Bool"),
               ("AddBaseMesh", "Bool")]
+REMESH_PARAMETERS = [("TargetTiles", "Int"), ("Seed", "Int"), ("CutRatio", "Float"),
+                     ("Level", "Int")]
 
 
 def check_dump(a):
@@ -692,6 +876,14 @@ def check_dump(a):
     check(types == [t for _, t in PARAMETERS], f"unexpected parameters: {types}")
     check("Multiresolution Analysis of Arbitrary Meshes" in section, "the help text cites no paper")
     print(f"{FILTER} listed with parameters {types}")
+    check(f" {REMESH_FILTER} \n" in text, f"{REMESH_FILTER} is not in meshlabserver's filter list")
+    section = text.split(f" {REMESH_FILTER} \n", 1)[1].split("\\section", 1)[0]
+    types = [l.split("\\c ", 1)[1].split()[0] for l in section.splitlines() if "\\c " in l]
+    check(types == [t for _, t in REMESH_PARAMETERS], f"unexpected remesh parameters: {types}")
+    check("Multiresolution Analysis of Arbitrary Meshes" in section
+          and "Vertex-based Delaunay Triangulation" in section,
+          "the remesh filter's help text cites neither paper")
+    print(f"{REMESH_FILTER} listed with parameters {types}")
     return 0
 
 
@@ -726,6 +918,23 @@ def check_dump_runner(a):
     check(f["post_condition"] == want,
           f"postCondition declares {f['post_condition']}, expected {want}")
     print(f"{FILTER} listed by MeshLab {listing['meshlab']} with parameters {got}")
+    ours = [f for f in listing["filters"] if f["name"] == REMESH_FILTER]
+    check(len(ours) == 1, f"{REMESH_FILTER} is listed {len(ours)} times; log:\n{log}")
+    f = ours[0]
+    got = [(p["name"], p["type"].replace("Rich", "")) for p in f["parameters"]]
+    check(got == REMESH_PARAMETERS, f"unexpected remesh parameters: {got}")
+    defaults = {p["name"]: p.get("default") for p in f["parameters"]}
+    for name, value in remesh_params().items():
+        check(defaults[name] == value or (isinstance(value, float)
+                                          and abs(defaults[name] - value) < 1e-6),
+              f"remesh parameter {name}: default {defaults[name]!r}, expected {value!r}")
+    check(f["class"] == 0x4, f"remesh filter class {f['class']:#x} (Remeshing is 0x4)")
+    check("Multiresolution Analysis of Arbitrary Meshes" in f["info"]
+          and "Vertex-based Delaunay Triangulation" in f["info"],
+          "the remesh filter's help text cites neither paper")
+    check(f["post_condition"] == ["vertex number", "face number"],
+          f"remesh postCondition declares {f['post_condition']}")
+    print(f"{REMESH_FILTER} listed by MeshLab {listing['meshlab']} with parameters {got}")
     return 0
 
 
