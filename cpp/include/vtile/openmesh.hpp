@@ -509,14 +509,18 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         const vt_status status = vt_remesh_new(r, &ro, &raw);
         const detail::RemeshPtr remesh(raw);
         check(status);
-        if (!remesh) throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
+        if (!remesh) {
+            throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
+        }
         const vt_remesh* rm = remesh.get();
         const std::size_t rv = vt_remesh_vertex_count(rm), rt = vt_remesh_triangle_count(rm);
-        detail::build_mesh(out.remesh, detail::fetch_remesh<double>(rm, vt_remesh_positions, 3 * rv),
+        detail::build_mesh(out.remesh,
+                           detail::fetch_remesh<double>(rm, vt_remesh_positions, 3 * rv),
                            detail::fetch_remesh<std::uint32_t>(rm, vt_remesh_indices, 3 * rt),
                            "remesh");
         const std::size_t base_faces = out.base.n_faces();
-        auto check_points = [base_faces](const std::vector<vt_base_point>& points, const char* what) {
+        auto check_points = [base_faces](const std::vector<vt_base_point>& points,
+                                         const char* what) {
             for (std::size_t i = 0; i < points.size(); ++i) {
                 if (points[i].face != VT_NO_INDEX && points[i].face >= base_faces) {
                     throw Error(VT_ERR_INTERNAL, std::string("vtile::tile: ") + what + " vertex " +
@@ -526,10 +530,12 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
                 }
             }
         };
-        const auto remesh_points = detail::fetch_remesh<vt_base_point>(rm, vt_remesh_base_points, rv);
+        const auto remesh_points =
+            detail::fetch_remesh<vt_base_point>(rm, vt_remesh_base_points, rv);
         check_points(remesh_points, "remesh");
         detail::set_base_points(out.remesh, remesh_points);
-        input_base_points = detail::fetch_remesh<vt_base_point>(rm, vt_remesh_input_base_points, nv);
+        input_base_points =
+            detail::fetch_remesh<vt_base_point>(rm, vt_remesh_input_base_points, nv);
         check_points(input_base_points, "input");
         check(vt_remesh_get_measures(rm, &out.remesh_measures));
     }
