@@ -365,7 +365,7 @@ typedef struct vt_remesh_options {
     uint64_t max_bytes;
     /**
      * 1: compute the distances, the stretch and the angles of
-     * `vt_remesh_measures`; 0: only the count of flipped parameter
+     * `vt_remesh_get_measures`; 0: only the count of flipped parameter
      * triangles. Default: 1.
      */
     uint32_t measure;

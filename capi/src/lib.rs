@@ -1392,7 +1392,7 @@ pub struct vt_remesh_options {
     /// with `VT_ERR_TOO_LARGE` before anything is allocated. Default: 4 GiB.
     pub max_bytes: u64,
     /// 1: compute the distances, the stretch and the angles of
-    /// `vt_remesh_measures`; 0: only the count of flipped parameter
+    /// `vt_remesh_get_measures`; 0: only the count of flipped parameter
     /// triangles. Default: 1.
     pub measure: u32,
 }
