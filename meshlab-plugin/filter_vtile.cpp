@@ -156,21 +156,30 @@ void FilterVtilePlugin::initParameterSet(QAction *action, MeshModel &, RichParam
 }
 #endif
 
+/// The parameters both filters take to tile: TargetTiles, Seed, CutRatio
+/// (names, types and defaults shared; `tiles` and `result` word the help).
+static void addTilingParameters(RichParameterList &par, const QString &tiles,
+                                const QString &result)
+{
+	const vt_options d = vt_options_default();
+	par.addParam(RichInt("TargetTiles", int(d.target_tiles), "Target tiles",
+		"Add farthest-point seeds until there are at least this many " + tiles +
+		".<br>0 gives as few tiles as the conditions allow."));
+	par.addParam(RichInt("Seed", int(d.seed), "Random seed",
+		"Seed of the random choices (0 or more). The same seed gives the same " + result +
+		" on every run, and the same as the vtile command line with --seed."));
+	par.addParam(RichFloat("CutRatio", float(d.cut_ratio), "Cut ratio",
+		"Condition (5) of Eck et al.: two adjacent cuts of a tile must together be longer "
+		"than this fraction of the tile's perimeter, else seeds are added. In [0, 1); "
+		"0 disables the condition."));
+}
+
 void FilterVtilePlugin::addParameters(FilterId id, RichParameterList &par) const
 {
 	const vt_options d = vt_options_default();
 	switch (id) {
 	case FP_VORONOI_TILING:
-		par.addParam(RichInt("TargetTiles", int(d.target_tiles), "Target tiles",
-			"Add farthest-point seeds until there are at least this many tiles.<br>"
-			"0 gives as few tiles as the conditions allow."));
-		par.addParam(RichInt("Seed", int(d.seed), "Random seed",
-			"Seed of the random choices (0 or more). The same seed gives the same tiling on "
-			"every run, and the same as the vtile command line with --seed."));
-		par.addParam(RichFloat("CutRatio", float(d.cut_ratio), "Cut ratio",
-			"Condition (5) of Eck et al.: two adjacent cuts of a tile must together be longer "
-			"than this fraction of the tile's perimeter, else seeds are added. In [0, 1); "
-			"0 disables the condition."));
+		addTilingParameters(par, "tiles", "tiling");
 		par.addParam(RichEnum("Method", int(d.method), kMethods, "Method",
 			"vertex-based: the paper's tiling, grown from seed vertices (always succeeds).<br>"
 			"face-based (Eck et al.): the original tiling grown from seed faces, the paper's "
@@ -191,16 +200,7 @@ void FilterVtilePlugin::addParameters(FilterId id, RichParameterList &par) const
 		break;
 	case FP_VORONOI_REMESHING:
 		// TargetTiles, Seed and CutRatio exactly as the tiling filter's.
-		par.addParam(RichInt("TargetTiles", int(d.target_tiles), "Target tiles",
-			"Add farthest-point seeds until there are at least this many tiles (the base "
-			"mesh's vertices).<br>0 gives as few tiles as the conditions allow."));
-		par.addParam(RichInt("Seed", int(d.seed), "Random seed",
-			"Seed of the random choices (0 or more). The same seed gives the same remesh on "
-			"every run, and the same as the vtile command line with --seed."));
-		par.addParam(RichFloat("CutRatio", float(d.cut_ratio), "Cut ratio",
-			"Condition (5) of Eck et al.: two adjacent cuts of a tile must together be longer "
-			"than this fraction of the tile's perimeter, else seeds are added. In [0, 1); "
-			"0 disables the condition."));
+		addTilingParameters(par, "tiles (the base mesh's vertices)", "remesh");
 		par.addParam(RichInt("Level", int(vt_remesh_options_default().level), "Level",
 			"Subdivision level j (1 or more): the base mesh's triangles are split 1-to-4 j "
 			"times, so the remesh has F<sub>base</sub>&middot;4<sup>j</sup> triangles. A "

@@ -141,12 +141,6 @@ QString remeshFailure(vt_status status, unsigned level)
 	}
 }
 
-/// Frees a vt_remesh.
-struct RemeshDeleter
-{
-	void operator()(vt_remesh *r) const noexcept { vt_remesh_free(r); }
-};
-
 /// The remesh, copied out of the C handle.
 struct CopiedRemesh
 {
@@ -163,7 +157,7 @@ bool remesh(const vt_result *r, unsigned level, CopiedRemesh &c, QString &error)
 	ro.level = level;
 	vt_remesh *raw = nullptr;
 	const vt_status status = vt_remesh_new(r, &ro, &raw);
-	const std::unique_ptr<vt_remesh, RemeshDeleter> rm(raw);
+	const vtile::RemeshPtr rm(raw);
 	if (status != VT_OK) {
 		error = remeshFailure(status, level);
 		return false;

@@ -70,11 +70,18 @@ struct ResultDeleter {
 /// Owns a vt_result: take the handle from vt_tile into it at once.
 using ResultPtr = std::unique_ptr<vt_result, ResultDeleter>;
 
-/// Copies `count` elements out of `r` with one of the vt_result_* getters
-/// (vt_result_vertex_tiles, vt_result_retri_positions, ...); vtile::Error if
-/// the getter fails.
-template <class T, class Getter>
-std::vector<T> fetch(const vt_result* r, Getter getter, std::size_t count) {
+/// Frees a vt_remesh (vt_remesh_free).
+struct RemeshDeleter {
+    void operator()(vt_remesh* r) const noexcept { vt_remesh_free(r); }
+};
+/// Owns a vt_remesh: take the handle from vt_remesh_new into it at once.
+using RemeshPtr = std::unique_ptr<vt_remesh, RemeshDeleter>;
+
+/// Copies `count` elements out of a handle (vt_result or vt_remesh) with one
+/// of its copy-out getters (vt_result_vertex_tiles, vt_remesh_positions,
+/// ...); vtile::Error if the getter fails.
+template <class T, class Handle, class Getter>
+std::vector<T> fetch(const Handle* r, Getter getter, std::size_t count) {
     std::vector<T> out(count);
     check(getter(r, out.data(), out.size()));
     return out;

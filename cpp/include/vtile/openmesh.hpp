@@ -312,19 +312,6 @@ ResultPtr run(const Mesh& mesh, const Options& options, const std::vector<std::u
     return result;
 }
 
-/// Frees a vt_remesh (vt_remesh_free).
-struct RemeshDeleter {
-    void operator()(vt_remesh* r) const noexcept { vt_remesh_free(r); }
-};
-using RemeshPtr = std::unique_ptr<vt_remesh, RemeshDeleter>;
-
-// The remesh's copy-out getters have vt_result's shape with another handle.
-template <class T, class Getter>
-std::vector<T> fetch_remesh(const vt_remesh* r, Getter getter, std::size_t count) {
-    std::vector<T> out(count);
-    check(getter(r, out.data(), out.size()));
-    return out;
-}
 
 // Writes base points as property::base_face and property::base_uv on the
 // first points.size() vertices of `m`.
@@ -507,7 +494,7 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         ro.measure = options.remesh_measure ? 1u : 0u;
         vt_remesh* raw = nullptr;
         const vt_status status = vt_remesh_new(r, &ro, &raw);
-        const detail::RemeshPtr remesh(raw);
+        const RemeshPtr remesh(raw);
         check(status);
         if (!remesh) {
             throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
@@ -515,8 +502,8 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
         const vt_remesh* rm = remesh.get();
         const std::size_t rv = vt_remesh_vertex_count(rm), rt = vt_remesh_triangle_count(rm);
         detail::build_mesh(out.remesh,
-                           detail::fetch_remesh<double>(rm, vt_remesh_positions, 3 * rv),
-                           detail::fetch_remesh<std::uint32_t>(rm, vt_remesh_indices, 3 * rt),
+                           fetch<double>(rm, vt_remesh_positions, 3 * rv),
+                           fetch<std::uint32_t>(rm, vt_remesh_indices, 3 * rt),
                            "remesh");
         const std::size_t base_faces = out.base.n_faces();
         auto check_points = [base_faces](const std::vector<vt_base_point>& points,
@@ -531,11 +518,11 @@ Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
             }
         };
         const auto remesh_points =
-            detail::fetch_remesh<vt_base_point>(rm, vt_remesh_base_points, rv);
+            fetch<vt_base_point>(rm, vt_remesh_base_points, rv);
         check_points(remesh_points, "remesh");
         detail::set_base_points(out.remesh, remesh_points);
         input_base_points =
-            detail::fetch_remesh<vt_base_point>(rm, vt_remesh_input_base_points, nv);
+            fetch<vt_base_point>(rm, vt_remesh_input_base_points, nv);
         check_points(input_base_points, "input");
         check(vt_remesh_get_measures(rm, &out.remesh_measures));
     }
