@@ -8,6 +8,12 @@
 #   scripts/debian13-root.sh run ROOT CMD...    run CMD (a bash command line) in ROOT,
 #                                               in the repository's folder
 #   scripts/debian13-root.sh install ROOT PKG.. apt-get install more packages in ROOT
+#   scripts/debian13-root.sh umount ROOT        unmount whatever a killed run left
+#                                               mounted below ROOT (do this before
+#                                               removing ROOT or build/: the bind
+#                                               mounts lead into the repository and
+#                                               /tmp, and rm's --one-file-system does
+#                                               not stop at bind mounts of one disk)
 #
 # `run` mounts proc, dev, the host's /tmp (so that xvfb-run in the root and on
 # the host see each other's displays), the repository at its own path, and
@@ -29,7 +35,7 @@ SUITE=trixie
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 
 die() { echo "debian13-root.sh: $*" >&2; exit 1; }
-usage() { sed -n '2,19p' "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" >&2; exit 2; }
 
 [ $# -ge 2 ] || usage
 cmd=$1
@@ -177,6 +183,9 @@ case $cmd in
         [ -f "$root/.vtile-root" ] || die "no Debian 13 root in $root (run: $0 ensure $root)"
         mount_all
         in_root bash -c "cd $(printf '%q' "$repo") && $*"
+        ;;
+    umount)
+        unmount_below "$root"
         ;;
     install)
         [ -f "$root/.vtile-root" ] || die "no Debian 13 root in $root (run: $0 ensure $root)"
