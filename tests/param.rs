@@ -1,7 +1,7 @@
 //! The parametrization and the remesh on generated meshes: every result goes
 //! through the tiling verifier and the remesh checker (`param::check`).
 mod common;
-use common::{check as tile_checked, families, random_mesh, Rng};
+use common::{check as tile_checked, env_u64, families, random_mesh, random_options, Rng};
 use vtile::param::{self, RemeshError, RemeshOptions};
 use vtile::{Options, TriMesh};
 use vtile_shapes as shapes;
@@ -58,25 +58,12 @@ fn every_family_remeshes_at_levels_1_to_3() {
 #[test]
 fn random_meshes_and_seeds() {
     // VTILE_CASES=1000 for a longer run; VTILE_RNG to explore other cases.
-    let cases: u64 = std::env::var("VTILE_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(120);
-    let start: u64 = std::env::var("VTILE_RNG")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20261216);
+    let cases = env_u64("VTILE_CASES", 120);
+    let start = env_u64("VTILE_RNG", 20261216);
     let mut rng = Rng::new(start);
     for case in 0..cases {
         let (name, m) = random_mesh(&mut rng);
-        let opts = Options::default()
-            .with_seed(rng.next())
-            .with_target_tiles(if rng.below(2) == 0 {
-                0
-            } else {
-                rng.range(1, 40)
-            })
-            .with_cut_ratio([0.0, 0.1, 0.2][rng.below(3) as usize]);
+        let opts = random_options(&mut rng);
         let level = rng.range(1, 3);
         let smooth = rng.below(4) == 0;
         remesh_checked_with(&format!("case {case}: {name}"), &m, &opts, level, smooth);

@@ -1,6 +1,6 @@
 //! The tiler on generated meshes; every result goes through the verifier.
 mod common;
-use common::{check, families, random_mesh, same_output, Rng};
+use common::{check, env_u64, families, random_mesh, random_options, same_output, Rng};
 use vtile::{tile, Error, MeshError, Options, TileId, TriMesh, VertexId};
 use vtile_shapes as shapes;
 
@@ -17,25 +17,12 @@ fn every_family_verifies_with_and_without_condition_5() {
 #[test]
 fn random_meshes_seeds_targets_and_jitter() {
     // VTILE_CASES=5000 for a longer run; VTILE_RNG to explore other cases.
-    let cases: u64 = std::env::var("VTILE_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(300);
-    let start: u64 = std::env::var("VTILE_RNG")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20261212);
+    let cases = env_u64("VTILE_CASES", 300);
+    let start = env_u64("VTILE_RNG", 20261212);
     let mut rng = Rng::new(start);
     for case in 0..cases {
         let (name, m) = random_mesh(&mut rng);
-        let opts = Options::default()
-            .with_seed(rng.next())
-            .with_target_tiles(if rng.below(2) == 0 {
-                0
-            } else {
-                rng.range(1, 40)
-            })
-            .with_cut_ratio([0.0, 0.1, 0.2][rng.below(3) as usize]);
+        let opts = random_options(&mut rng);
         let t = check(&format!("case {case}: {name}"), &m, &opts);
         let referenced = (0..m.positions.len())
             .filter(|&v| t.vertex_tile[v].is_valid())

@@ -63,10 +63,7 @@ fn check(name: &str, mesh: &TriMesh, options: &Options) {
 
 #[test]
 fn every_vertex_is_in_the_tile_of_a_nearest_seed() {
-    let cases: usize = std::env::var("VTILE_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200);
+    let cases = common::env_u64("VTILE_CASES", 200);
     let mut rng = Rng::new(2024);
     for _ in 0..cases {
         let (name, m) = random_mesh(&mut rng);

@@ -516,10 +516,11 @@ fn write_outputs(
         tiles
             .iter()
             .map(|x| {
-                tile_color
-                    .get(x.idx())
-                    .copied()
-                    .unwrap_or(vtile::NO_TILE_COLOR)
+                if x.is_valid() {
+                    tile_color[x.idx()]
+                } else {
+                    vtile::NO_TILE_COLOR
+                }
             })
             .collect()
     };

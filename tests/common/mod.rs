@@ -220,3 +220,25 @@ pub fn shared_meshes() -> Option<PathBuf> {
         None
     }
 }
+
+/// The number in environment variable `name` (`VTILE_CASES` for longer
+/// random runs, `VTILE_RNG` for other cases), or `default`.
+pub fn env_u64(name: &str, default: u64) -> u64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+/// Random tiling options: a seed, no target or 1 to 40 tiles, cut ratio 0,
+/// 0.1 or 0.2.
+pub fn random_options(rng: &mut Rng) -> Options {
+    Options::default()
+        .with_seed(rng.next())
+        .with_target_tiles(if rng.below(2) == 0 {
+            0
+        } else {
+            rng.range(1, 40)
+        })
+        .with_cut_ratio([0.0, 0.1, 0.2][rng.below(3) as usize])
+}
