@@ -477,6 +477,25 @@ impl Connectivity {
     pub fn edge_faces(&self, e: EdgeId) -> [FaceId; 2] {
         self.edge_faces[e.idx()]
     }
+    /// The face across edge `e` from face `f` (`e` an edge of `f`); `None`
+    /// on a boundary edge.
+    #[inline]
+    pub fn face_across(&self, f: FaceId, e: EdgeId) -> Option<FaceId> {
+        let [a, b] = self.edge_faces[e.idx()];
+        debug_assert!(a == f || b == f, "edge {e} is not an edge of face {f}");
+        let other = if a == f { b } else { a };
+        other.is_valid().then_some(other)
+    }
+    /// Which corner of face `f` vertex `v` is: `face(f)[slot] == v`.
+    #[inline]
+    pub fn corner_slot(&self, f: FaceId, v: VertexId) -> Option<usize> {
+        self.triangles[f.idx()].iter().position(|&x| x == v.0)
+    }
+    /// Which edge of face `f` edge `e` is: `face_edges(f)[slot] == e`.
+    #[inline]
+    pub fn edge_slot(&self, f: FaceId, e: EdgeId) -> Option<usize> {
+        self.face_edges[f.idx()].iter().position(|&x| x == e)
+    }
     /// Whether `e` lies in one face only.
     #[inline]
     pub fn is_boundary_edge(&self, e: EdgeId) -> bool {

@@ -60,3 +60,11 @@ id_type!(
     /// A connected component of a mesh.
     ComponentId
 );
+id_type!(
+    /// A cut of a tiling: a maximal curve along which two tiles meet.
+    CutId
+);
+id_type!(
+    /// A boundary loop of a mesh.
+    LoopId
+);

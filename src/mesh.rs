@@ -3,6 +3,20 @@
 use crate::ids::{FaceId, VertexId};
 use glam::DVec3;
 
+/// Centroid of a triangle's corners: `(a + b + c) / 3`, in that order, so
+/// that every stage computes the bit-identical point.
+#[inline]
+pub(crate) fn centroid(a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    (a + b + c) / 3.0
+}
+
+/// Midpoint of an edge's endpoints: `(a + b) * 0.5`, the one formula of
+/// every stage.
+#[inline]
+pub(crate) fn midpoint(a: DVec3, b: DVec3) -> DVec3 {
+    (a + b) * 0.5
+}
+
 /// An indexed triangle mesh: positions and triangles as vertex-index triples.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriMesh {
@@ -53,6 +67,19 @@ impl TriMesh {
     #[inline]
     pub fn pos(&self, v: VertexId) -> DVec3 {
         self.positions[v.idx()]
+    }
+
+    /// Which corner of triangle `f` vertex `v` is: `tri(f)[slot] == v`.
+    #[inline]
+    pub fn corner_slot(&self, f: FaceId, v: VertexId) -> Option<usize> {
+        self.triangles[f.idx()].iter().position(|&x| x == v.0)
+    }
+
+    /// Centroid of triangle `f`.
+    #[inline]
+    pub fn face_centroid(&self, f: FaceId) -> DVec3 {
+        let [a, b, c] = self.tri(f);
+        centroid(self.pos(a), self.pos(b), self.pos(c))
     }
 
     /// Appends `other`, shifting its indices (several components in one mesh).
