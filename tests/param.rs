@@ -191,3 +191,196 @@ fn the_checker_rejects_broken_results() {
         "a vertex off the surface passed"
     );
 }
+
+// The parametrization and the remesh stay bit-identical through refactors:
+// `tests/data/remesh_fingerprints.txt` holds the fingerprints (a hash of
+// every output but the timings) the implementation gave before them.
+
+/// FNV-1a over 64-bit words.
+struct Fnv(u64);
+impl Fnv {
+    fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    fn eat(&mut self, x: u64) {
+        for b in x.to_le_bytes() {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    fn f(&mut self, x: f64) {
+        self.eat(x.to_bits());
+    }
+    fn base_points(&mut self, ps: &[param::BasePoint]) {
+        self.eat(ps.len() as u64);
+        for p in ps {
+            self.eat(p.face as u64);
+            self.f(p.u);
+            self.f(p.v);
+        }
+    }
+    fn mesh(&mut self, m: &TriMesh) {
+        self.eat(m.positions.len() as u64);
+        for p in &m.positions {
+            self.f(p.x);
+            self.f(p.y);
+            self.f(p.z);
+        }
+        self.eat(m.triangles.len() as u64);
+        for t in &m.triangles {
+            for &i in t {
+                self.eat(i as u64);
+            }
+        }
+    }
+}
+
+/// FNV-1a over every output of a remesh but the timings.
+fn remesh_fingerprint(r: &param::Remesh) -> u64 {
+    let mut h = Fnv::new();
+    h.eat(r.level as u64);
+    h.base_points(&r.vertex_base);
+    h.mesh(&r.refined);
+    h.base_points(&r.refined_vertex_base);
+    for &b in &r.refined_face_base {
+        h.eat(b as u64);
+    }
+    for f in &r.refined_face_source {
+        h.eat(f.0 as u64);
+    }
+    h.mesh(&r.mesh);
+    h.base_points(&r.mesh_vertex_base);
+    for f in &r.mesh_vertex_source {
+        h.eat(f.0 as u64);
+    }
+    let me = &r.measures;
+    for n in [
+        me.flipped,
+        me.uniform_fallbacks,
+        me.region_fallbacks,
+        me.location_misses,
+        me.samples_per_triangle,
+    ] {
+        h.eat(n as u64);
+    }
+    for x in [
+        me.max_remesh_to_input,
+        me.rms_remesh_to_input,
+        me.max_input_to_remesh,
+        me.rms_input_to_remesh,
+        me.hausdorff,
+        me.rms,
+        me.l2_stretch,
+        me.min_angle_below_10,
+    ] {
+        h.f(x);
+    }
+    h.0
+}
+
+/// The remesh fingerprint cases, each as a line `FP <hash> <name>`: every
+/// family at levels 1–3 (and 2 with the re-solve), and seeded random cases,
+/// measured; then the checker's report on broken results.
+fn remesh_fingerprint_lines() -> Vec<String> {
+    let mut out = Vec::new();
+    let mut line = |name: String, mesh: &TriMesh, opts: &Options, level: u32, smooth: bool| {
+        let t = tile_checked(&name, mesh, opts);
+        let o = RemeshOptions::default()
+            .with_level(level)
+            .with_smooth(smooth);
+        let r = param::remesh(mesh, &t, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let rep = param::check(mesh, &t, &r);
+        assert!(rep.is_ok(), "{name}: {rep}");
+        out.push(format!(
+            "FP {:#018x} {name} level {level} smooth {smooth}",
+            remesh_fingerprint(&r)
+        ));
+    };
+    for (name, m) in families() {
+        let opts = Options::default();
+        for level in 1..=3 {
+            line(name.to_string(), &m, &opts, level, false);
+        }
+        line(name.to_string(), &m, &opts, 2, true);
+    }
+    let mut rng = Rng::new(20261220);
+    for case in 0..20 {
+        let (name, m) = random_mesh(&mut rng);
+        let opts = random_options(&mut rng);
+        let level = rng.range(1, 3);
+        let smooth = rng.below(3) == 0;
+        let name = format!(
+            "case {case}: {name} seed {} tiles {} ratio {}",
+            opts.seed, opts.target_tiles, opts.cut_ratio
+        );
+        line(name, &m, &opts, level, smooth);
+    }
+    // The checker's messages, in order, on the broken results of
+    // `the_checker_rejects_broken_results`.
+    let m = shapes::torus(24, 12, 1.0, 0.4);
+    let t = vtile::tile(&m, &Options::default()).unwrap();
+    let r = param::remesh(&m, &t, &RemeshOptions::default().with_level(2)).unwrap();
+    let mut broken = Vec::new();
+    let mut bad = r.clone();
+    bad.refined_vertex_base[40].u += 0.3;
+    bad.vertex_base[40] = bad.refined_vertex_base[40];
+    broken.push(("moved parameter", bad));
+    let mut bad = r.clone();
+    let tri = bad.mesh.triangles[0];
+    bad.mesh.positions.push(bad.mesh.positions[tri[0] as usize]);
+    bad.mesh_vertex_base
+        .push(bad.mesh_vertex_base[tri[0] as usize]);
+    bad.mesh_vertex_source
+        .push(bad.mesh_vertex_source[tri[0] as usize]);
+    bad.mesh.triangles[0][0] = (bad.mesh.positions.len() - 1) as u32;
+    broken.push(("crack", bad));
+    let mut bad = r.clone();
+    let k = bad.mesh.positions.len() - 1;
+    bad.mesh.positions[k] += glam::DVec3::splat(0.01);
+    broken.push(("off the surface", bad));
+    let mut bad = r.clone();
+    bad.refined_face_base[7] = (bad.refined_face_base[7] + 1) % t.base.triangles.len() as u32;
+    broken.push(("wrong chart", bad));
+    let mut bad = r;
+    bad.refined.triangles[3].swap(0, 1);
+    bad.mesh_vertex_base[5].face = u32::MAX;
+    broken.push(("flipped triangle, no base point", bad));
+    for (what, bad) in broken {
+        let rep = param::check(&m, &t, &bad).to_string();
+        let mut h = Fnv::new();
+        for b in rep.bytes() {
+            h.eat(b as u64);
+        }
+        out.push(format!("FP {:#018x} checker: {what}", h.0));
+    }
+    out
+}
+
+/// The fingerprints the start of the refactor gave (VTILE_RECORD=1 prints
+/// the current ones instead of comparing).
+const REMESH_FINGERPRINTS: &str = include_str!("data/remesh_fingerprints.txt");
+
+#[test]
+fn remesh_fingerprints_are_unchanged() {
+    let lines = remesh_fingerprint_lines();
+    if std::env::var_os("VTILE_RECORD").is_some() {
+        for l in &lines {
+            println!("{l}");
+        }
+        return;
+    }
+    let want: Vec<&str> = REMESH_FINGERPRINTS.lines().collect();
+    assert_eq!(lines.len(), want.len(), "number of cases");
+    let changed: Vec<String> = lines
+        .iter()
+        .zip(&want)
+        .filter(|(a, b)| a != b)
+        .map(|(a, b)| format!("got {a}, want {b}"))
+        .collect();
+    assert!(
+        changed.is_empty(),
+        "{} changed: {}",
+        changed.len(),
+        changed.join("; ")
+    );
+}
