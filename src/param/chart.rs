@@ -107,7 +107,9 @@ impl Local {
         self.vtris.push(Vec::new());
         for (t, from, to) in [(t1, a, b), (t2, b, a)] {
             let tri = self.tris[t as usize];
-            let k = (0..3).find(|&k| tri[k] == from).unwrap_or(0);
+            let k = (0..3)
+                .find(|&k| tri[k] == from)
+                .expect("the triangle found on edge (from, to) has `from` as a corner");
             let o = tri[(k + 2) % 3];
             debug_assert_eq!(tri[(k + 1) % 3], to);
             let (src, fl) = (self.tsrc[t as usize], self.tflip[t as usize]);
@@ -185,6 +187,44 @@ fn internal(tile: TileId, what: &str) -> RemeshError {
     RemeshError::Internal(format!("tile {tile}: {what}"))
 }
 
+/// By arc length `num / den`, blended with a tenth of the index `i / k` so
+/// that it strictly increases even along zero-length segments.
+fn blend_fraction(num: f64, den: f64, i: f64, k: f64) -> f64 {
+    let t = if den > 0.0 { num / den } else { i / k };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        i / k
+    };
+    0.9 * t + 0.1 * (i / k)
+}
+
+/// Parameters of the `steps + 1` vertices of a half cut in base triangle
+/// `face`, from its triple point (the centroid) to `mid` (the base edge's
+/// midpoint); `dist(j)` is vertex j's arc length from the triple point, of
+/// `span` in all.
+fn half_cut(
+    face: u32,
+    mid: [f64; 3],
+    steps: usize,
+    span: f64,
+    dist: impl Fn(usize) -> f64,
+) -> Vec<Bp> {
+    (0..=steps)
+        .map(|j| {
+            let w = if j == 0 {
+                THIRD
+            } else if j == steps {
+                mid
+            } else {
+                let t = blend_fraction(dist(j), span, j as f64, steps as f64);
+                lerp3(THIRD, mid, t)
+            };
+            Bp { face, w }
+        })
+        .collect()
+}
+
 /// Parameters of a cut's vertices (given in walk order), computed in a
 /// canonical direction so that both tiles beside it get the same bits.
 /// `ends`: the base triangles of the triple points at the two ends (`None`
@@ -197,119 +237,60 @@ fn cut_params(
     b: TileId,
     ends: [Option<u32>; 2],
 ) -> Result<(Vec<Bp>, usize), RemeshError> {
-    let n = verts.len();
-    let last = n - 1;
+    let last = verts.len() - 1;
     let rev = verts[0] > verts[last];
-    let cv: Vec<u32> = if rev {
-        verts.iter().rev().copied().collect()
+    let (cv, ce) = if rev {
+        (verts.iter().rev().copied().collect(), [ends[1], ends[0]])
     } else {
-        verts.to_vec()
+        (verts.to_vec(), ends)
     };
-    let ce = if rev { [ends[1], ends[0]] } else { ends };
-    let p = &g.retri.positions;
-    let mut cum = vec![0.0f64; n];
-    for i in 1..n {
-        cum[i] = cum[i - 1] + (p[cv[i] as usize] - p[cv[i - 1] as usize]).length();
-    }
+    let cum = arc_lengths(&g.retri.positions, &cv);
     let total = cum[last];
-    // By arc length, blended with a tenth of the index so that it strictly
-    // increases even along zero-length segments.
-    let frac = |num: f64, den: f64, i: f64, k: f64| -> f64 {
-        let t = if den > 0.0 { num / den } else { i / k };
-        let t = if t.is_finite() {
-            t.clamp(0.0, 1.0)
-        } else {
-            i / k
-        };
-        0.9 * t + 0.1 * (i / k)
-    };
     let bad = || internal(a, &format!("cut with tile {b} has a broken end"));
-    let mut out = vec![Bp::NONE; n];
-    let k;
-    match ce {
+    let mid = |f: u32| mid_w(g.base, f, a, b).ok_or_else(bad);
+    let (mut out, k) = match ce {
         [Some(t0), Some(t1)] => {
-            if n < 3 {
+            if verts.len() < 3 {
                 return Err(internal(
                     a,
                     &format!("cut with tile {b} has no middle vertex"),
                 ));
             }
-            k = (1..last)
+            let k = (1..last)
                 .find(|&i| cum[i] >= 0.5 * total)
                 .unwrap_or(last - 1);
-            let (m0, m1) = (
-                mid_w(g.base, t0, a, b).ok_or_else(bad)?,
-                mid_w(g.base, t1, a, b).ok_or_else(bad)?,
-            );
-            for i in 0..n {
-                out[i] = if i == 0 {
-                    Bp { face: t0, w: THIRD }
-                } else if i == last {
-                    Bp { face: t1, w: THIRD }
-                } else if i == k {
-                    Bp { face: t0, w: m0 }
-                } else if i < k {
-                    let t = frac(cum[i], cum[k], i as f64, k as f64);
-                    Bp {
-                        face: t0,
-                        w: lerp3(THIRD, m0, t),
-                    }
-                } else {
-                    let t = frac(
-                        total - cum[i],
-                        total - cum[k],
-                        (last - i) as f64,
-                        (last - k) as f64,
-                    );
-                    Bp {
-                        face: t1,
-                        w: lerp3(THIRD, m1, t),
-                    }
-                };
-            }
+            let (m0, m1) = (mid(t0)?, mid(t1)?);
+            let mut out = half_cut(t0, m0, k, cum[k], |j| cum[j]);
+            let mut back = half_cut(t1, m1, last - k, total - cum[k], |j| total - cum[last - j]);
+            back.pop(); // the middle, set by the first half
+            back.reverse();
+            out.extend(back);
+            (out, k)
         }
-        [Some(t0), None] => {
-            k = last;
-            let m0 = mid_w(g.base, t0, a, b).ok_or_else(bad)?;
-            for i in 0..n {
-                out[i] = if i == 0 {
-                    Bp { face: t0, w: THIRD }
-                } else if i == last {
-                    Bp { face: t0, w: m0 }
-                } else {
-                    let t = frac(cum[i], total, i as f64, last as f64);
-                    Bp {
-                        face: t0,
-                        w: lerp3(THIRD, m0, t),
-                    }
-                };
-            }
-        }
+        [Some(t0), None] => (half_cut(t0, mid(t0)?, last, total, |j| cum[j]), last),
         [None, Some(t1)] => {
-            k = 0;
-            let m1 = mid_w(g.base, t1, a, b).ok_or_else(bad)?;
-            for i in 0..n {
-                out[i] = if i == 0 {
-                    Bp { face: t1, w: m1 }
-                } else if i == last {
-                    Bp { face: t1, w: THIRD }
-                } else {
-                    let t = frac(total - cum[i], total, (last - i) as f64, last as f64);
-                    Bp {
-                        face: t1,
-                        w: lerp3(THIRD, m1, t),
-                    }
-                };
-            }
+            let mut out = half_cut(t1, mid(t1)?, last, total, |j| total - cum[last - j]);
+            out.reverse();
+            (out, 0)
         }
         [None, None] => return Err(bad()),
-    }
+    };
     if rev {
         out.reverse();
         Ok((out, last - k))
     } else {
         Ok((out, k))
     }
+}
+
+/// Cumulative arc length along the vertices `path` (0 at the first).
+fn arc_lengths(positions: &[DVec3], path: &[u32]) -> Vec<f64> {
+    let mut cum = vec![0.0f64; path.len()];
+    for i in 1..path.len() {
+        cum[i] =
+            cum[i - 1] + (positions[path[i] as usize] - positions[path[i - 1] as usize]).length();
+    }
+    cum
 }
 
 /// Builds tile `a`'s chart from its retriangulated triangles `faces` and
@@ -321,7 +302,44 @@ pub(crate) fn build_tile(
     out: &mut Refined,
     scratch: &mut [u32],
 ) -> Result<(), RemeshError> {
-    // 1. The local mesh.
+    let (raw, mut l, s) = gather_faces(g, a, faces, scratch)?;
+    let flips = orientation_flips(a, &raw)?;
+    add_oriented(g, a, faces, &raw, &flips, &mut l)?;
+    let border = border_loop(g, a, &l, s)?;
+    let bp = border_params(g, a, &border)?;
+    split_side_edges(&mut l, &border.lp, &bp.corners)?;
+    let (p2, on_border) = place_border(g, a, &border, &bp, l.p3.len())?;
+    l.p2 = solve_interior(a, &l, p2, &on_border, out)?;
+    let mut sectors = fan_sectors(g, a, &border, &bp, s)?;
+    let mut spokes = Vec::new();
+    if border.boundary_tile {
+        boundary_fans(g, a, &border, &bp, s, &mut sectors, &mut spokes)?;
+    }
+    seed_spokes(a, &border, &bp, s, &sectors, &mut spokes)?;
+    let spoke_of = insert_spokes(a, &mut l, &spokes)?;
+    let tri_sector = triangle_sectors(&l, &sectors);
+    let chart = Chart {
+        border: &border,
+        seed: s,
+        sectors: &sectors,
+        tri_sector: &tri_sector,
+        spokes: &spokes,
+        spoke_of: &spoke_of,
+    };
+    let vparam = vertex_params(g, a, &l, &bp, &chart)?;
+    emit(g, a, &l, &vparam, &chart, out)
+}
+
+/// The local mesh of the tile's triangles (unoriented yet: `raw`, in the
+/// order of `faces`) and the seed's local index. `scratch` maps
+/// retriangulated vertices to local ones and is all `u32::MAX` again on
+/// return.
+fn gather_faces(
+    g: &Global,
+    a: TileId,
+    faces: &[u32],
+    scratch: &mut [u32],
+) -> Result<(Vec<[u32; 3]>, Local, u32), RemeshError> {
     let mut l = Local {
         glob: Vec::new(),
         p3: Vec::new(),
@@ -355,10 +373,14 @@ pub(crate) fn build_tile(
     if seed_local == u32::MAX {
         return Err(internal(a, "its seed is not in the tile"));
     }
-    let s = seed_local;
+    Ok((raw, l, seed_local))
+}
 
-    // 2. Orient the disk consistently (it is orientable even when the surface is not).
+/// Which triangles of `raw` to flip so that the disk is oriented
+/// consistently (it is orientable even when the surface is not).
+fn orientation_flips(a: TileId, raw: &[[u32; 3]]) -> Result<Vec<bool>, RemeshError> {
     let nt = raw.len();
+    // The (one or two) triangles on each undirected edge.
     let mut und: HashMap<(u32, u32), [u32; 2]> = HashMap::with_capacity(2 * nt);
     for (i, t) in raw.iter().enumerate() {
         for k in 0..3 {
@@ -402,9 +424,20 @@ pub(crate) fn build_tile(
             }
         }
     }
-    drop(und);
+    Ok(flip.into_iter().map(|f| f == 1).collect())
+}
+
+/// Adds the triangles of `raw` to `l`, flipped where `flips` says.
+fn add_oriented(
+    g: &Global,
+    a: TileId,
+    faces: &[u32],
+    raw: &[[u32; 3]],
+    flips: &[bool],
+    l: &mut Local,
+) -> Result<(), RemeshError> {
     for (i, t) in raw.iter().enumerate() {
-        let fl = flip[i] == 1;
+        let fl = flips[i];
         let tt = if fl { [t[0], t[2], t[1]] } else { *t };
         if l.emap.contains_key(&(tt[0], tt[1]))
             || l.emap.contains_key(&(tt[1], tt[2]))
@@ -414,8 +447,87 @@ pub(crate) fn build_tile(
         }
         l.add_tri(tt, g.rsrc[faces[i] as usize], fl);
     }
+    Ok(())
+}
 
-    // 3. The border loop.
+/// A maximal run of border edges with one label: the edges from loop index
+/// `start` to `end` (`end` may be n, the loop's start again).
+#[derive(Clone, Copy)]
+struct Run {
+    start: usize,
+    end: usize,
+    lab: Lab,
+}
+
+/// A tile's border loop.
+struct Border {
+    /// Local vertices in loop order, from the seed (boundary tile) or from a
+    /// triple point.
+    lp: Vec<u32>,
+    /// Their retriangulated vertices.
+    lglob: Vec<u32>,
+    /// The runs of equal labels, in loop order.
+    runs: Vec<Run>,
+    /// Whether the tile meets the mesh boundary.
+    boundary_tile: bool,
+}
+
+impl Border {
+    fn len(&self) -> usize {
+        self.lp.len()
+    }
+    /// Position of loop vertex `i` (mod n).
+    fn pos(&self, g: &Global, i: usize) -> DVec3 {
+        g.retri.positions[self.lglob[i % self.len()] as usize]
+    }
+    /// The base triangle whose triple point loop vertex `i` (mod n) is.
+    fn triple_at(&self, g: &Global, i: usize) -> Option<u32> {
+        let f = g.triple_face[self.lglob[i % self.len()] as usize];
+        (f != u32::MAX).then_some(f)
+    }
+    fn first_run(&self) -> Run {
+        self.runs[0]
+    }
+    fn last_run(&self) -> Run {
+        self.runs[self.runs.len() - 1]
+    }
+}
+
+/// The tile's border loop, its edges' labels in runs, checked to be what a
+/// tile's border must be.
+fn border_loop(g: &Global, a: TileId, l: &Local, s: u32) -> Result<Border, RemeshError> {
+    let mut lp = border_cycle(a, l)?;
+    let mut lab = edge_labels(g, a, l, &lp)?;
+    // Rotate: start at the seed for a boundary tile, at a triple point otherwise.
+    let n = lp.len();
+    let boundary_tile = lab.contains(&Lab::Boundary);
+    let r0 = if boundary_tile {
+        lp.iter()
+            .position(|&x| x == s)
+            .ok_or_else(|| internal(a, "it meets the mesh boundary but its seed is not there"))?
+    } else {
+        if lp.contains(&s) {
+            return Err(internal(a, "its seed is on a cut"));
+        }
+        (0..n)
+            .find(|&i| lab[(i + n - 1) % n] != lab[i])
+            .ok_or_else(|| internal(a, "it has one neighbour only"))?
+    };
+    lp.rotate_left(r0);
+    lab.rotate_left(r0);
+    let runs = label_runs(&lab);
+    check_runs(a, &runs, boundary_tile)?;
+    let lglob = lp.iter().map(|&v| l.glob[v as usize]).collect();
+    Ok(Border {
+        lp,
+        lglob,
+        runs,
+        boundary_tile,
+    })
+}
+
+/// The border's local vertices in loop order, from the smallest.
+fn border_cycle(a: TileId, l: &Local) -> Result<Vec<u32>, RemeshError> {
     let mut next: HashMap<u32, u32> = HashMap::new();
     for t in &l.tris {
         for k in 0..3 {
@@ -444,7 +556,12 @@ pub(crate) fn build_tile(
     if lp.len() != next.len() {
         return Err(internal(a, "its border has several loops (not a disk)"));
     }
-    drop(next);
+    Ok(lp)
+}
+
+/// The label of every border edge (lp[i], lp[i + 1]): the mesh boundary or
+/// the tile across it.
+fn edge_labels(g: &Global, a: TileId, l: &Local, lp: &[u32]) -> Result<Vec<Lab>, RemeshError> {
     let n = lp.len();
     let label = |x: u32, y: u32| -> Result<Lab, RemeshError> {
         let (gx, gy) = (VertexId(l.glob[x as usize]), VertexId(l.glob[y as usize]));
@@ -462,44 +579,38 @@ pub(crate) fn build_tile(
         }
         Ok(Lab::Nbr(if t1 == a { t2 } else { t1 }))
     };
-    let mut lab0 = Vec::with_capacity(n);
-    for i in 0..n {
-        lab0.push(label(lp[i], lp[(i + 1) % n])?);
-    }
-    // Rotate: start at the seed for a boundary tile, at a triple point otherwise.
-    let boundary_tile = lab0.contains(&Lab::Boundary);
-    let r0 = if boundary_tile {
-        lp.iter()
-            .position(|&x| x == s)
-            .ok_or_else(|| internal(a, "it meets the mesh boundary but its seed is not there"))?
-    } else {
-        if lp.contains(&s) {
-            return Err(internal(a, "its seed is on a cut"));
-        }
-        (0..n)
-            .find(|&i| lab0[(i + n - 1) % n] != lab0[i])
-            .ok_or_else(|| internal(a, "it has one neighbour only"))?
-    };
-    lp.rotate_left(r0);
-    lab0.rotate_left(r0);
-    let lab = lab0;
-    // Runs of equal labels.
-    let mut runs: Vec<(usize, usize, Lab)> = Vec::new(); // [start, end] vertex indices (end may be n = 0)
+    (0..n).map(|i| label(lp[i], lp[(i + 1) % n])).collect()
+}
+
+/// The runs of equal labels of `lab`, in order.
+fn label_runs(lab: &[Lab]) -> Vec<Run> {
+    let n = lab.len();
+    let mut runs = Vec::new();
     let mut i = 0;
     while i < n {
         let mut j = i + 1;
         while j < n && lab[j] == lab[i] {
             j += 1;
         }
-        runs.push((i, j, lab[i]));
+        runs.push(Run {
+            start: i,
+            end: j,
+            lab: lab[i],
+        });
         i = j;
     }
+    runs
+}
+
+/// A tile's border: three cuts or more, each neighbour once, and for a tile
+/// on the mesh boundary one boundary arc through the seed (split at it into
+/// the first and the last run).
+fn check_runs(a: TileId, runs: &[Run], boundary_tile: bool) -> Result<(), RemeshError> {
     if boundary_tile {
-        // The boundary arc is split at the seed: first and last runs.
-        let nb = runs.iter().filter(|r| r.2 == Lab::Boundary).count();
+        let nb = runs.iter().filter(|r| r.lab == Lab::Boundary).count();
         let ok = runs.len() >= 4
-            && runs[0].2 == Lab::Boundary
-            && runs[runs.len() - 1].2 == Lab::Boundary
+            && runs[0].lab == Lab::Boundary
+            && runs[runs.len() - 1].lab == Lab::Boundary
             && nb == 2;
         if !ok {
             return Err(internal(
@@ -511,36 +622,75 @@ pub(crate) fn build_tile(
         return Err(internal(a, "fewer than three cuts"));
     }
     for w in runs.windows(2) {
-        if w[0].2 == w[1].2 {
+        if w[0].lab == w[1].lab {
             return Err(internal(a, "two cuts with the same neighbour"));
         }
     }
-    if !boundary_tile && runs[0].2 == runs[runs.len() - 1].2 {
+    if !boundary_tile && runs[0].lab == runs[runs.len() - 1].lab {
         return Err(internal(a, "two cuts with the same neighbour"));
     }
+    Ok(())
+}
 
-    // 4. Corners and the parameters of border vertices.
-    let mut bparam: Vec<Bp> = vec![Bp::NONE; n]; // per loop index
+/// The border vertices' places on the base mesh and the polygon's corners.
+struct BorderParams {
+    /// Per loop index.
+    bparam: Vec<Bp>,
+    /// Loop indices of the corners, in loop order.
+    corners: Vec<usize>,
+}
+
+/// Parameters of the border vertices: every cut by [`cut_params`], the
+/// boundary arcs of a boundary tile by arc length; and the corners.
+fn border_params(g: &Global, a: TileId, border: &Border) -> Result<BorderParams, RemeshError> {
+    let n = border.len();
+    let mut bparam = vec![Bp::NONE; n];
     let mut is_corner = vec![false; n];
-    // Corner list in loop order: (loop index, image in base: Bp).
-    let mut corners: Vec<usize> = Vec::new();
-    let lglob: Vec<u32> = lp.iter().map(|&v| l.glob[v as usize]).collect();
-    let triple_at = |i: usize| -> Option<u32> {
-        let f = g.triple_face[lglob[i % n] as usize];
-        (f != u32::MAX).then_some(f)
-    };
-    for (ri, &(st, en, lb)) in runs.iter().enumerate() {
-        let Lab::Nbr(b) = lb else { continue };
-        let verts: Vec<u32> = (st..=en).map(|i| lglob[i % n]).collect();
-        let end_kind =
-            |idx: usize, nb: Option<&(usize, usize, Lab)>| -> Result<Option<u32>, RemeshError> {
-                match nb.map(|r| r.2) {
-                    Some(Lab::Boundary) => Ok(None),
-                    _ => triple_at(idx).map(Some).ok_or_else(|| {
-                        internal(a, &format!("the cut with tile {b} ends at no triple point"))
-                    }),
-                }
-            };
+    cut_side_params(g, a, border, &mut bparam, &mut is_corner)?;
+    if border.boundary_tile {
+        is_corner[0] = true;
+        boundary_arc_params(g, a, border, &mut bparam)?;
+    }
+    let mut corners = Vec::new();
+    for i in 0..n {
+        if is_corner[i] {
+            corners.push(i);
+        }
+        if bparam[i].face == u32::MAX {
+            return Err(internal(a, "a border vertex without parameter"));
+        }
+    }
+    Ok(BorderParams { bparam, corners })
+}
+
+/// Parameters of every cut's vertices; its ends and middle are corners.
+fn cut_side_params(
+    g: &Global,
+    a: TileId,
+    border: &Border,
+    bparam: &mut [Bp],
+    is_corner: &mut [bool],
+) -> Result<(), RemeshError> {
+    let (n, runs) = (border.len(), &border.runs);
+    for (
+        ri,
+        &Run {
+            start: st,
+            end: en,
+            lab,
+        },
+    ) in runs.iter().enumerate()
+    {
+        let Lab::Nbr(b) = lab else { continue };
+        let verts: Vec<u32> = (st..=en).map(|i| border.lglob[i % n]).collect();
+        let end_kind = |idx: usize, nb: Option<&Run>| -> Result<Option<u32>, RemeshError> {
+            match nb.map(|r| r.lab) {
+                Some(Lab::Boundary) => Ok(None),
+                _ => border.triple_at(g, idx).map(Some).ok_or_else(|| {
+                    internal(a, &format!("the cut with tile {b} ends at no triple point"))
+                }),
+            }
+        };
         let prev = if ri == 0 {
             runs.last()
         } else {
@@ -569,92 +719,94 @@ pub(crate) fn build_tile(
         is_corner[(st + k) % n] = true;
         is_corner[en % n] = true;
     }
-    let ploop = &g.retri.positions;
-    let gp = |i: usize| ploop[lglob[i % n] as usize];
-    if boundary_tile {
-        is_corner[0] = true;
-        let seed_w = |f: u32| corner_w(g.base, f, a);
-        // Arc from the seed to q1 (first run) and from q_k to the seed (last run).
-        let (r_first, r_last) = (runs[0], runs[runs.len() - 1]);
-        let (Lab::Nbr(b1), Lab::Nbr(bk)) = (runs[1].2, runs[runs.len() - 2].2) else {
-            return Err(internal(a, "a boundary arc next to a boundary arc"));
-        };
-        let f1 = bparam[r_first.1].face; // q1, on the first cut
-        let fk = bparam[r_last.0].face; // q_k
-        for (st, en, b, f, from_seed) in [
-            (r_first.0, r_first.1, b1, f1, true),
-            (r_last.0, r_last.1, bk, fk, false),
-        ] {
-            let mut cum = vec![0.0; en - st + 1];
-            for j in 1..cum.len() {
-                cum[j] = cum[j - 1] + (gp(st + j) - gp(st + j - 1)).length();
-            }
-            let total = *cum.last().unwrap_or(&0.0);
-            let wa = seed_w(f).ok_or_else(|| internal(a, "boundary arc face"))?;
-            let m = mid_w(g.base, f, a, b).ok_or_else(|| internal(a, "boundary arc face"))?;
-            for j in 0..cum.len() {
-                let idx = (st + j) % n;
-                let len = (cum.len() - 1) as f64;
-                let mut t = if total > 0.0 {
-                    cum[j] / total
-                } else {
-                    j as f64 / len
-                };
-                if !from_seed {
-                    t = 1.0 - t;
-                }
-                // The arc's end on the cut (q), already set by the cut.
-                let at_q = if from_seed {
-                    j == cum.len() - 1
-                } else {
-                    j == 0
-                };
-                let w = if idx == 0 {
-                    wa
-                } else if at_q {
-                    m
-                } else {
-                    lerp3(wa, m, t)
-                };
-                if idx != 0 && bparam[idx].face != u32::MAX && !at_q {
-                    return Err(internal(a, "boundary arc overlaps a cut"));
-                }
-                if idx == 0 || bparam[idx].face == u32::MAX {
-                    bparam[idx] = Bp { face: f, w };
-                }
-            }
-        }
-    }
-    for i in 0..n {
-        if is_corner[i] {
-            corners.push(i);
-        }
-        if bparam[i].face == u32::MAX {
-            return Err(internal(a, "a border vertex without parameter"));
-        }
-    }
+    Ok(())
+}
 
-    // 5. Split interior edges joining two border vertices of one side.
-    let mut side_of = vec![(u32::MAX, u32::MAX); l.p3.len()];
-    {
-        let nc = corners.len();
-        for ci in 0..nc {
-            let (i0, i1) = (corners[ci], corners[(ci + 1) % nc]);
-            let i1e = if i1 <= i0 { i1 + n } else { i1 };
-            for i in i0..=i1e {
-                let v = lp[i % n] as usize;
-                let e = &mut side_of[v];
-                if e.0 == u32::MAX {
-                    e.0 = ci as u32;
-                } else if e.0 != ci as u32 {
-                    e.1 = ci as u32;
-                }
+/// Parameters of a boundary tile's two boundary arcs, from the seed to q1
+/// (the first run) and from q_k to the seed (the last run), by arc length
+/// onto the boundary base edges.
+fn boundary_arc_params(
+    g: &Global,
+    a: TileId,
+    border: &Border,
+    bparam: &mut [Bp],
+) -> Result<(), RemeshError> {
+    let (n, runs) = (border.len(), &border.runs);
+    let (r_first, r_last) = (border.first_run(), border.last_run());
+    let (Lab::Nbr(b1), Lab::Nbr(bk)) = (runs[1].lab, runs[runs.len() - 2].lab) else {
+        return Err(internal(a, "a boundary arc next to a boundary arc"));
+    };
+    let f1 = bparam[r_first.end].face; // q1, on the first cut
+    let fk = bparam[r_last.start].face; // q_k
+    for (st, en, b, f, from_seed) in [
+        (r_first.start, r_first.end, b1, f1, true),
+        (r_last.start, r_last.end, bk, fk, false),
+    ] {
+        let mut cum = vec![0.0; en - st + 1];
+        for j in 1..cum.len() {
+            cum[j] = cum[j - 1] + (border.pos(g, st + j) - border.pos(g, st + j - 1)).length();
+        }
+        let total = cum[cum.len() - 1];
+        let wa = corner_w(g.base, f, a).ok_or_else(|| internal(a, "boundary arc face"))?;
+        let m = mid_w(g.base, f, a, b).ok_or_else(|| internal(a, "boundary arc face"))?;
+        for j in 0..cum.len() {
+            let idx = (st + j) % n;
+            let len = (cum.len() - 1) as f64;
+            let mut t = if total > 0.0 {
+                cum[j] / total
+            } else {
+                j as f64 / len
+            };
+            if !from_seed {
+                t = 1.0 - t;
+            }
+            // The arc's end on the cut (q), already set by the cut.
+            let at_q = if from_seed {
+                j == cum.len() - 1
+            } else {
+                j == 0
+            };
+            let w = if idx == 0 {
+                wa
+            } else if at_q {
+                m
+            } else {
+                lerp3(wa, m, t)
+            };
+            if idx != 0 && bparam[idx].face != u32::MAX && !at_q {
+                return Err(internal(a, "boundary arc overlaps a cut"));
+            }
+            if idx == 0 || bparam[idx].face == u32::MAX {
+                bparam[idx] = Bp { face: f, w };
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Splits the interior edges joining two border vertices of one side (from
+/// a corner to the next), so that the convex-combination map is an
+/// embedding.
+fn split_side_edges(l: &mut Local, lp: &[u32], corners: &[usize]) -> Result<(), RemeshError> {
+    let n = lp.len();
+    // The sides (at most two: a corner is on two) each border vertex is on.
+    let mut side_of = vec![[u32::MAX; 2]; l.p3.len()];
+    let nc = corners.len();
+    for ci in 0..nc {
+        let (i0, i1) = (corners[ci], corners[(ci + 1) % nc]);
+        let i1e = if i1 <= i0 { i1 + n } else { i1 };
+        for i in i0..=i1e {
+            let e = &mut side_of[lp[i % n] as usize];
+            if e[0] == u32::MAX {
+                e[0] = ci as u32;
+            } else if e[0] != ci as u32 {
+                e[1] = ci as u32;
             }
         }
     }
     let shares = |x: u32, y: u32| {
-        let (a1, a2) = side_of[x as usize];
-        let (b1, b2) = side_of[y as usize];
+        let [a1, a2] = side_of[x as usize];
+        let [b1, b2] = side_of[y as usize];
         a1 != u32::MAX
             && b1 != u32::MAX
             && (a1 == b1 || a1 == b2 || (a2 != u32::MAX && (a2 == b1 || a2 == b2)))
@@ -671,18 +823,20 @@ pub(crate) fn build_tile(
     for (x, y) in to_split {
         l.split_edge(x, y, 0.5)?;
     }
+    Ok(())
+}
 
-    // 6. The convex polygon: corners on the unit circle, other border
-    //    vertices on the chords, by arc length (blended with the index so
-    //    that no two coincide).
+/// Fraction of the way round the border of every loop index 0..=n: 0.7 by
+/// arc length, 0.3 spread evenly over the corners (so that a long cut or
+/// arc does not squeeze the others).
+fn border_fractions(g: &Global, border: &Border, corners: &[usize]) -> Vec<f64> {
+    let n = border.len();
     let mut cum = vec![0.0; n + 1];
     for i in 1..=n {
-        cum[i] = cum[i - 1] + (gp(i) - gp(i - 1)).length();
+        cum[i] = cum[i - 1] + (border.pos(g, i) - border.pos(g, i - 1)).length();
     }
     let total = cum[n];
     let nc = corners.len();
-    // Fraction of the way round: 0.7 by arc length, 0.3 spread evenly over
-    // the corners (so that a long cut or arc does not squeeze the others).
     let mut even = vec![0.0; n + 1];
     for ci in 0..nc {
         let i0 = corners[ci];
@@ -691,59 +845,92 @@ pub(crate) fn build_tile(
             even[i] = (ci as f64 + (i - i0) as f64 / (i1 - i0) as f64) / nc as f64;
         }
     }
-    let frac = |i: usize| -> f64 {
-        let arc = if total > 0.0 {
-            cum[i] / total
-        } else {
-            i as f64 / n as f64
-        };
-        0.7 * arc + 0.3 * even[i]
+    (0..=n)
+        .map(|i| {
+            let arc = if total > 0.0 {
+                cum[i] / total
+            } else {
+                i as f64 / n as f64
+            };
+            0.7 * arc + 0.3 * even[i]
+        })
+        .collect()
+}
+
+/// The convex polygon: corners on the unit circle, other border vertices on
+/// the chords between them (mesh-boundary arcs of a boundary tile on the
+/// circle: strictly convex, no squeeze where an arc folds back on itself).
+/// Returns the images of the `nl` local vertices (the border's only) and
+/// which are on the border.
+fn place_border(
+    g: &Global,
+    a: TileId,
+    border: &Border,
+    bp: &BorderParams,
+    nl: usize,
+) -> Result<(Vec<DVec2>, Vec<bool>), RemeshError> {
+    let (n, corners, bparam) = (border.len(), &bp.corners, &bp.bparam);
+    let frac = border_fractions(g, border, corners);
+    let on_circle = |i: usize| {
+        border.boundary_tile && (i <= border.first_run().end || i >= border.last_run().start)
     };
-    // Mesh-boundary arcs of a boundary tile lie on the circle (strictly
-    // convex: no squeeze where an arc folds back on itself); cut halves on
-    // straight chords between corners.
-    let on_circle = |i: usize| boundary_tile && (i <= runs[0].1 || i >= runs[runs.len() - 1].0);
-    let nl = l.p3.len();
+    let nc = corners.len();
     let mut p2 = vec![DVec2::ZERO; nl];
     let mut on_border = vec![false; nl];
     for ci in 0..nc {
         let i0 = corners[ci];
         let i1 = if ci + 1 == nc { n } else { corners[ci + 1] };
-        let ang = |i: usize| std::f64::consts::TAU * frac(i);
+        let ang = |i: usize| std::f64::consts::TAU * frac[i];
         let (c0, c1) = (DVec2::from_angle(ang(i0)), DVec2::from_angle(ang(i1)));
-        // On a chord, a vertex goes where the sector's affine map sends its
-        // parameter: the same fraction of the way between the corners' images.
         let (b0, b1) = (bparam[i0 % n], bparam[i1 % n]);
         for i in i0..i1 {
-            p2[lp[i] as usize] = if on_circle(i) {
+            p2[border.lp[i] as usize] = if on_circle(i) {
                 DVec2::from_angle(ang(i))
             } else if i == i0 {
                 c0
             } else {
-                let w = bparam[i].w;
-                let f = bparam[i].face;
-                let (wa, wb) = (
-                    express(g.base, b0, f)
-                        .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
-                    express(g.base, b1, f)
-                        .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
-                );
-                let d = [wb[0] - wa[0], wb[1] - wa[1], wb[2] - wa[2]];
-                let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                let t =
-                    ((w[0] - wa[0]) * d[0] + (w[1] - wa[1]) * d[1] + (w[2] - wa[2]) * d[2]) / dd;
-                if !(t > 0.0 && t < 1.0) {
-                    return Err(internal(
-                        a,
-                        "a cut vertex not strictly between its side's corners",
-                    ));
-                }
-                c0.lerp(c1, t)
+                c0.lerp(c1, chord_fraction(g, a, b0, b1, bparam[i])?)
             };
-            on_border[lp[i] as usize] = true;
+            on_border[border.lp[i] as usize] = true;
         }
     }
-    // Interior: symmetrised mean-value weights, one sparse Cholesky solve.
+    Ok((p2, on_border))
+}
+
+/// Where on the chord between the images of corners `b0` and `b1` a side's
+/// vertex of parameter `p` goes: where the sector's affine map sends it, the
+/// same fraction of the way between the corners' parameters.
+fn chord_fraction(g: &Global, a: TileId, b0: Bp, b1: Bp, p: Bp) -> Result<f64, RemeshError> {
+    let (w, f) = (p.w, p.face);
+    let (wa, wb) = (
+        express(g.base, b0, f)
+            .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
+        express(g.base, b1, f)
+            .ok_or_else(|| internal(a, "a side's corner outside its base triangle"))?,
+    );
+    let d = [wb[0] - wa[0], wb[1] - wa[1], wb[2] - wa[2]];
+    let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let t = ((w[0] - wa[0]) * d[0] + (w[1] - wa[1]) * d[1] + (w[2] - wa[2]) * d[2]) / dd;
+    if !(t > 0.0 && t < 1.0) {
+        return Err(internal(
+            a,
+            "a cut vertex not strictly between its side's corners",
+        ));
+    }
+    Ok(t)
+}
+
+/// The images of all local vertices: the border's `p2`, the interior's from
+/// one sparse solve with symmetrised mean-value weights, or with uniform
+/// weights if that folds in rounding (counted in `out`).
+fn solve_interior(
+    a: TileId,
+    l: &Local,
+    mut p2: Vec<DVec2>,
+    on_border: &[bool],
+    out: &mut Refined,
+) -> Result<Vec<DVec2>, RemeshError> {
+    let nl = p2.len();
     let mut unknown = vec![u32::MAX; nl];
     let mut ni = 0u32;
     for v in 0..nl {
@@ -752,195 +939,312 @@ pub(crate) fn build_tile(
             ni += 1;
         }
     }
-    if ni > 0 {
-        let mut solved = false;
-        for uniform in [false, true] {
-            let x = solve_tutte(&l, &p2, &unknown, ni as usize, uniform)
-                .map_err(|e| internal(a, &e))?;
-            let mut q = p2.clone();
-            for v in 0..nl {
-                if unknown[v] != u32::MAX {
-                    q[v] = x[unknown[v] as usize];
-                }
-            }
-            let ok = l
-                .tris
-                .iter()
-                .all(|t| orient(q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]) > 0.0);
-            if ok || uniform {
-                p2 = q;
-                if uniform {
-                    out.uniform_fallbacks += 1;
-                }
-                solved = ok;
-                break;
+    if ni == 0 {
+        return Ok(p2);
+    }
+    for uniform in [false, true] {
+        let x = solve_tutte(l, &p2, &unknown, ni as usize, uniform).map_err(|e| internal(a, &e))?;
+        let mut q = p2.clone();
+        for v in 0..nl {
+            if unknown[v] != u32::MAX {
+                q[v] = x[unknown[v] as usize];
             }
         }
-        let _ = solved;
+        let ok = l
+            .tris
+            .iter()
+            .all(|t| orient(q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]) > 0.0);
+        if ok || uniform {
+            p2 = q;
+            if uniform {
+                out.uniform_fallbacks += 1;
+            }
+            break;
+        }
     }
-    l.p2 = p2;
+    Ok(p2)
+}
 
-    // 7. Spokes and sectors. Sector = (apex, x, y) with its base triangle
-    //    and the images of its corners there. Interior tile: the fan
-    //    (seed, corner i, corner i + 1). Boundary tile: that fan over the
-    //    corners between the first and last triple points, and a fan from
-    //    each of these two triple points over the boundary arc next to it.
-    struct Sector {
-        v: [u32; 3],
-        face: u32,
-        img: [[f64; 3]; 3],
-        sign: f64,
+/// A sector (apex, x, y) of the chart with its base triangle and the images
+/// of its corners there.
+struct Sector {
+    v: [u32; 3],
+    face: u32,
+    img: [[f64; 3]; 3],
+    /// Orientation of the image.
+    sign: f64,
+}
+
+/// The sector of local vertices `v`, at base points `bps`, in base triangle `face`.
+fn sector(
+    g: &Global,
+    a: TileId,
+    v: [u32; 3],
+    bps: [Bp; 3],
+    face: u32,
+) -> Result<Sector, RemeshError> {
+    let mut img = [[0.0; 3]; 3];
+    for k in 0..3 {
+        img[k] = express(g.base, bps[k], face)
+            .ok_or_else(|| internal(a, "a sector corner outside its base triangle"))?;
     }
-    let corner_v: Vec<u32> = corners.iter().map(|&i| lp[i]).collect();
-    let corner_bp: Vec<Bp> = corners.iter().map(|&i| bparam[i]).collect();
-    let face_of_corner = |ci: usize| triple_at(corners[ci]);
-    let mk = |v: [u32; 3], bps: [Bp; 3], face: u32| -> Result<Sector, RemeshError> {
-        let mut img = [[0.0; 3]; 3];
-        for k in 0..3 {
-            img[k] = express(g.base, bps[k], face)
-                .ok_or_else(|| internal(a, "a sector corner outside its base triangle"))?;
-        }
-        let [w0, w1, w2] = img;
-        let area = (w1[1] - w0[1]) * (w2[2] - w0[2]) - (w2[1] - w0[1]) * (w1[2] - w0[2]);
-        if !(area.abs() > 0.0) {
-            return Err(internal(a, "a sector with a flat image"));
-        }
-        Ok(Sector {
-            v,
-            face,
-            img,
-            sign: area.signum(),
-        })
-    };
-    let seed_bp = |f: u32| -> Result<Bp, RemeshError> {
-        Ok(Bp {
-            face: f,
-            w: corner_w(g.base, f, a).ok_or_else(|| internal(a, "seed face"))?,
-        })
-    };
-    let mut sectors: Vec<Sector> = Vec::new();
+    let [w0, w1, w2] = img;
+    let area = (w1[1] - w0[1]) * (w2[2] - w0[2]) - (w2[1] - w0[1]) * (w1[2] - w0[2]);
+    if !(area.abs() > 0.0) {
+        return Err(internal(a, "a sector with a flat image"));
+    }
+    Ok(Sector {
+        v,
+        face,
+        img,
+        sign: area.signum(),
+    })
+}
+
+/// The seed of tile `a` as a point of base triangle `f`.
+fn seed_bp(g: &Global, a: TileId, f: u32) -> Result<Bp, RemeshError> {
+    Ok(Bp {
+        face: f,
+        w: corner_w(g.base, f, a).ok_or_else(|| internal(a, "seed face"))?,
+    })
+}
+
+/// The fan of sectors (seed, corner i, corner i + 1), each with exactly one
+/// triple point: all of them for an interior tile, those between the first
+/// and last triple points for a boundary tile.
+fn fan_sectors(
+    g: &Global,
+    a: TileId,
+    border: &Border,
+    bp: &BorderParams,
+    s: u32,
+) -> Result<Vec<Sector>, RemeshError> {
+    let corners = &bp.corners;
+    let nc = corners.len();
+    let boundary_tile = border.boundary_tile;
+    let mut sectors = Vec::new();
     let (c_lo, c_hi) = if boundary_tile { (2, nc - 2) } else { (0, nc) };
     for i in c_lo..c_hi {
         let j = if boundary_tile { i + 1 } else { (i + 1) % nc };
         if boundary_tile && j > nc - 2 {
             break;
         }
-        let f = match (face_of_corner(i), face_of_corner(j)) {
+        let f = match (
+            border.triple_at(g, corners[i]),
+            border.triple_at(g, corners[j]),
+        ) {
             (Some(f), None) | (None, Some(f)) => f,
             _ => return Err(internal(a, "a sector without exactly one triple point")),
         };
-        sectors.push(mk(
-            [s, corner_v[i], corner_v[j]],
-            [seed_bp(f)?, corner_bp[i], corner_bp[j]],
+        let (ci, cj) = (corners[i], corners[j]);
+        sectors.push(sector(
+            g,
+            a,
+            [s, border.lp[ci], border.lp[cj]],
+            [seed_bp(g, a, f)?, bp.bparam[ci], bp.bparam[cj]],
             f,
         )?);
     }
-    // (from, to, from image, to image, base triangle)
-    let mut spokes: Vec<(u32, u32, [f64; 3], [f64; 3], u32)> = Vec::new();
-    if boundary_tile {
-        for (pc, arc) in [
-            (2usize, (0..=runs[0].1).collect::<Vec<usize>>()),
-            (nc - 2, (runs[runs.len() - 1].0..=n).collect::<Vec<usize>>()),
-        ] {
-            let f = face_of_corner(pc)
-                .ok_or_else(|| internal(a, "no triple point next to the boundary"))?;
-            let pv = corner_v[pc];
-            let pw =
-                express(g.base, corner_bp[pc], f).ok_or_else(|| internal(a, "triple point"))?;
-            for w in arc.windows(2) {
-                let (x, y) = (lp[w[0] % n], lp[w[1] % n]);
-                sectors.push(mk(
-                    [pv, x, y],
-                    [corner_bp[pc], bparam[w[0] % n], bparam[w[1] % n]],
-                    f,
-                )?);
+    Ok(sectors)
+}
+
+/// A straight segment of the chart to insert, with its ends' images in its
+/// base triangle.
+#[derive(Clone, Copy)]
+struct Spoke {
+    from: u32,
+    to: u32,
+    from_img: [f64; 3],
+    to_img: [f64; 3],
+    face: u32,
+}
+
+/// A boundary tile's fans from the first and the last triple point over the
+/// boundary arc next to it, and their chords to the arc's vertices (the
+/// seed's is a seed spoke; q's is the cut itself).
+fn boundary_fans(
+    g: &Global,
+    a: TileId,
+    border: &Border,
+    bp: &BorderParams,
+    s: u32,
+    sectors: &mut Vec<Sector>,
+    spokes: &mut Vec<Spoke>,
+) -> Result<(), RemeshError> {
+    let (n, lp, bparam) = (border.len(), &border.lp, &bp.bparam);
+    let nc = bp.corners.len();
+    let (q1, qk) = (border.first_run().end, border.last_run().start);
+    for (pc, arc) in [
+        (2usize, (0..=q1).collect::<Vec<usize>>()),
+        (nc - 2, (qk..=n).collect::<Vec<usize>>()),
+    ] {
+        let c = bp.corners[pc];
+        let f = border
+            .triple_at(g, c)
+            .ok_or_else(|| internal(a, "no triple point next to the boundary"))?;
+        let pv = lp[c];
+        let pw = express(g.base, bparam[c], f).ok_or_else(|| internal(a, "triple point"))?;
+        for w in arc.windows(2) {
+            let (x, y) = (lp[w[0] % n], lp[w[1] % n]);
+            sectors.push(sector(
+                g,
+                a,
+                [pv, x, y],
+                [bparam[c], bparam[w[0] % n], bparam[w[1] % n]],
+                f,
+            )?);
+        }
+        for &i in &arc[..arc.len() - 1] {
+            let x = lp[i % n];
+            if x == s || i % n == q1 || i == qk {
+                continue;
             }
-            // Chords from the triple point to the arc's vertices (the seed's
-            // is a seed spoke below; q's is the cut itself).
-            for &i in &arc[..arc.len() - 1] {
-                let x = lp[i % n];
-                if x == s || i % n == runs[0].1 || i == runs[runs.len() - 1].0 {
-                    continue;
-                }
-                let xw =
-                    express(g.base, bparam[i % n], f).ok_or_else(|| internal(a, "arc vertex"))?;
-                spokes.push((pv, x, pw, xw, f));
-            }
+            let xw = express(g.base, bparam[i % n], f).ok_or_else(|| internal(a, "arc vertex"))?;
+            spokes.push(Spoke {
+                from: pv,
+                to: x,
+                from_img: pw,
+                to_img: xw,
+                face: f,
+            });
         }
     }
+    Ok(())
+}
+
+/// The spokes from the seed to every corner but itself (and, for a boundary
+/// tile, but the ends of the sides through it).
+fn seed_spokes(
+    a: TileId,
+    border: &Border,
+    bp: &BorderParams,
+    s: u32,
+    sectors: &[Sector],
+    spokes: &mut Vec<Spoke>,
+) -> Result<(), RemeshError> {
+    let nc = bp.corners.len();
     for ci in 0..nc {
-        let c = corner_v[ci];
-        if c == s || (boundary_tile && (ci == 1 || ci == nc - 1)) {
+        let c = border.lp[bp.corners[ci]];
+        if c == s || (border.boundary_tile && (ci == 1 || ci == nc - 1)) {
             continue; // the seed itself, or a side through it
         }
-        let k = sectors
+        let sc = sectors
             .iter()
-            .position(|sc| sc.v.contains(&s) && sc.v.contains(&c))
+            .find(|sc| sc.v.contains(&s) && sc.v.contains(&c))
             .ok_or_else(|| internal(a, "a corner in no sector"))?;
-        let sc = &sectors[k];
-        let at = |x: u32| sc.v.iter().position(|&y| y == x).unwrap_or(0);
-        spokes.push((s, c, sc.img[at(s)], sc.img[at(c)], sc.face));
+        let at = |x: u32| {
+            sc.v.iter()
+                .position(|&y| y == x)
+                .expect("the sector was chosen for holding s and c")
+        };
+        spokes.push(Spoke {
+            from: s,
+            to: c,
+            from_img: sc.img[at(s)],
+            to_img: sc.img[at(c)],
+            face: sc.face,
+        });
     }
-    // Spoke vertex: (spoke index, t along it).
-    let mut spoke_of: HashMap<u32, (usize, f64)> = HashMap::new();
-    for (k, sp) in spokes.iter().enumerate() {
-        insert_spoke(&mut l, sp.0, sp.1, k, &mut spoke_of).map_err(|e| internal(a, &e))?;
-    }
+    Ok(())
+}
 
-    // 8. Sectors of triangles, parameters of vertices.
-    let bary_in = |sc: &Sector, x: DVec2| -> [f64; 3] {
-        let [p0, p1, p2] = sc.v.map(|v| l.p2[v as usize]);
-        let d = orient(p0, p1, p2);
-        let l1 = orient(p0, x, p2) / d;
-        let l2 = orient(p0, p1, x) / d;
-        [1.0 - l1 - l2, l1, l2]
-    };
-    let sector_of_point = |x: DVec2| -> usize {
-        let mut best = (f64::NEG_INFINITY, 0usize);
-        for (k, sc) in sectors.iter().enumerate() {
-            let b = bary_in(sc, x);
-            let m = b[0].min(b[1]).min(b[2]);
-            if m > best.0 {
-                best = (m, k);
-                if m > 0.0 {
-                    break;
-                }
+/// Inserts every spoke into the planar triangulation; returns the spoke
+/// each new vertex is on and its place along it (0..1).
+fn insert_spokes(
+    a: TileId,
+    l: &mut Local,
+    spokes: &[Spoke],
+) -> Result<HashMap<u32, (usize, f64)>, RemeshError> {
+    let mut spoke_of = HashMap::new();
+    for (k, sp) in spokes.iter().enumerate() {
+        insert_spoke(l, sp.from, sp.to, k, &mut spoke_of).map_err(|e| internal(a, &e))?;
+    }
+    Ok(spoke_of)
+}
+
+/// Barycentric coordinates of `x` in the image of sector `sc`.
+fn bary_in(l: &Local, sc: &Sector, x: DVec2) -> [f64; 3] {
+    let [p0, p1, p2] = sc.v.map(|v| l.p2[v as usize]);
+    let d = orient(p0, p1, p2);
+    let l1 = orient(p0, x, p2) / d;
+    let l2 = orient(p0, p1, x) / d;
+    [1.0 - l1 - l2, l1, l2]
+}
+
+/// The sector holding `x` (the one it is least outside of).
+fn sector_of_point(l: &Local, sectors: &[Sector], x: DVec2) -> usize {
+    let mut best = (f64::NEG_INFINITY, 0usize);
+    for (k, sc) in sectors.iter().enumerate() {
+        let b = bary_in(l, sc, x);
+        let m = b[0].min(b[1]).min(b[2]);
+        if m > best.0 {
+            best = (m, k);
+            if m > 0.0 {
+                break;
             }
         }
-        best.1
-    };
-    let ntl = l.tris.len();
-    let mut tri_sector = vec![0usize; ntl];
-    for (ti, t) in l.tris.iter().enumerate() {
-        let cg = (l.p2[t[0] as usize] + l.p2[t[1] as usize] + l.p2[t[2] as usize]) / 3.0;
-        tri_sector[ti] = sector_of_point(cg);
     }
+    best.1
+}
+
+/// The sector of every local triangle (of its image's centroid).
+fn triangle_sectors(l: &Local, sectors: &[Sector]) -> Vec<usize> {
+    l.tris
+        .iter()
+        .map(|t| {
+            let cg = (l.p2[t[0] as usize] + l.p2[t[1] as usize] + l.p2[t[2] as usize]) / 3.0;
+            sector_of_point(l, sectors, cg)
+        })
+        .collect()
+}
+
+/// The chart after the spokes: what the vertex parameters and the output
+/// are read from.
+struct Chart<'c> {
+    border: &'c Border,
+    seed: u32,
+    sectors: &'c [Sector],
+    tri_sector: &'c [usize],
+    spokes: &'c [Spoke],
+    spoke_of: &'c HashMap<u32, (usize, f64)>,
+}
+
+/// The base point of every local vertex: border vertices from `bp`, the
+/// seed, spoke vertices along their spoke, the others by their sector's
+/// affine map.
+fn vertex_params(
+    g: &Global,
+    a: TileId,
+    l: &Local,
+    bp: &BorderParams,
+    c: &Chart,
+) -> Result<Vec<Bp>, RemeshError> {
     let nl = l.p3.len();
     let mut vparam = vec![Bp::NONE; nl];
-    for (i, &v) in lp.iter().enumerate() {
-        vparam[v as usize] = bparam[i];
+    for (i, &v) in c.border.lp.iter().enumerate() {
+        vparam[v as usize] = bp.bparam[i];
     }
     for v in 0..nl as u32 {
         if vparam[v as usize].face != u32::MAX {
             continue;
         }
-        if v == s {
-            vparam[v as usize] = seed_bp(sectors[0].face)?;
+        if v == c.seed {
+            vparam[v as usize] = seed_bp(g, a, c.sectors[0].face)?;
             continue;
         }
-        if let Some(&(k, t)) = spoke_of.get(&v) {
-            let sp = spokes[k];
+        if let Some(&(k, t)) = c.spoke_of.get(&v) {
+            let sp = c.spokes[k];
             vparam[v as usize] = Bp {
-                face: sp.4,
-                w: lerp3(sp.2, sp.3, t),
+                face: sp.face,
+                w: lerp3(sp.from_img, sp.to_img, t),
             };
             continue;
         }
         let Some(&t0) = l.vtris[v as usize].first() else {
             return Err(internal(a, "a vertex in no triangle"));
         };
-        let sc = &sectors[tri_sector[t0 as usize]];
-        let b = bary_in(sc, l.p2[v as usize]);
+        let sc = &c.sectors[c.tri_sector[t0 as usize]];
+        let b = bary_in(l, sc, l.p2[v as usize]);
         let w = [
             b[0] * sc.img[0][0] + b[1] * sc.img[1][0] + b[2] * sc.img[2][0],
             b[0] * sc.img[0][1] + b[1] * sc.img[1][1] + b[2] * sc.img[2][1],
@@ -948,8 +1252,20 @@ pub(crate) fn build_tile(
         ];
         vparam[v as usize] = Bp { face: sc.face, w };
     }
+    Ok(vparam)
+}
 
-    // 9. Output.
+/// Appends the tile's vertices (the new ones) and triangles, in the input's
+/// orientation, to `out`, counting flipped parameter triangles.
+fn emit(
+    g: &Global,
+    a: TileId,
+    l: &Local,
+    vparam: &[Bp],
+    c: &Chart,
+    out: &mut Refined,
+) -> Result<(), RemeshError> {
+    let nl = l.p3.len();
     let mut gid = vec![0u32; nl];
     for v in 0..nl {
         if l.glob[v] != u32::MAX {
@@ -961,32 +1277,30 @@ pub(crate) fn build_tile(
             out.vparam.push(vparam[v]);
         }
     }
-    for ti in 0..ntl {
-        let t = l.tris[ti];
-        let k = tri_sector[ti];
-        let f = sectors[k].face;
+    for (ti, &t) in l.tris.iter().enumerate() {
+        let k = c.tri_sector[ti];
+        let f = c.sectors[k].face;
         let mut uv = [[0.0; 3]; 3];
-        for c in 0..3 {
-            let v = t[c];
-            uv[c] = express(g.base, vparam[v as usize], f).ok_or_else(|| {
+        for (slot, &v) in uv.iter_mut().zip(&t) {
+            *slot = express(g.base, vparam[v as usize], f).ok_or_else(|| {
                 internal(
                     a,
                     &format!(
                         "corner {v} of a triangle in sector {k} (base triangle {f}) is at {:?} (spoke {:?}, border {}, seed {})",
                         vparam[v as usize],
-                        spoke_of.get(&v),
-                        lp.contains(&v),
-                        v == s
+                        c.spoke_of.get(&v),
+                        c.border.lp.contains(&v),
+                        v == c.seed
                     ),
                 )
             })?;
         }
         let ar = (uv[1][1] - uv[0][1]) * (uv[2][2] - uv[0][2])
             - (uv[2][1] - uv[0][1]) * (uv[1][2] - uv[0][2]);
-        if !(ar * sectors[k].sign > 0.0) {
+        if !(ar * c.sectors[k].sign > 0.0) {
             out.flipped += 1;
         }
-        let gt = [gid[t[0] as usize], gid[t[1] as usize], gid[t[2] as usize]];
+        let gt = t.map(|v| gid[v as usize]);
         out.triangles.push(if l.tflip[ti] {
             [gt[0], gt[2], gt[1]]
         } else {
@@ -1088,7 +1402,8 @@ fn solve_weighted(
 }
 
 /// Inserts the straight segment from `s` to the border corner `c` into the
-/// planar triangulation, splitting the edges it crosses.
+/// planar triangulation, splitting the edges it crosses; records the new
+/// vertices on it as spoke `ci` in `spoke_of`.
 fn insert_spoke(
     l: &mut Local,
     s: u32,
@@ -1112,51 +1427,7 @@ fn insert_spoke(
         if steps > limit {
             return Err("a spoke walk did not end".into());
         }
-        let pv = l.p2[v as usize];
-        let d = pc - pv;
-        // The triangle at v whose angle holds the direction to c.
-        let mut best: Option<(f64, u32, u32, f64, f64)> = None;
-        for &ti in &l.vtris[v as usize] {
-            let t = l.tris[ti as usize];
-            let k = (0..3).find(|&k| t[k] == v).unwrap_or(0);
-            let (x, y) = (t[(k + 1) % 3], t[(k + 2) % 3]);
-            let (px, py) = (l.p2[x as usize], l.p2[y as usize]);
-            let ox = (px - pv)
-                .normalize_or_zero()
-                .perp_dot(d.normalize_or_zero());
-            let oy = d
-                .normalize_or_zero()
-                .perp_dot((py - pv).normalize_or_zero());
-            let m = ox.min(oy);
-            if best.is_none_or(|b| m > b.0) {
-                best = Some((m, x, y, ox, oy));
-            }
-        }
-        let Some((_, x, y, ox, oy)) = best else {
-            return Err("a spoke reached a vertex in no triangle".into());
-        };
-        let (px, py) = (l.p2[x as usize], l.p2[y as usize]);
-        const EPS: f64 = 1e-10;
-        // Along an edge: go to its far end.
-        let along = |q: DVec2, o: f64| o.abs() <= EPS && (q - pv).dot(d) > 0.0;
-        let nxt = if x == c || (along(px, ox) && !along(py, oy)) {
-            x
-        } else if y == c || along(py, oy) {
-            y
-        } else {
-            // Cross edge (x, y): v + s (c - v) = x + lam (y - x).
-            let e = py - px;
-            let den = d.perp_dot(e);
-            let lam = (px - pv).perp_dot(d) / den;
-            let lam = if lam.is_finite() { lam } else { 0.5 };
-            if lam <= 1e-9 {
-                x
-            } else if lam >= 1.0 - 1e-9 {
-                y
-            } else {
-                l.split_edge(x, y, lam).map_err(|e| e.to_string())?
-            }
-        };
+        let nxt = spoke_step(l, v, c)?;
         let tn = tpar(l.p2[nxt as usize]);
         if nxt != c && !(tn > t_cur) {
             return Err("a spoke walk went backwards".into());
@@ -1170,6 +1441,177 @@ fn insert_spoke(
     Ok(())
 }
 
+/// The corner of a triangle at `v` whose angle holds a direction: its other
+/// corners `x`, `y` (in order) and the direction's signed sines to them.
+struct Wedge {
+    x: u32,
+    y: u32,
+    ox: f64,
+    oy: f64,
+}
+
+/// The triangle at `v` whose angle holds the direction `d` (the one it is
+/// least outside of).
+fn wedge_toward(l: &Local, v: u32, d: DVec2) -> Result<Wedge, String> {
+    let pv = l.p2[v as usize];
+    let mut best: Option<(f64, Wedge)> = None;
+    for &ti in &l.vtris[v as usize] {
+        let t = l.tris[ti as usize];
+        let k = (0..3)
+            .find(|&k| t[k] == v)
+            .expect("the triangles at a vertex have it as a corner");
+        let (x, y) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+        let (px, py) = (l.p2[x as usize], l.p2[y as usize]);
+        let ox = (px - pv)
+            .normalize_or_zero()
+            .perp_dot(d.normalize_or_zero());
+        let oy = d
+            .normalize_or_zero()
+            .perp_dot((py - pv).normalize_or_zero());
+        let m = ox.min(oy);
+        if best.as_ref().is_none_or(|b| m > b.0) {
+            best = Some((m, Wedge { x, y, ox, oy }));
+        }
+    }
+    best.map(|b| b.1)
+        .ok_or_else(|| "a spoke reached a vertex in no triangle".into())
+}
+
+/// One step of the walk from `v` towards `c`: the far end of the edge the
+/// segment runs along, or the vertex where it crosses the opposite edge
+/// (split there unless it is at an end).
+fn spoke_step(l: &mut Local, v: u32, c: u32) -> Result<u32, String> {
+    let pv = l.p2[v as usize];
+    let d = l.p2[c as usize] - pv;
+    let Wedge { x, y, ox, oy } = wedge_toward(l, v, d)?;
+    let (px, py) = (l.p2[x as usize], l.p2[y as usize]);
+    const EPS: f64 = 1e-10;
+    // Along an edge: go to its far end.
+    let along = |q: DVec2, o: f64| o.abs() <= EPS && (q - pv).dot(d) > 0.0;
+    if x == c || (along(px, ox) && !along(py, oy)) {
+        return Ok(x);
+    }
+    if y == c || along(py, oy) {
+        return Ok(y);
+    }
+    // Cross edge (x, y): v + s (c - v) = x + lam (y - x).
+    let e = py - px;
+    let den = d.perp_dot(e);
+    let lam = (px - pv).perp_dot(d) / den;
+    let lam = if lam.is_finite() { lam } else { 0.5 };
+    if lam <= 1e-9 {
+        Ok(x)
+    } else if lam >= 1.0 - 1e-9 {
+        Ok(y)
+    } else {
+        l.split_edge(x, y, lam).map_err(|e| e.to_string())
+    }
+}
+
+/// One base triangle's region: the refined triangles charted in it.
+struct Region {
+    /// Its refined vertices.
+    verts: Vec<u32>,
+    /// Its triangles over indices into `verts`.
+    tris: Vec<[u32; 3]>,
+    /// Per vertex of `verts`: on the region's border (kept).
+    fixed: Vec<bool>,
+}
+
+/// The region of the refined triangles `tris`; `slot` maps refined
+/// vertices to the region's and is all `u32::MAX` again on return.
+fn gather_region(r: &Refined, tris: &[u32], slot: &mut [u32]) -> Region {
+    let mut verts: Vec<u32> = Vec::new();
+    // Triangles on each edge: the region's border edges have one.
+    let mut edges: HashMap<(u32, u32), u32> = HashMap::new();
+    for &t in tris {
+        let tri = r.triangles[t as usize];
+        for k in 0..3 {
+            let v = tri[k];
+            if slot[v as usize] == u32::MAX {
+                slot[v as usize] = verts.len() as u32;
+                verts.push(v);
+            }
+            let w = tri[(k + 1) % 3];
+            *edges.entry((v.min(w), v.max(w))).or_default() += 1;
+        }
+    }
+    let mut fixed = vec![false; verts.len()];
+    for (&(a, b), &c) in &edges {
+        if c == 1 {
+            fixed[slot[a as usize] as usize] = true;
+            fixed[slot[b as usize] as usize] = true;
+        }
+    }
+    let local: Vec<[u32; 3]> = tris
+        .iter()
+        .map(|&t| r.triangles[t as usize].map(|v| slot[v as usize]))
+        .collect();
+    for &v in &verts {
+        slot[v as usize] = u32::MAX;
+    }
+    Region {
+        verts,
+        tris: local,
+        fixed,
+    }
+}
+
+/// Height of the equilateral base triangle of side 1.
+fn equilateral_height() -> f64 {
+    0.75f64.sqrt()
+}
+
+/// The region's vertices in base triangle `f`, realised equilateral.
+fn region_images(
+    base: &TriMesh,
+    r: &Refined,
+    f: u32,
+    region: &Region,
+) -> Result<Vec<DVec2>, RemeshError> {
+    let h = equilateral_height();
+    region
+        .verts
+        .iter()
+        .map(|&v| {
+            let w = express(base, r.vparam[v as usize], f).ok_or_else(|| {
+                RemeshError::Internal(format!("base triangle {f}: a vertex outside it"))
+            })?;
+            Ok(DVec2::new(w[1] + 0.5 * w[2], w[2] * h))
+        })
+        .collect()
+}
+
+/// The mean-value re-solve of the region's interior, or `None` if it failed
+/// or changed the orientation of a triangle (the sector maps are kept).
+fn solve_region(
+    r: &Refined,
+    region: &Region,
+    uv: &[DVec2],
+    unknown: &[u32],
+    ni: usize,
+) -> Option<Vec<DVec2>> {
+    let p3: Vec<DVec3> = region
+        .verts
+        .iter()
+        .map(|&v| r.positions[v as usize])
+        .collect();
+    let x = solve_weighted(&region.tris, &p3, uv, unknown, ni, false).ok()?;
+    let mut q = uv.to_vec();
+    for i in 0..q.len() {
+        if unknown[i] != u32::MAX {
+            q[i] = x[unknown[i] as usize];
+        }
+    }
+    // Same orientation as the sector maps gave, triangle by triangle.
+    let ok = region.tris.iter().all(|t| {
+        let a0 = orient(uv[t[0] as usize], uv[t[1] as usize], uv[t[2] as usize]);
+        let a1 = orient(q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]);
+        a0 * a1 > 0.0
+    });
+    ok.then_some(q)
+}
+
 /// Re-solves the interior of every base triangle's region (the refined
 /// triangles charted in it) with symmetrised mean-value weights onto the
 /// base triangle, realised equilateral: Eck's harmonic step with
@@ -1180,99 +1622,49 @@ fn insert_spoke(
 /// region whose solve folds in rounding keeps the sector maps; returns their
 /// number.
 pub(crate) fn smooth_regions(base: &TriMesh, r: &mut Refined) -> Result<usize, RemeshError> {
-    let nb = base.triangles.len();
-    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); nb];
+    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); base.triangles.len()];
     for (t, &f) in r.tri_base.iter().enumerate() {
         per_face[f as usize].push(t as u32);
     }
-    let h = 0.75f64.sqrt();
-    let to2 = |w: [f64; 3]| DVec2::new(w[1] + 0.5 * w[2], w[2] * h);
+    let h = equilateral_height();
     let mut fallbacks = 0;
     let mut slot = vec![u32::MAX; r.positions.len()];
     for (f, tris) in per_face.iter().enumerate() {
         let f = f as u32;
-        // Local vertices and the region's border edges.
-        let mut verts: Vec<u32> = Vec::new();
-        let mut edges: HashMap<(u32, u32), u32> = HashMap::new();
-        for &t in tris {
-            let tri = r.triangles[t as usize];
-            for k in 0..3 {
-                let v = tri[k];
-                if slot[v as usize] == u32::MAX {
-                    slot[v as usize] = verts.len() as u32;
-                    verts.push(v);
-                }
-                let w = tri[(k + 1) % 3];
-                *edges.entry((v.min(w), v.max(w))).or_default() += 1;
-            }
-        }
-        let nl = verts.len();
-        let mut fixed = vec![false; nl];
-        for (&(a, b), &c) in &edges {
-            if c == 1 {
-                fixed[slot[a as usize] as usize] = true;
-                fixed[slot[b as usize] as usize] = true;
-            }
-        }
-        let mut uv = vec![DVec2::ZERO; nl];
-        for (i, &v) in verts.iter().enumerate() {
-            let w = express(base, r.vparam[v as usize], f).ok_or_else(|| {
-                RemeshError::Internal(format!("base triangle {f}: a vertex outside it"))
-            })?;
-            uv[i] = to2(w);
-        }
-        let mut unknown = vec![u32::MAX; nl];
-        let mut ni = 0usize;
-        for i in 0..nl {
-            if !fixed[i] {
-                unknown[i] = ni as u32;
-                ni += 1;
-            }
-        }
-        let local: Vec<[u32; 3]> = tris
-            .iter()
-            .map(|&t| r.triangles[t as usize].map(|v| slot[v as usize]))
-            .collect();
-        for &v in &verts {
-            slot[v as usize] = u32::MAX;
-        }
+        let region = gather_region(r, tris, &mut slot);
+        let uv = region_images(base, r, f, &region)?;
+        let (unknown, ni) = number_unknowns(&region.fixed);
         if ni == 0 {
             continue;
         }
-        let p3: Vec<DVec3> = verts.iter().map(|&v| r.positions[v as usize]).collect();
-        let x = match solve_weighted(&local, &p3, &uv, &unknown, ni, false) {
-            Ok(x) => x,
-            Err(_) => {
-                fallbacks += 1;
-                continue;
-            }
-        };
-        let mut q = uv.clone();
-        for i in 0..nl {
-            if unknown[i] != u32::MAX {
-                q[i] = x[unknown[i] as usize];
-            }
-        }
-        // Same orientation as the sector maps gave, triangle by triangle.
-        let ok = local.iter().all(|t| {
-            let a0 = orient(uv[t[0] as usize], uv[t[1] as usize], uv[t[2] as usize]);
-            let a1 = orient(q[t[0] as usize], q[t[1] as usize], q[t[2] as usize]);
-            a0 * a1 > 0.0
-        });
-        if !ok {
+        let Some(q) = solve_region(r, &region, &uv, &unknown, ni) else {
             fallbacks += 1;
             continue;
-        }
-        for i in 0..nl {
+        };
+        for (i, &v) in region.verts.iter().enumerate() {
             if unknown[i] != u32::MAX {
-                let v = q[i].y / h;
-                let u = q[i].x - 0.5 * v;
-                r.vparam[verts[i] as usize] = Bp {
+                let bv = q[i].y / h;
+                let u = q[i].x - 0.5 * bv;
+                r.vparam[v as usize] = Bp {
                     face: f,
-                    w: [1.0 - u - v, u, v],
+                    w: [1.0 - u - bv, u, bv],
                 };
             }
         }
     }
     Ok(fallbacks)
+}
+
+/// Numbers the vertices that are not `fixed` 0, 1, ... (`u32::MAX` for
+/// the fixed ones); returns the numbers and their count.
+fn number_unknowns(fixed: &[bool]) -> (Vec<u32>, usize) {
+    let mut unknown = vec![u32::MAX; fixed.len()];
+    let mut ni = 0usize;
+    for (u, &fx) in unknown.iter_mut().zip(fixed) {
+        if !fx {
+            *u = ni as u32;
+            ni += 1;
+        }
+    }
+    (unknown, ni)
 }
