@@ -324,6 +324,45 @@ pub fn remesh(
     options: &RemeshOptions,
 ) -> Result<Remesh, RemeshError> {
     let t0 = Instant::now();
+    let inputs = check_inputs(mesh, tiling, options)?;
+    let (refined, region_fallbacks) = parametrize(mesh, tiling, &inputs, options.smooth)?;
+    let ms_param = ms(t0);
+    let t1 = Instant::now();
+    let (sampled, misses) = sample_remesh(mesh, tiling, &inputs, &refined, options.level)?;
+    let ms_remesh = ms(t1);
+    let mut out = assemble(mesh, options.level, refined, sampled);
+    out.measures.region_fallbacks = region_fallbacks;
+    out.measures.location_misses = misses;
+    out.measures.ms_parametrize = ms_param;
+    out.measures.ms_remesh = ms_remesh;
+    if options.measure {
+        let t2 = Instant::now();
+        measure::measure(mesh, &tiling.base, &mut out);
+        out.measures.ms_measure = ms(t2);
+    }
+    out.measures.milliseconds = ms(t0);
+    Ok(out)
+}
+
+/// What [`remesh`] checked of its inputs and reads from then on.
+struct Inputs {
+    /// Of the input.
+    conn_in: Connectivity,
+    /// Of the base mesh.
+    conn_b: Connectivity,
+    /// Of the retriangulated mesh.
+    conn_r: Connectivity,
+    /// The remesh's size at the level asked for.
+    size: RemeshSize,
+}
+
+/// A vertex-based tiling, a valid input, base and retriangulated mesh, a
+/// remesh that fits, and a tiling the verifier accepts.
+fn check_inputs(
+    mesh: &TriMesh,
+    tiling: &Tiling,
+    options: &RemeshOptions,
+) -> Result<Inputs, RemeshError> {
     if tiling.method != Method::VertexBased {
         return Err(RemeshError::Unsupported(
             "remeshing needs the vertex-based tiling (the face-based one is not supported)".into(),
@@ -338,6 +377,24 @@ pub fn remesh(
         tiling.base.triangles.len() as u64,
         options.level,
     );
+    check_size(size, options)?;
+    let report = crate::verify::verify_at_cut_ratio(mesh, tiling, 0.0);
+    if !report.is_ok() {
+        return Err(RemeshError::InvalidTiling(report.to_string()));
+    }
+    let conn_r = validate(&tiling.retriangulated)
+        .map_err(|e| RemeshError::InvalidTiling(format!("retriangulated mesh: {e}")))?;
+    Ok(Inputs {
+        conn_in,
+        conn_b,
+        conn_r,
+        size,
+    })
+}
+
+/// A remesh of this size must fit in [`RemeshOptions::max_bytes`] and in
+/// 32-bit indices.
+fn check_size(size: RemeshSize, options: &RemeshOptions) -> Result<(), RemeshError> {
     let index_limit = u32::MAX as u64 - 1;
     if size.bytes > options.max_bytes
         || size.vertices >= index_limit
@@ -354,24 +411,20 @@ pub fn remesh(
             },
         });
     }
-    let report = crate::verify::verify_at_cut_ratio(mesh, tiling, 0.0);
-    if !report.is_ok() {
-        return Err(RemeshError::InvalidTiling(report.to_string()));
-    }
-    let retri = &tiling.retriangulated;
-    let conn_r = validate(retri)
-        .map_err(|e| RemeshError::InvalidTiling(format!("retriangulated mesh: {e}")))?;
-    let nv = mesh.positions.len();
-    let nr = retri.positions.len();
+    Ok(())
+}
 
-    // Triple points: the centroids of the base triangles' source faces.
+/// Per retriangulated vertex: the base triangle whose triple point it is
+/// (the centroid of the base triangle's source face), or `u32::MAX`.
+fn triple_faces(mesh: &TriMesh, tiling: &Tiling) -> Result<Vec<u32>, RemeshError> {
+    let nv = mesh.positions.len();
     let mut centroid_of = vec![u32::MAX; mesh.triangles.len()];
     for (i, src) in tiling.new_vertex_source.iter().enumerate() {
         if let NewVertex::FaceCentroid(f) = *src {
             centroid_of[f.idx()] = (nv + i) as u32;
         }
     }
-    let mut triple_face = vec![u32::MAX; nr];
+    let mut triple_face = vec![u32::MAX; tiling.retriangulated.positions.len()];
     for (bi, f) in tiling.triple_points.in_faces().iter().enumerate() {
         let c = centroid_of[f.idx()];
         if c == u32::MAX {
@@ -381,17 +434,30 @@ pub fn remesh(
         }
         triple_face[c as usize] = bi as u32;
     }
-    let nt = tiling.tile_count();
-    let mut tile_faces: Vec<Vec<u32>> = vec![Vec::new(); nt];
+    Ok(triple_face)
+}
+
+/// The parametrization: every tile's chart, checked to give every
+/// retriangulated vertex in a triangle a parameter, and re-solved per base
+/// triangle if `smooth` (returns the regions that kept the sector maps).
+fn parametrize(
+    mesh: &TriMesh,
+    tiling: &Tiling,
+    inputs: &Inputs,
+    smooth: bool,
+) -> Result<(chart::Refined, usize), RemeshError> {
+    let retri = &tiling.retriangulated;
+    let (nv, nr) = (mesh.positions.len(), retri.positions.len());
+    let mut tile_faces: Vec<Vec<u32>> = vec![Vec::new(); tiling.tile_count()];
     for (f, t) in tiling.retriangulated_face_tile.iter().enumerate() {
         tile_faces[t.idx()].push(f as u32);
     }
     let g = chart::Global {
         retri,
-        conn: &conn_r,
+        conn: &inputs.conn_r,
         rtile: &tiling.retriangulated_face_tile,
         rsrc: &tiling.retriangulated_face_source,
-        triple_face,
+        triple_face: triple_faces(mesh, tiling)?,
         base: &tiling.base,
         seeds: &tiling.seeds.vertices(),
     };
@@ -409,65 +475,44 @@ pub fn remesh(
         chart::build_tile(&g, TileId::from(t), faces, &mut refined, &mut scratch)?;
     }
     for v in 0..nr {
-        let unref = v < nv && conn_in.is_unreferenced(crate::VertexId::from(v));
+        let unref = v < nv && inputs.conn_in.is_unreferenced(crate::VertexId::from(v));
         if !unref && refined.vparam[v].face == u32::MAX {
             return Err(RemeshError::Internal(format!(
                 "retriangulated vertex {v} got no parameter"
             )));
         }
     }
-    let region_fallbacks = if options.smooth {
+    let region_fallbacks = if smooth {
         chart::smooth_regions(&tiling.base, &mut refined)?
     } else {
         0
     };
-    let ms_param = ms(t0);
+    Ok((refined, region_fallbacks))
+}
 
-    // Remesh.
-    let t1 = Instant::now();
-    let (rm, misses) = sample_remesh(
-        mesh,
-        tiling,
-        &conn_in,
-        &conn_b,
-        &refined,
-        options.level,
-        size,
-    )?;
-    let ms_remesh = ms(t1);
-
-    let refined_mesh = TriMesh {
-        positions: refined.positions,
-        triangles: refined.triangles,
-    };
+/// The result from the parametrization and the samples (measures: the
+/// counts of the parametrization only).
+fn assemble(mesh: &TriMesh, level: u32, refined: chart::Refined, sampled: Sampled) -> Remesh {
     let refined_vertex_base: Vec<BasePoint> = refined.vparam.iter().map(|p| p.public()).collect();
-    let mut out = Remesh {
-        level: options.level,
-        vertex_base: refined_vertex_base[..nv].to_vec(),
-        refined: refined_mesh,
+    Remesh {
+        level,
+        vertex_base: refined_vertex_base[..mesh.positions.len()].to_vec(),
+        refined: TriMesh {
+            positions: refined.positions,
+            triangles: refined.triangles,
+        },
         refined_vertex_base,
         refined_face_base: refined.tri_base,
         refined_face_source: refined.tri_source,
-        mesh: rm.mesh,
-        mesh_vertex_base: rm.base,
-        mesh_vertex_source: rm.source,
+        mesh: sampled.mesh,
+        mesh_vertex_base: sampled.base,
+        mesh_vertex_source: sampled.source,
         measures: Measures {
             flipped: refined.flipped,
             uniform_fallbacks: refined.uniform_fallbacks,
-            region_fallbacks,
-            location_misses: misses,
-            ms_parametrize: ms_param,
-            ms_remesh,
             ..Default::default()
         },
-    };
-    if options.measure {
-        let t2 = Instant::now();
-        measure::measure(mesh, &tiling.base, &mut out);
-        out.measures.ms_measure = ms(t2);
     }
-    out.measures.milliseconds = ms(t0);
-    Ok(out)
 }
 
 struct Sampled {
@@ -476,179 +521,275 @@ struct Sampled {
     source: Vec<FaceId>,
 }
 
-/// Samples the base mesh subdivided `level` times through the parametrization.
+/// Samples the base mesh subdivided `level` times through the
+/// parametrization; returns the remesh and its location misses.
 fn sample_remesh(
     mesh: &TriMesh,
     tiling: &Tiling,
-    conn_in: &Connectivity,
-    conn_b: &Connectivity,
+    inputs: &Inputs,
     refined: &chart::Refined,
     level: u32,
-    size: RemeshSize,
 ) -> Result<(Sampled, usize), RemeshError> {
-    let base = &tiling.base;
-    let nb = base.triangles.len();
-    // Charts.
-    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); nb];
+    let mut s = Sampler::new(&tiling.base, &inputs.conn_b, refined, level, inputs.size)?;
+    s.base_vertices(mesh, tiling, &inputs.conn_in);
+    s.edge_points()?;
+    s.triangles()?;
+    s.finish()
+}
+
+/// The charts of the base triangles: the refined triangles charted in each
+/// and their parameter triangles.
+fn base_charts(
+    base: &TriMesh,
+    refined: &chart::Refined,
+) -> Result<Vec<sample::Chart>, RemeshError> {
+    let mut per_face: Vec<Vec<u32>> = vec![Vec::new(); base.triangles.len()];
     for (t, &f) in refined.tri_base.iter().enumerate() {
         per_face[f as usize].push(t as u32);
     }
-    let charts: Vec<sample::Chart> = per_face
+    per_face
         .into_iter()
         .enumerate()
         .map(|(f, tris)| {
             let uv = tris
                 .iter()
                 .map(|&t| {
-                    let tri = refined.triangles[t as usize];
-                    tri.map(|v| {
+                    let mut q = [DVec2::ZERO; 3];
+                    for (q, &v) in q.iter_mut().zip(&refined.triangles[t as usize]) {
                         let w = chart::express(base, refined.vparam[v as usize], f as u32)
-                            .unwrap_or([1.0, 0.0, 0.0]);
-                        DVec2::new(w[1], w[2])
-                    })
+                            .ok_or_else(|| {
+                                RemeshError::Internal(format!(
+                                    "corner {v} of refined triangle {t} is not in its base triangle {f}"
+                                ))
+                            })?;
+                        *q = DVec2::new(w[1], w[2]);
+                    }
+                    Ok(q)
                 })
-                .collect();
-            sample::Chart::new(tris, uv)
+                .collect::<Result<Vec<_>, RemeshError>>()?;
+            Ok(sample::Chart::new(tris, uv))
         })
-        .collect();
-    let corners = |t: u32| -> [DVec3; 3] {
-        refined.triangles[t as usize].map(|v| refined.positions[v as usize])
-    };
-    let n = 1u32 << level;
-    let nvb = base.positions.len();
-    let ne = conn_b.edge_count();
-    let nverts = size.vertices as usize;
-    let mut pos = try_vec(nverts, DVec3::ZERO, "remesh vertices")?;
-    let mut bp = try_vec(nverts, BasePoint::NONE, "remesh base points")?;
-    let mut src = try_vec(nverts, FaceId::INVALID, "remesh vertex sources")?;
-    let mut tris: Vec<[u32; 3]> = Vec::new();
-    tris.try_reserve_exact(size.triangles as usize)
-        .map_err(|_| RemeshError::OutOfMemory(format!("remesh triangles: {}", size.triangles)))?;
-    // Base vertices: the seeds.
-    for (f, t) in base.triangles.iter().enumerate() {
-        for (k, &x) in t.iter().enumerate() {
-            let x = x as usize;
-            if bp[x].face == u32::MAX {
-                let seed = tiling.seeds.vertices()[x];
-                pos[x] = mesh.positions[seed.idx()];
-                let ring = conn_in.ring_faces(seed);
-                src[x] = ring
-                    .iter()
-                    .copied()
-                    .find(|f| f.is_valid())
-                    .unwrap_or(FaceId::INVALID);
-                let mut w = [0.0; 3];
-                w[k] = 1.0;
-                bp[x] = BasePoint {
-                    face: f as u32,
-                    u: w[1],
-                    v: w[2],
-                };
+        .collect()
+}
+
+/// The remesh being sampled. Vertices: the base vertices, then the points
+/// inside base edges (by edge, from its first end), then those inside base
+/// triangles.
+struct Sampler<'a> {
+    base: &'a TriMesh,
+    conn_b: &'a Connectivity,
+    refined: &'a chart::Refined,
+    charts: Vec<sample::Chart>,
+    /// Segments per base edge (2^level).
+    n: u32,
+    pos: Vec<DVec3>,
+    bp: Vec<BasePoint>,
+    src: Vec<FaceId>,
+    tris: Vec<[u32; 3]>,
+    /// The next vertex inside a base triangle.
+    next: usize,
+    /// Points found outside every parameter triangle by more than 1e-6.
+    misses: usize,
+}
+
+impl<'a> Sampler<'a> {
+    /// The charts and the arrays, allocated (or an out-of-memory error).
+    fn new(
+        base: &'a TriMesh,
+        conn_b: &'a Connectivity,
+        refined: &'a chart::Refined,
+        level: u32,
+        size: RemeshSize,
+    ) -> Result<Sampler<'a>, RemeshError> {
+        let charts = base_charts(base, refined)?;
+        let nverts = size.vertices as usize;
+        let pos = try_vec(nverts, DVec3::ZERO, "remesh vertices")?;
+        let bp = try_vec(nverts, BasePoint::NONE, "remesh base points")?;
+        let src = try_vec(nverts, FaceId::INVALID, "remesh vertex sources")?;
+        let mut tris: Vec<[u32; 3]> = Vec::new();
+        tris.try_reserve_exact(size.triangles as usize)
+            .map_err(|_| {
+                RemeshError::OutOfMemory(format!("remesh triangles: {}", size.triangles))
+            })?;
+        let n = 1u32 << level;
+        Ok(Sampler {
+            base,
+            conn_b,
+            refined,
+            charts,
+            n,
+            pos,
+            bp,
+            src,
+            tris,
+            next: base.positions.len() + conn_b.edge_count() * (n as usize - 1),
+            misses: 0,
+        })
+    }
+
+    /// Base vertex `x`'s remesh vertex: the seed.
+    fn base_vertices(&mut self, mesh: &TriMesh, tiling: &Tiling, conn_in: &Connectivity) {
+        let seeds = tiling.seeds.vertices();
+        for (f, t) in self.base.triangles.iter().enumerate() {
+            for (k, &x) in t.iter().enumerate() {
+                let x = x as usize;
+                if self.bp[x].face == u32::MAX {
+                    let seed = seeds[x];
+                    self.pos[x] = mesh.positions[seed.idx()];
+                    self.src[x] = conn_in
+                        .ring_faces(seed)
+                        .iter()
+                        .copied()
+                        .find(|f| f.is_valid())
+                        .expect("a seed is a vertex of its tile's triangles");
+                    let mut w = [0.0; 3];
+                    w[k] = 1.0;
+                    self.bp[x] = BasePoint {
+                        face: f as u32,
+                        u: w[1],
+                        v: w[2],
+                    };
+                }
             }
         }
     }
-    let mut misses = 0usize;
-    let mut eval = |f: u32, w: [f64; 3], slot: usize| -> Result<(), RemeshError> {
-        let hit = charts[f as usize]
+
+    /// Remesh vertex `slot`: the point of weights `w` in base triangle `f`,
+    /// through the parametrization.
+    fn eval(&mut self, f: u32, w: [f64; 3], slot: usize) -> Result<(), RemeshError> {
+        let refined = self.refined;
+        let corners = |t: u32| -> [DVec3; 3] {
+            refined.triangles[t as usize].map(|v| refined.positions[v as usize])
+        };
+        let hit = self.charts[f as usize]
             .locate(DVec2::new(w[1], w[2]), corners)
             .ok_or_else(|| {
                 RemeshError::Internal(format!("base triangle {f} has an empty chart"))
             })?;
         if hit.slack < -1e-6 {
-            misses += 1;
+            self.misses += 1;
         }
-        pos[slot] = hit.pos;
-        src[slot] = refined.tri_source[hit.tri as usize];
-        bp[slot] = BasePoint {
+        self.pos[slot] = hit.pos;
+        self.src[slot] = refined.tri_source[hit.tri as usize];
+        self.bp[slot] = BasePoint {
             face: f,
             u: w[1],
             v: w[2],
         };
         Ok(())
-    };
-    // Points inside base edges.
-    let nf = n as f64;
-    for e in 0..ne {
-        let [x, y] = conn_b.edge(e.into());
-        let f = conn_b.edge_faces(e.into())[0];
-        let t = base.triangles[f.idx()];
-        let (ix, iy) = (
-            t.iter().position(|&c| c == x.0).unwrap_or(0),
-            t.iter().position(|&c| c == y.0).unwrap_or(0),
-        );
-        for step in 1..n {
-            let mut w = [0.0; 3];
-            w[iy] = step as f64 / nf;
-            w[ix] = (n - step) as f64 / nf;
-            eval(f.0, w, nvb + e * (n as usize - 1) + step as usize - 1)?;
-        }
     }
-    // Triangles, and the points inside them.
-    let mut next = nvb + ne * (n as usize - 1);
-    let mut ids = vec![0u32; ((n + 1) * (n + 1)) as usize];
-    let at = |i: u32, k: u32| (k * (n + 1) + i) as usize;
-    for (f, t) in base.triangles.iter().enumerate() {
-        let edge_id = |a: u32, b: u32, step_from_a: u32| -> u32 {
-            let e = conn_b
-                .find_edge(crate::VertexId(a), crate::VertexId(b))
-                .map(|e| e.idx())
-                .unwrap_or(0);
-            let [x, _] = conn_b.edge(e.into());
-            let step = if x.0 == a {
-                step_from_a
-            } else {
-                n - step_from_a
-            };
-            (nvb + e * (n as usize - 1) + step as usize - 1) as u32
-        };
-        let [a, b, c] = *t;
-        for k in 0..=n {
-            for i in 0..=(n - k) {
-                let id = if i == 0 && k == 0 {
-                    a
-                } else if i == n {
-                    b
-                } else if k == n {
-                    c
-                } else if k == 0 {
-                    edge_id(a, b, i)
-                } else if i + k == n {
-                    edge_id(b, c, k)
-                } else if i == 0 {
-                    edge_id(a, c, k)
-                } else {
-                    let slot = next;
-                    next += 1;
-                    let w = [(n - i - k) as f64 / nf, i as f64 / nf, k as f64 / nf];
-                    eval(f as u32, w, slot)?;
-                    slot as u32
-                };
-                ids[at(i, k)] = id;
+
+    /// Remesh vertex of the point `step` of `n` along base edge `e` from its
+    /// first end.
+    fn edge_slot(&self, e: usize, step: u32) -> usize {
+        self.base.positions.len() + e * (self.n as usize - 1) + step as usize - 1
+    }
+
+    /// The points inside base edges, in the first triangle of each.
+    fn edge_points(&mut self) -> Result<(), RemeshError> {
+        let (n, nf) = (self.n, self.n as f64);
+        for e in 0..self.conn_b.edge_count() {
+            let [x, y] = self.conn_b.edge(e.into());
+            let f = self.conn_b.edge_faces(e.into())[0];
+            let why = "a base edge's first triangle has its ends as corners";
+            let (ix, iy) = (
+                self.base.corner_slot(f, x).expect(why),
+                self.base.corner_slot(f, y).expect(why),
+            );
+            for step in 1..n {
+                let mut w = [0.0; 3];
+                w[iy] = step as f64 / nf;
+                w[ix] = (n - step) as f64 / nf;
+                self.eval(f.0, w, self.edge_slot(e, step))?;
             }
         }
-        for k in 0..n {
-            for i in 0..(n - k) {
-                tris.push([ids[at(i, k)], ids[at(i + 1, k)], ids[at(i, k + 1)]]);
-                if i + k + 1 < n {
-                    tris.push([ids[at(i + 1, k)], ids[at(i + 1, k + 1)], ids[at(i, k + 1)]]);
+        Ok(())
+    }
+
+    /// Remesh vertex of the point `step_from_a` of `n` along the side (a, b)
+    /// of a base triangle.
+    fn side_point(&self, a: u32, b: u32, step_from_a: u32) -> u32 {
+        let e = self
+            .conn_b
+            .find_edge(crate::VertexId(a), crate::VertexId(b))
+            .expect("the sides of a base triangle are base edges");
+        let [x, _] = self.conn_b.edge(e);
+        let step = if x.0 == a {
+            step_from_a
+        } else {
+            self.n - step_from_a
+        };
+        self.edge_slot(e.idx(), step) as u32
+    }
+
+    /// Every base triangle's lattice: its inner points sampled, its
+    /// `n²` triangles in rows from corner 0.
+    fn triangles(&mut self) -> Result<(), RemeshError> {
+        let (n, nf) = (self.n, self.n as f64);
+        let mut ids = vec![0u32; ((n + 1) * (n + 1)) as usize];
+        let at = |i: u32, k: u32| (k * (n + 1) + i) as usize;
+        for f in 0..self.base.triangles.len() {
+            let [a, b, c] = self.base.triangles[f];
+            for k in 0..=n {
+                for i in 0..=(n - k) {
+                    let id = if i == 0 && k == 0 {
+                        a
+                    } else if i == n {
+                        b
+                    } else if k == n {
+                        c
+                    } else if k == 0 {
+                        self.side_point(a, b, i)
+                    } else if i + k == n {
+                        self.side_point(b, c, k)
+                    } else if i == 0 {
+                        self.side_point(a, c, k)
+                    } else {
+                        let slot = self.next;
+                        self.next += 1;
+                        let w = [(n - i - k) as f64 / nf, i as f64 / nf, k as f64 / nf];
+                        self.eval(f as u32, w, slot)?;
+                        slot as u32
+                    };
+                    ids[at(i, k)] = id;
+                }
+            }
+            for k in 0..n {
+                for i in 0..(n - k) {
+                    self.tris
+                        .push([ids[at(i, k)], ids[at(i + 1, k)], ids[at(i, k + 1)]]);
+                    if i + k + 1 < n {
+                        self.tris.push([
+                            ids[at(i + 1, k)],
+                            ids[at(i + 1, k + 1)],
+                            ids[at(i, k + 1)],
+                        ]);
+                    }
                 }
             }
         }
+        Ok(())
     }
-    if next != nverts {
-        return Err(RemeshError::Internal(format!(
-            "{next} remesh vertices made, {nverts} expected"
-        )));
-    }
-    Ok((
-        Sampled {
-            mesh: TriMesh {
-                positions: pos,
-                triangles: tris,
+
+    /// The remesh, once every vertex is made.
+    fn finish(self) -> Result<(Sampled, usize), RemeshError> {
+        let nverts = self.pos.len();
+        if self.next != nverts {
+            return Err(RemeshError::Internal(format!(
+                "{} remesh vertices made, {nverts} expected",
+                self.next
+            )));
+        }
+        Ok((
+            Sampled {
+                mesh: TriMesh {
+                    positions: self.pos,
+                    triangles: self.tris,
+                },
+                base: self.bp,
+                source: self.src,
             },
-            base: bp,
-            source: src,
-        },
-        misses,
-    ))
+            self.misses,
+        ))
+    }
 }
