@@ -169,7 +169,18 @@ fn the_checker_rejects_broken_results() {
         !param::check(&m, &t, &bad).is_ok(),
         "a moved parameter passed"
     );
-    // A crack: a duplicated remesh vertex.
+    assert!(
+        !param::check(&m, &t, &cracked(&r)).is_ok(),
+        "a cracked remesh passed"
+    );
+    assert!(
+        !param::check(&m, &t, &off_the_surface(&r)).is_ok(),
+        "a vertex off the surface passed"
+    );
+}
+
+/// A crack: the first remesh triangle on a duplicate of its first vertex.
+fn cracked(r: &param::Remesh) -> param::Remesh {
     let mut bad = r.clone();
     let tri = bad.mesh.triangles[0];
     bad.mesh.positions.push(bad.mesh.positions[tri[0] as usize]);
@@ -178,18 +189,15 @@ fn the_checker_rejects_broken_results() {
     bad.mesh_vertex_source
         .push(bad.mesh_vertex_source[tri[0] as usize]);
     bad.mesh.triangles[0][0] = (bad.mesh.positions.len() - 1) as u32;
-    assert!(
-        !param::check(&m, &t, &bad).is_ok(),
-        "a cracked remesh passed"
-    );
-    // A remesh vertex off the surface.
+    bad
+}
+
+/// The last remesh vertex moved off the surface.
+fn off_the_surface(r: &param::Remesh) -> param::Remesh {
     let mut bad = r.clone();
     let k = bad.mesh.positions.len() - 1;
     bad.mesh.positions[k] += glam::DVec3::splat(0.01);
-    assert!(
-        !param::check(&m, &t, &bad).is_ok(),
-        "a vertex off the surface passed"
-    );
+    bad
 }
 
 // The parametrization and the remesh stay bit-identical through refactors:
@@ -325,19 +333,8 @@ fn remesh_fingerprint_lines() -> Vec<String> {
     bad.refined_vertex_base[40].u += 0.3;
     bad.vertex_base[40] = bad.refined_vertex_base[40];
     broken.push(("moved parameter", bad));
-    let mut bad = r.clone();
-    let tri = bad.mesh.triangles[0];
-    bad.mesh.positions.push(bad.mesh.positions[tri[0] as usize]);
-    bad.mesh_vertex_base
-        .push(bad.mesh_vertex_base[tri[0] as usize]);
-    bad.mesh_vertex_source
-        .push(bad.mesh_vertex_source[tri[0] as usize]);
-    bad.mesh.triangles[0][0] = (bad.mesh.positions.len() - 1) as u32;
-    broken.push(("crack", bad));
-    let mut bad = r.clone();
-    let k = bad.mesh.positions.len() - 1;
-    bad.mesh.positions[k] += glam::DVec3::splat(0.01);
-    broken.push(("off the surface", bad));
+    broken.push(("crack", cracked(&r)));
+    broken.push(("off the surface", off_the_surface(&r)));
     let mut bad = r.clone();
     bad.refined_face_base[7] = (bad.refined_face_base[7] + 1) % t.base.triangles.len() as u32;
     broken.push(("wrong chart", bad));
@@ -346,7 +343,9 @@ fn remesh_fingerprint_lines() -> Vec<String> {
     bad.mesh_vertex_base[5].face = u32::MAX;
     broken.push(("flipped triangle, no base point", bad));
     for (what, bad) in broken {
-        let rep = param::check(&m, &t, &bad).to_string();
+        let rep = param::check(&m, &t, &bad);
+        assert!(!rep.is_ok(), "{what}: passed");
+        let rep = rep.to_string();
         let mut h = Fnv::new();
         for b in rep.bytes() {
             h.eat(b as u64);

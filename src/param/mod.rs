@@ -459,7 +459,7 @@ fn parametrize(
         rsrc: &tiling.retriangulated_face_source,
         triple_face: triple_faces(mesh, tiling)?,
         base: &tiling.base,
-        seeds: &tiling.seeds.vertices(),
+        seeds: tiling.seeds.vertices(),
     };
     let mut refined = chart::Refined {
         positions: retri.positions.clone(),
