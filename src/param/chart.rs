@@ -1333,6 +1333,20 @@ fn solve_weighted(
     ni: usize,
     uniform: bool,
 ) -> Result<Vec<DVec2>, String> {
+    let (trip, rhs) = weighted_system(tris, p3, p2, unknown, ni, uniform);
+    solve_sparse(trip, &rhs)
+}
+
+/// The convex-combination system of [`solve_weighted`]: its matrix entries
+/// (row, column, value; repeated entries add up) and right-hand side.
+fn weighted_system(
+    tris: &[[u32; 3]],
+    p3: &[DVec3],
+    p2: &[DVec2],
+    unknown: &[u32],
+    ni: usize,
+    uniform: bool,
+) -> (Vec<(usize, usize, f64)>, Vec<DVec2>) {
     let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
     let mut rhs = vec![DVec2::ZERO; ni];
     let mut scale = 0.0f64;
@@ -1376,6 +1390,13 @@ fn solve_weighted(
             }
         }
     }
+    (trip, rhs)
+}
+
+/// Solves the symmetric system of entries `trip` for the right-hand side
+/// `rhs`: sparse Cholesky, LU if that fails.
+fn solve_sparse(mut trip: Vec<(usize, usize, f64)>, rhs: &[DVec2]) -> Result<Vec<DVec2>, String> {
+    let ni = rhs.len();
     trip.sort_unstable_by_key(|x| (x.1, x.0));
     let mut merged: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(trip.len());
     for (r, c, v) in trip {
