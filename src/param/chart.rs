@@ -256,6 +256,8 @@ fn cut_params(
                     &format!("cut with tile {b} has no middle vertex"),
                 ));
             }
+            // The first inner vertex at half the length or beyond (the last
+            // inner one if the last segment holds the half).
             let k = (1..last)
                 .find(|&i| cum[i] >= 0.5 * total)
                 .unwrap_or(last - 1);

@@ -125,7 +125,7 @@ fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
                     .length_squared()
                     .total_cmp(&(*y - p).length_squared())
             })
-            .unwrap_or(a)
+            .expect("a triangle has three sides")
     }
 }
 

@@ -50,7 +50,7 @@ impl Chart {
             count[i] += count[i - 1];
         }
         let mut fill = count.clone();
-        let mut items = vec![0u32; *count.last().unwrap_or(&0) as usize];
+        let mut items = vec![0u32; *count.last().expect("cells² + 1 prefix sums") as usize];
         for (k, t) in uv.iter().enumerate() {
             let (x0, x1, y0, y1) = cell_range(t);
             for y in y0..=y1 {
