@@ -328,11 +328,9 @@ pub fn remesh(
     let (refined, region_fallbacks) = parametrize(mesh, tiling, &inputs, options.smooth)?;
     let ms_param = ms(t0);
     let t1 = Instant::now();
-    let (sampled, misses) = sample_remesh(mesh, tiling, &inputs, &refined, options.level)?;
+    let sampled = sample_remesh(mesh, tiling, &inputs, &refined, options.level)?;
     let ms_remesh = ms(t1);
-    let mut out = assemble(mesh, options.level, refined, sampled);
-    out.measures.region_fallbacks = region_fallbacks;
-    out.measures.location_misses = misses;
+    let mut out = assemble(mesh, options.level, refined, region_fallbacks, sampled);
     out.measures.ms_parametrize = ms_param;
     out.measures.ms_remesh = ms_remesh;
     if options.measure {
@@ -490,9 +488,15 @@ fn parametrize(
     Ok((refined, region_fallbacks))
 }
 
-/// The result from the parametrization and the samples (measures: the
-/// counts of the parametrization only).
-fn assemble(mesh: &TriMesh, level: u32, refined: chart::Refined, sampled: Sampled) -> Remesh {
+/// The result from the parametrization and the samples, with their counts
+/// as measures (the rest are measured after).
+fn assemble(
+    mesh: &TriMesh,
+    level: u32,
+    refined: chart::Refined,
+    region_fallbacks: usize,
+    sampled: Sampled,
+) -> Remesh {
     let refined_vertex_base: Vec<BasePoint> = refined.vparam.iter().map(|p| p.public()).collect();
     Remesh {
         level,
@@ -510,26 +514,31 @@ fn assemble(mesh: &TriMesh, level: u32, refined: chart::Refined, sampled: Sample
         measures: Measures {
             flipped: refined.flipped,
             uniform_fallbacks: refined.uniform_fallbacks,
+            region_fallbacks,
+            location_misses: sampled.misses,
             ..Default::default()
         },
     }
 }
 
+/// The remesh with its per-vertex base points and input triangles.
 struct Sampled {
     mesh: TriMesh,
     base: Vec<BasePoint>,
     source: Vec<FaceId>,
+    /// Points found outside every parameter triangle by more than 1e-6.
+    misses: usize,
 }
 
 /// Samples the base mesh subdivided `level` times through the
-/// parametrization; returns the remesh and its location misses.
+/// parametrization.
 fn sample_remesh(
     mesh: &TriMesh,
     tiling: &Tiling,
     inputs: &Inputs,
     refined: &chart::Refined,
     level: u32,
-) -> Result<(Sampled, usize), RemeshError> {
+) -> Result<Sampled, RemeshError> {
     let mut s = Sampler::new(&tiling.base, &inputs.conn_b, refined, level, inputs.size)?;
     s.base_vertices(mesh, tiling, &inputs.conn_in);
     s.edge_points()?;
@@ -772,7 +781,7 @@ impl<'a> Sampler<'a> {
     }
 
     /// The remesh, once every vertex is made.
-    fn finish(self) -> Result<(Sampled, usize), RemeshError> {
+    fn finish(self) -> Result<Sampled, RemeshError> {
         let nverts = self.pos.len();
         if self.next != nverts {
             return Err(RemeshError::Internal(format!(
@@ -780,16 +789,14 @@ impl<'a> Sampler<'a> {
                 self.next
             )));
         }
-        Ok((
-            Sampled {
-                mesh: TriMesh {
-                    positions: self.pos,
-                    triangles: self.tris,
-                },
-                base: self.bp,
-                source: self.src,
+        Ok(Sampled {
+            mesh: TriMesh {
+                positions: self.pos,
+                triangles: self.tris,
             },
-            self.misses,
-        ))
+            base: self.bp,
+            source: self.src,
+            misses: self.misses,
+        })
     }
 }
