@@ -1322,25 +1322,19 @@ fn solve_tutte(
     ni: usize,
     uniform: bool,
 ) -> Result<Vec<DVec2>, String> {
-    solve_weighted(&l.tris, &l.p3, p2, unknown, ni, uniform)
+    weighted_system(&l.tris, &l.p3, p2, unknown, ni, uniform).solve()
 }
 
-/// Convex-combination solve over triangles `tris` with 3D positions `p3`:
-/// the vertices with an `unknown` index are placed, the others stay at `p2`.
-fn solve_weighted(
-    tris: &[[u32; 3]],
-    p3: &[DVec3],
-    p2: &[DVec2],
-    unknown: &[u32],
-    ni: usize,
-    uniform: bool,
-) -> Result<Vec<DVec2>, String> {
-    let (trip, rhs) = weighted_system(tris, p3, p2, unknown, ni, uniform);
-    solve_sparse(trip, &rhs)
+/// A sparse symmetric system for the unknown positions.
+struct ConvexSystem {
+    /// Matrix entries (row, column, value); repeated entries add up.
+    entries: Vec<(usize, usize, f64)>,
+    rhs: Vec<DVec2>,
 }
 
-/// The convex-combination system of [`solve_weighted`]: its matrix entries
-/// (row, column, value; repeated entries add up) and right-hand side.
+/// The convex-combination system over triangles `tris` with 3D positions
+/// `p3`: the vertices with an `unknown` index are placed, the others stay
+/// at `p2`.
 fn weighted_system(
     tris: &[[u32; 3]],
     p3: &[DVec3],
@@ -1348,7 +1342,7 @@ fn weighted_system(
     unknown: &[u32],
     ni: usize,
     uniform: bool,
-) -> (Vec<(usize, usize, f64)>, Vec<DVec2>) {
+) -> ConvexSystem {
     let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
     let mut rhs = vec![DVec2::ZERO; ni];
     let mut scale = 0.0f64;
@@ -1392,36 +1386,38 @@ fn weighted_system(
             }
         }
     }
-    (trip, rhs)
+    ConvexSystem { entries: trip, rhs }
 }
 
-/// Solves the symmetric system of entries `trip` for the right-hand side
-/// `rhs`: sparse Cholesky, LU if that fails.
-fn solve_sparse(mut trip: Vec<(usize, usize, f64)>, rhs: &[DVec2]) -> Result<Vec<DVec2>, String> {
-    let ni = rhs.len();
-    trip.sort_unstable_by_key(|x| (x.1, x.0));
-    let mut merged: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(trip.len());
-    for (r, c, v) in trip {
-        match merged.last_mut() {
-            Some(m) if m.row == r && m.col == c => m.val += v,
-            _ => merged.push(Triplet::new(r, c, v)),
+impl ConvexSystem {
+    /// Solves it: sparse Cholesky, LU if that fails.
+    fn solve(self) -> Result<Vec<DVec2>, String> {
+        let (mut trip, rhs) = (self.entries, self.rhs);
+        let ni = rhs.len();
+        trip.sort_unstable_by_key(|x| (x.1, x.0));
+        let mut merged: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(trip.len());
+        for (r, c, v) in trip {
+            match merged.last_mut() {
+                Some(m) if m.row == r && m.col == c => m.val += v,
+                _ => merged.push(Triplet::new(r, c, v)),
+            }
         }
+        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &merged)
+            .map_err(|e| format!("sparse matrix: {e:?}"))?;
+        let b = Mat::<f64>::from_fn(ni, 2, |i, j| if j == 0 { rhs[i].x } else { rhs[i].y });
+        let x = match mat.sp_cholesky(faer::Side::Lower) {
+            Ok(llt) => llt.solve(&b),
+            Err(_) => mat
+                .sp_lu()
+                .map_err(|e| format!("sparse factorisation failed: {e:?}"))?
+                .solve(&b),
+        };
+        let out: Vec<DVec2> = (0..ni).map(|i| DVec2::new(x[(i, 0)], x[(i, 1)])).collect();
+        if out.iter().any(|p| !p.is_finite()) {
+            return Err("the convex-combination solve gave non-finite positions".into());
+        }
+        Ok(out)
     }
-    let mat = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &merged)
-        .map_err(|e| format!("sparse matrix: {e:?}"))?;
-    let b = Mat::<f64>::from_fn(ni, 2, |i, j| if j == 0 { rhs[i].x } else { rhs[i].y });
-    let x = match mat.sp_cholesky(faer::Side::Lower) {
-        Ok(llt) => llt.solve(&b),
-        Err(_) => mat
-            .sp_lu()
-            .map_err(|e| format!("sparse factorisation failed: {e:?}"))?
-            .solve(&b),
-    };
-    let out: Vec<DVec2> = (0..ni).map(|i| DVec2::new(x[(i, 0)], x[(i, 1)])).collect();
-    if out.iter().any(|p| !p.is_finite()) {
-        return Err("the convex-combination solve gave non-finite positions".into());
-    }
-    Ok(out)
 }
 
 /// Inserts the straight segment from `s` to the border corner `c` into the
@@ -1619,7 +1615,9 @@ fn solve_region(
         .iter()
         .map(|&v| r.positions[v as usize])
         .collect();
-    let x = solve_weighted(&region.tris, &p3, uv, unknown, ni, false).ok()?;
+    let x = weighted_system(&region.tris, &p3, uv, unknown, ni, false)
+        .solve()
+        .ok()?;
     let mut q = uv.to_vec();
     for i in 0..q.len() {
         if unknown[i] != u32::MAX {
