@@ -260,17 +260,42 @@ bool FilterVtilePlugin::run(FilterId id, MeshDocument &md, const RichParameterLi
 	return ok;
 }
 
-bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameterList &par,
-                                           vcg::CallBackPos *cb, QString &error)
+MeshModel *FilterVtilePlugin::currentMeshAndParameters(MeshDocument &md,
+                                                       const RichParameterList &par,
+                                                       const char *verb,
+                                                       vtile_meshlab::Options &opts,
+                                                       QString &error)
 {
 	MeshModel *input = md.mm();
 	if (input == nullptr) {
-		error = "There is no mesh to tile: open one first.";
+		error = QString("There is no mesh to %1: open one first.").arg(verb);
+		return nullptr;
+	}
+	if (!readTilingParameters(par, opts.core, error))
+		return nullptr;
+	return input;
+}
+
+bool FilterVtilePlugin::tileAndLog(MeshDocument &md, MeshModel &input,
+                                   const vtile_meshlab::Options &opts, vcg::CallBackPos *cb,
+                                   QString &error)
+{
+	const vtile_meshlab::Result r = vtile_meshlab::tile(md, input, opts, cb);
+	if (!r.ok) {
+		error = r.error;
 		return false;
 	}
+	for (const QString &line : r.log)
+		vtile_meshlab::compat::logLine(*this, GLLogStream::FILTER, line);
+	return true;
+}
 
+bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameterList &par,
+                                           vcg::CallBackPos *cb, QString &error)
+{
 	vtile_meshlab::Options opts;
-	if (!readTilingParameters(par, opts.core, error))
+	MeshModel *input = currentMeshAndParameters(md, par, "tile", opts, error);
+	if (input == nullptr)
 		return false;
 	const int method = par.getEnum("Method");
 	if (method < 0 || method >= kMethods.size()) {
@@ -282,15 +307,7 @@ bool FilterVtilePlugin::applyVoronoiTiling(MeshDocument &md, const RichParameter
 	opts.colorInput = par.getBool("ColorInput");
 	opts.addRetriangulated = par.getBool("AddRetriangulated");
 	opts.addBaseMesh = par.getBool("AddBaseMesh");
-
-	const vtile_meshlab::Result r = vtile_meshlab::tile(md, *input, opts, cb);
-	if (!r.ok) {
-		error = r.error;
-		return false;
-	}
-	for (const QString &line : r.log)
-		vtile_meshlab::compat::logLine(*this, GLLogStream::FILTER, line);
-	return true;
+	return tileAndLog(md, *input, opts, cb, error);
 }
 
 bool FilterVtilePlugin::readTilingParameters(const RichParameterList &par, vt_options &opts,
@@ -317,13 +334,9 @@ bool FilterVtilePlugin::readTilingParameters(const RichParameterList &par, vt_op
 bool FilterVtilePlugin::applyVoronoiRemeshing(MeshDocument &md, const RichParameterList &par,
                                               vcg::CallBackPos *cb, QString &error)
 {
-	MeshModel *input = md.mm();
-	if (input == nullptr) {
-		error = "There is no mesh to remesh: open one first.";
-		return false;
-	}
 	vtile_meshlab::Options opts;
-	if (!readTilingParameters(par, opts.core, error))
+	MeshModel *input = currentMeshAndParameters(md, par, "remesh", opts, error);
+	if (input == nullptr)
 		return false;
 	const int level = par.getInt("Level");
 	if (level < 1) {
@@ -338,15 +351,7 @@ bool FilterVtilePlugin::applyVoronoiRemeshing(MeshDocument &md, const RichParame
 	opts.addBaseMesh = false;
 	opts.remeshLevel = unsigned(level);
 	opts.filterName = filterName(FP_VORONOI_REMESHING);
-
-	const vtile_meshlab::Result r = vtile_meshlab::tile(md, *input, opts, cb);
-	if (!r.ok) {
-		error = r.error;
-		return false;
-	}
-	for (const QString &line : r.log)
-		vtile_meshlab::compat::logLine(*this, GLLogStream::FILTER, line);
-	return true;
+	return tileAndLog(md, *input, opts, cb, error);
 }
 
 MESHLAB_PLUGIN_NAME_EXPORTER(FilterVtilePlugin)

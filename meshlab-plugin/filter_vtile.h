@@ -12,6 +12,7 @@
 #define VTILE_MESHLAB_FILTER_VTILE_H
 
 #include "meshlab_compat.h"
+#include "meshlab_tiling.h"
 
 #include <vtile.h>
 
@@ -74,6 +75,16 @@ private:
 	/// false with `error` set on failure.
 	bool applyVoronoiRemeshing(MeshDocument &md, const RichParameterList &par,
 	                           vcg::CallBackPos *cb, QString &error);
+	/// The current layer, with TargetTiles, Seed and CutRatio read into
+	/// `opts.core` (both filters); NULL with `error` set when there is no
+	/// mesh to `verb` ("tile", "remesh") or a parameter is out of range.
+	static MeshModel *currentMeshAndParameters(MeshDocument &md, const RichParameterList &par,
+	                                           const char *verb, vtile_meshlab::Options &opts,
+	                                           QString &error);
+	/// Runs vtile_meshlab::tile and writes its log lines into MeshLab's log;
+	/// false with `error` set on failure (both filters).
+	bool tileAndLog(MeshDocument &md, MeshModel &input, const vtile_meshlab::Options &opts,
+	                vcg::CallBackPos *cb, QString &error);
 	/// TargetTiles, Seed and CutRatio (both filters) into `opts`; false with
 	/// `error` set when one is out of range.
 	static bool readTilingParameters(const RichParameterList &par, vt_options &opts,

@@ -259,217 +259,311 @@ MeshModel *addLayer(MeshDocument &md, const MeshModel &input, const QString &lab
 	return layer;
 }
 
-Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vcg::CallBackPos *cb)
+/// MeshLab's mesh as the C API's arrays: live vertices and faces only,
+/// renumbered in order (so they match the indices of the saved mesh).
+struct FlatMesh
 {
-	Result res;
-	CMeshO &m = input.cm;
-
-	// MeshLab's mesh as the C API's arrays: live vertices and faces only,
-	// renumbered in order (so they match the indices of the saved mesh).
-	constexpr uint32_t kDeleted = std::numeric_limits<uint32_t>::max();
-	std::vector<uint32_t> compact(m.vert.size(), kDeleted);
+	/// The index in `positions` of each of MeshLab's vertices, kDeleted for
+	/// a deleted one.
+	std::vector<uint32_t> compact;
 	std::vector<float> positions;
-	positions.reserve(3 * size_t(std::max(m.vn, 0)));
-	uint32_t nv = 0;
+	/// Live vertices: positions.size() / 3.
+	uint32_t vertexCount = 0;
+	std::vector<uint32_t> indices;
+
+	size_t triangleCount() const { return indices.size() / 3; }
+};
+
+constexpr uint32_t kDeleted = std::numeric_limits<uint32_t>::max();
+
+/// The live vertices of `m` into `flat`; false with `error` set if there are
+/// more than the C API can number.
+bool flattenVertices(const CMeshO &m, FlatMesh &flat, QString &error)
+{
+	flat.compact.assign(m.vert.size(), kDeleted);
+	flat.positions.reserve(3 * size_t(std::max(m.vn, 0)));
 	for (size_t i = 0; i < m.vert.size(); ++i) {
 		const CVertexO &v = m.vert[i];
 		if (v.IsD())
 			continue;
-		if (nv == kDeleted) {
-			res.error = "The mesh has too many vertices for vtile (at most 2^32 - 1).";
-			return res;
+		if (flat.vertexCount == kDeleted) {
+			error = "The mesh has too many vertices for vtile (at most 2^32 - 1).";
+			return false;
 		}
-		compact[i] = nv++;
-		positions.push_back(float(v.cP()[0]));
-		positions.push_back(float(v.cP()[1]));
-		positions.push_back(float(v.cP()[2]));
+		flat.compact[i] = flat.vertexCount++;
+		flat.positions.push_back(float(v.cP()[0]));
+		flat.positions.push_back(float(v.cP()[1]));
+		flat.positions.push_back(float(v.cP()[2]));
 	}
-	std::vector<uint32_t> indices;
-	indices.reserve(3 * size_t(std::max(m.fn, 0)));
+	return true;
+}
+
+/// The live faces of `m` into `flat` (after flattenVertices); false with
+/// `error` set if one refers to a deleted or missing vertex.
+bool flattenFaces(const CMeshO &m, FlatMesh &flat, QString &error)
+{
+	flat.indices.reserve(3 * size_t(std::max(m.fn, 0)));
 	for (size_t f = 0; f < m.face.size(); ++f) {
 		const CFaceO &face = m.face[f];
 		if (face.IsD())
 			continue;
 		for (int k = 0; k < 3; ++k) {
 			const CVertexO *v = face.cV(k);
-			const size_t vi = v != nullptr ? size_t(vcg::tri::Index(m, v)) : compact.size();
-			if (vi >= compact.size() || compact[vi] == kDeleted) {
-				res.error = QString("The mesh is inconsistent: face %1 refers to a deleted or "
-				                    "missing vertex. %2")
-				                .arg(indices.size() / 3)
-				                .arg(compat::kInconsistentHint);
-				return res;
+			const size_t vi = v != nullptr ? size_t(vcg::tri::Index(m, v)) : flat.compact.size();
+			if (vi >= flat.compact.size() || flat.compact[vi] == kDeleted) {
+				error = QString("The mesh is inconsistent: face %1 refers to a deleted or "
+				                "missing vertex. %2")
+				            .arg(flat.triangleCount())
+				            .arg(compat::kInconsistentHint);
+				return false;
 			}
-			indices.push_back(compact[vi]);
+			flat.indices.push_back(flat.compact[vi]);
 		}
 	}
+	return true;
+}
 
-	ProgressToMeshLab toMeshLab;
-	toMeshLab.cb = cb;
-	toMeshLab.report(0, "starting");
+/// Runs vt_tile on `flat`, reporting progress to `toMeshLab`; null with
+/// `error` set on failure. Rethrows what MeshLab's callback threw.
+vtile::ResultPtr runVtile(const FlatMesh &flat, const Options &opts, ProgressToMeshLab &toMeshLab,
+                          QString &error)
+{
 	vtile::Progress progress(std::ref(toMeshLab));
 	vt_result *raw = nullptr;
-	const vt_status status =
-		vt_tile(&opts.core, positions.data(), nv, 0, indices.data(), indices.size(),
-		        progress.callback(), progress.userdata(), &raw);
+	const vt_status status = vt_tile(&opts.core, flat.positions.data(), flat.vertexCount, 0,
+	                                 flat.indices.data(), flat.indices.size(),
+	                                 progress.callback(), progress.userdata(), &raw);
 	vtile::ResultPtr result(raw);
 	progress.rethrow(); // what MeshLab's callback threw, if it did
 	if (status != VT_OK) {
-		res.error = tileFailure(status, opts.core.method, opts.filterName);
-		return res;
+		error = tileFailure(status, opts.core.method, opts.filterName);
+		return nullptr;
 	}
+	return result;
+}
 
-	Copied c;
-	if (!copyResult(result.get(), opts, c, res.error))
-		return res;
-	if (c.vertexTile.size() != nv) {
-		res.error = "vtile returned a tiling of another mesh (a bug).";
-		return res;
+/// copyResult, then checks that the tiling is of `flat` and was verified;
+/// false with `error` set otherwise.
+bool copyVerified(const vt_result *r, const Options &opts, const FlatMesh &flat, Copied &c,
+                  QString &error)
+{
+	if (!copyResult(r, opts, c, error))
+		return false;
+	if (c.vertexTile.size() != flat.vertexCount) {
+		error = "vtile returned a tiling of another mesh (a bug).";
+		return false;
 	}
 	if (!c.stats.verified) {
-		vt_result_verify(result.get(), opts.core.cut_ratio);
-		res.error = QString("vtile's verifier rejected the tiling (a bug: please report it "
-		                    "with the mesh): %1")
-		                .arg(QString::fromUtf8(vt_last_error()));
-		return res;
+		vt_result_verify(r, opts.core.cut_ratio);
+		error = QString("vtile's verifier rejected the tiling (a bug: please report it "
+		                "with the mesh): %1")
+		            .arg(QString::fromUtf8(vt_last_error()));
+		return false;
 	}
-	CopiedRemesh remeshed;
-	if (opts.remeshLevel > 0 && !remesh(result.get(), opts.remeshLevel, remeshed, res.error))
-		return res;
-	result.reset();
+	return true;
+}
 
-	// Write into the document: the input's vertex colour and quality, and
-	// the new layers. Only allocations can fail from here on.
-	toMeshLab.report(kTilingPercent + 1, "writing the results");
+/// Quality of a face or vertex in tile `t`: the tile, or -1 for VT_NO_TILE.
+Scalarm tileQuality(const Copied &c, uint32_t t)
+{
+	return t < c.tiles ? Scalarm(t) : Scalarm(-1);
+}
+
+/// The retriangulated layer: face quality = tile, face colour = its colour.
+void fillRetriangulated(MeshModel &layer, const Copied &c)
+{
+	layer.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
+	fillMesh(layer.cm, c.retriPositions, c.retriIndices);
+	for (size_t f = 0; f < c.retriFaceTile.size(); ++f) {
+		const uint32_t t = c.retriFaceTile[f];
+		layer.cm.face[f].C() = tileColor(c, t);
+		layer.cm.face[f].Q() = tileQuality(c, t);
+	}
+}
+
+/// The Delaunay base mesh layer: vertex quality = tile, vertex colour = its
+/// colour.
+void fillBaseMesh(MeshModel &layer, const Copied &c)
+{
+	layer.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
+	fillMesh(layer.cm, c.basePositions, c.baseIndices);
+	for (size_t t = 0; t < layer.cm.vert.size(); ++t) {
+		layer.cm.vert[t].C() = tileColor(c, uint32_t(t));
+		layer.cm.vert[t].Q() = Scalarm(t);
+	}
+}
+
+/// The remesh layer at `level`: face quality = the base triangle (4^level
+/// faces each, in order).
+void fillRemesh(MeshModel &layer, const CopiedRemesh &remeshed, unsigned level)
+{
+	layer.updateDataMask(MeshModel::MM_FACEQUALITY);
+	fillMesh(layer.cm, remeshed.positions, remeshed.indices);
+	size_t perBase = 1;
+	for (unsigned j = 0; j < level; ++j)
+		perBase *= 4;
+	for (size_t f = 0; f < layer.cm.face.size(); ++f)
+		layer.cm.face[f].Q() = Scalarm(f / perBase);
+}
+
+/// The input's colour and quality: per face for the face-based method (its
+/// tiles are sets of faces), per vertex otherwise.
+void colorInputMesh(MeshModel &input, const Options &opts, const FlatMesh &flat, const Copied &c)
+{
+	CMeshO &m = input.cm;
+	if (opts.core.method == VT_METHOD_FACE) {
+		input.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
+		size_t live = 0;
+		for (size_t f = 0; f < m.face.size(); ++f) {
+			if (m.face[f].IsD())
+				continue;
+			const uint32_t t = c.faceTile[live++];
+			m.face[f].C() = tileColor(c, t);
+			m.face[f].Q() = tileQuality(c, t);
+		}
+		return;
+	}
+	input.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
+	for (size_t i = 0; i < m.vert.size(); ++i) {
+		if (flat.compact[i] == kDeleted)
+			continue;
+		const uint32_t t = c.vertexTile[flat.compact[i]];
+		m.vert[i].C() = tileColor(c, t);
+		m.vert[i].Q() = tileQuality(c, t); // -1: VT_NO_TILE
+	}
+}
+
+/// Writes into the document: the new layers `opts` asks for and the input's
+/// colour and quality. Only allocations can fail here; then the layers
+/// added so far are removed again.
+void writeResults(MeshDocument &md, MeshModel &input, const Options &opts, const FlatMesh &flat,
+                  const Copied &c, const CopiedRemesh &remeshed)
+{
 	// Layer labels end in .ply: MeshLab shows a label up to its last dot, and
 	// offers it as the file name when the layer is exported.
 	const QString base = QFileInfo(input.label()).completeBaseName();
 	std::vector<MeshModel *> added;
 	try {
 		added.reserve(3); // so that push_back cannot throw after a layer exists
-		if (opts.addRetriangulated) {
-			added.push_back(addLayer(md, input, base + "_voronoi_tiles.ply", [&](MeshModel &layer) {
-				layer.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
-				fillMesh(layer.cm, c.retriPositions, c.retriIndices);
-				for (size_t f = 0; f < c.retriFaceTile.size(); ++f) {
-					const uint32_t t = c.retriFaceTile[f];
-					layer.cm.face[f].C() = tileColor(c, t);
-					layer.cm.face[f].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1);
-				}
-			}));
-		}
-		if (opts.addBaseMesh) {
-			added.push_back(addLayer(md, input, base + "_delaunay_base.ply", [&](MeshModel &layer) {
-				layer.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
-				fillMesh(layer.cm, c.basePositions, c.baseIndices);
-				for (size_t t = 0; t < layer.cm.vert.size(); ++t) {
-					layer.cm.vert[t].C() = tileColor(c, uint32_t(t));
-					layer.cm.vert[t].Q() = Scalarm(t);
-				}
-			}));
-		}
-		if (opts.remeshLevel > 0) {
+		if (opts.addRetriangulated)
+			added.push_back(addLayer(md, input, base + "_voronoi_tiles.ply",
+			                         [&](MeshModel &layer) { fillRetriangulated(layer, c); }));
+		if (opts.addBaseMesh)
+			added.push_back(addLayer(md, input, base + "_delaunay_base.ply",
+			                         [&](MeshModel &layer) { fillBaseMesh(layer, c); }));
+		if (opts.remeshLevel > 0)
 			added.push_back(addLayer(md, input, base + "_subdivision_remesh.ply",
 			                         [&](MeshModel &layer) {
-				// Face quality: the base triangle (4^level faces each, in order).
-				layer.updateDataMask(MeshModel::MM_FACEQUALITY);
-				fillMesh(layer.cm, remeshed.positions, remeshed.indices);
-				size_t perBase = 1;
-				for (unsigned j = 0; j < opts.remeshLevel; ++j)
-					perBase *= 4;
-				for (size_t f = 0; f < layer.cm.face.size(); ++f)
-					layer.cm.face[f].Q() = Scalarm(f / perBase);
-			}));
-		}
-		if (opts.colorInput && opts.core.method == VT_METHOD_FACE) {
-			// Face-based tiles are sets of faces: colour and quality on faces.
-			input.updateDataMask(MeshModel::MM_FACECOLOR | MeshModel::MM_FACEQUALITY);
-			size_t live = 0;
-			for (size_t f = 0; f < m.face.size(); ++f) {
-				if (m.face[f].IsD())
-					continue;
-				const uint32_t t = c.faceTile[live++];
-				m.face[f].C() = tileColor(c, t);
-				m.face[f].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1);
-			}
-		} else if (opts.colorInput) {
-			input.updateDataMask(MeshModel::MM_VERTCOLOR | MeshModel::MM_VERTQUALITY);
-			for (size_t i = 0; i < m.vert.size(); ++i) {
-				if (compact[i] == kDeleted)
-					continue;
-				const uint32_t t = c.vertexTile[compact[i]];
-				m.vert[i].C() = tileColor(c, t);
-				m.vert[i].Q() = t < c.tiles ? Scalarm(t) : Scalarm(-1); // -1: VT_NO_TILE
-			}
-		}
+				                         fillRemesh(layer, remeshed, opts.remeshLevel);
+			                         }));
+		if (opts.colorInput)
+			colorInputMesh(input, opts, flat, c);
 	} catch (...) {
 		for (MeshModel *layer : added)
 			compat::removeLayer(md, layer);
 		throw;
 	}
+}
 
+/// The remesh layer's lines for MeshLab's log.
+void remeshLog(const Options &opts, const CopiedRemesh &remeshed, QStringList &log)
+{
+	const vt_remesh_measures &q = remeshed.measures;
+	log << QString("Subdivision remesh layer (level %1): %2 vertices, %3 triangles "
+	               "(face quality = base triangle)")
+	           .arg(opts.remeshLevel)
+	           .arg(remeshed.positions.size() / 3)
+	           .arg(remeshed.indices.size() / 3);
+	log << QString("Remesh: %1 flipped parameter triangles; distance to the input "
+	               "(of the bounding-box diagonal) max %2, RMS %3; L2 stretch %4; "
+	               "%5 % of triangles with an angle below 10 degrees; %6 ms")
+	           .arg(q.flipped)
+	           .arg(q.hausdorff, 0, 'g', 3)
+	           .arg(q.rms, 0, 'g', 3)
+	           .arg(q.l2_stretch, 0, 'g', 4)
+	           .arg(100.0 * q.min_angle_below_10, 0, 'f', 1)
+	           .arg(q.milliseconds, 0, 'f', 1);
+}
+
+/// The lines for MeshLab's log on success: the statistics of the run and of
+/// each layer added.
+QStringList statisticsLog(const CMeshO &m, const Options &opts, const FlatMesh &flat,
+                          const Copied &c, const CopiedRemesh &remeshed)
+{
+	QStringList log;
 	const vt_run_stats &s = c.stats;
 	// The filter's name, and which method ran when it was not the paper's.
 	const QString who = opts.core.method == VT_METHOD_FACE
 	                        ? opts.filterName + ", face-based method (Eck et al.)"
 	                        : opts.filterName;
-	res.log << QString("%1: %2 tiles on %3 vertices and %4 triangles "
-	                   "(%5 components, %6 boundary loops), %7 restarts")
-	               .arg(who)
-	               .arg(s.tiles)
-	               .arg(nv)
-	               .arg(indices.size() / 3)
-	               .arg(s.components)
-	               .arg(s.boundary_loops)
-	               .arg(s.restarts);
-	const size_t deletedVertices = m.vert.size() - nv, deletedFaces = m.face.size() - indices.size() / 3;
+	log << QString("%1: %2 tiles on %3 vertices and %4 triangles "
+	               "(%5 components, %6 boundary loops), %7 restarts")
+	           .arg(who)
+	           .arg(s.tiles)
+	           .arg(flat.vertexCount)
+	           .arg(flat.triangleCount())
+	           .arg(s.components)
+	           .arg(s.boundary_loops)
+	           .arg(s.restarts);
+	const size_t deletedVertices = m.vert.size() - flat.vertexCount,
+	             deletedFaces = m.face.size() - flat.triangleCount();
 	if (deletedVertices > 0 || deletedFaces > 0)
-		res.log << QString("Skipped %1 deleted vertices and %2 deleted faces of MeshLab's mesh")
-		               .arg(deletedVertices)
-		               .arg(deletedFaces);
+		log << QString("Skipped %1 deleted vertices and %2 deleted faces of MeshLab's mesh")
+		           .arg(deletedVertices)
+		           .arg(deletedFaces);
 	if (s.unreferenced_vertices > 0)
-		res.log << QString("%1 vertices lie in no triangle: they get no tile "
-		                   "(quality -1, grey)")
-		               .arg(s.unreferenced_vertices);
+		log << QString("%1 vertices lie in no triangle: they get no tile "
+		               "(quality -1, grey)")
+		           .arg(s.unreferenced_vertices);
 	if (s.cut_ratio_violations > 0)
-		res.log << QString("%1 (tile, triple point) pairs still fail the cut-ratio condition "
-		                   "(5)")
-		               .arg(s.cut_ratio_violations);
+		log << QString("%1 (tile, triple point) pairs still fail the cut-ratio condition "
+		               "(5)")
+		           .arg(s.cut_ratio_violations);
 	if (opts.addRetriangulated)
-		res.log << QString("Retriangulated layer: %1 vertices, %2 triangles (face quality = tile)")
-		               .arg(c.retriPositions.size() / 3)
-		               .arg(c.retriIndices.size() / 3);
+		log << QString("Retriangulated layer: %1 vertices, %2 triangles (face quality = tile)")
+		           .arg(c.retriPositions.size() / 3)
+		           .arg(c.retriIndices.size() / 3);
 	if (opts.addBaseMesh)
-		res.log << QString("Delaunay base mesh layer: %1 vertices, %2 triangles")
-		               .arg(c.basePositions.size() / 3)
-		               .arg(c.baseIndices.size() / 3);
-	if (opts.remeshLevel > 0) {
-		const vt_remesh_measures &q = remeshed.measures;
-		res.log << QString("Subdivision remesh layer (level %1): %2 vertices, %3 triangles "
-		                   "(face quality = base triangle)")
-		               .arg(opts.remeshLevel)
-		               .arg(remeshed.positions.size() / 3)
-		               .arg(remeshed.indices.size() / 3);
-		res.log << QString("Remesh: %1 flipped parameter triangles; distance to the input "
-		                   "(of the bounding-box diagonal) max %2, RMS %3; L2 stretch %4; "
-		                   "%5 % of triangles with an angle below 10 degrees; %6 ms")
-		               .arg(q.flipped)
-		               .arg(q.hausdorff, 0, 'g', 3)
-		               .arg(q.rms, 0, 'g', 3)
-		               .arg(q.l2_stretch, 0, 'g', 4)
-		               .arg(100.0 * q.min_angle_below_10, 0, 'f', 1)
-		               .arg(q.milliseconds, 0, 'f', 1);
-	}
-	res.log << QString("vtile %1, verified; %2 ms")
-	               .arg(vt_version())
-	               .arg(s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate,
-	                    0, 'f', 1);
+		log << QString("Delaunay base mesh layer: %1 vertices, %2 triangles")
+		           .arg(c.basePositions.size() / 3)
+		           .arg(c.baseIndices.size() / 3);
+	if (opts.remeshLevel > 0)
+		remeshLog(opts, remeshed, log);
+	log << QString("vtile %1, verified; %2 ms")
+	           .arg(vt_version())
+	           .arg(s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate, 0,
+	                'f', 1);
+	return log;
+}
+
+Result tileUnchecked(MeshDocument &md, MeshModel &input, const Options &opts, vcg::CallBackPos *cb)
+{
+	Result res;
+	FlatMesh flat;
+	if (!flattenVertices(input.cm, flat, res.error) || !flattenFaces(input.cm, flat, res.error))
+		return res;
+
+	ProgressToMeshLab toMeshLab;
+	toMeshLab.cb = cb;
+	toMeshLab.report(0, "starting");
+	vtile::ResultPtr result = runVtile(flat, opts, toMeshLab, res.error);
+	if (!result)
+		return res;
+	Copied c;
+	CopiedRemesh remeshed;
+	if (!copyVerified(result.get(), opts, flat, c, res.error) ||
+	    (opts.remeshLevel > 0 && !remesh(result.get(), opts.remeshLevel, remeshed, res.error)))
+		return res;
+	result.reset();
+
+	toMeshLab.report(kTilingPercent + 1, "writing the results");
+	writeResults(md, input, opts, flat, c, remeshed);
+	res.log = statisticsLog(input.cm, opts, flat, c, remeshed);
 	if (cb != nullptr)
 		cb(100, "Voronoi tiling: finished");
 	res.ok = true;
 	return res;
 }
-
 } // namespace
 
 Result tile(MeshDocument &md, MeshModel &input, const Options &opts, vcg::CallBackPos *cb)
