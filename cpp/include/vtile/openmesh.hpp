@@ -373,6 +373,184 @@ void build_mesh(Mesh& out, const std::vector<double>& xyz, const std::vector<std
     }
 }
 
+
+// The tile of each input vertex and face (VT_NO_TILE for none).
+struct InputTiles {
+    std::vector<std::uint32_t> vertex;
+    std::vector<std::uint32_t> face;
+};
+
+// The input's tiles out of `r`, or Error if they are not of `mesh`.
+template <class Mesh>
+InputTiles fetch_input_tiles(const vt_result* r, const Mesh& mesh) {
+    const std::size_t nv = vt_result_vertex_count(r);
+    if (nv != mesh.n_vertices()) {
+        throw Error(VT_ERR_INTERNAL, "vtile::tile: the result has " + std::to_string(nv) +
+                                         " input vertices, the mesh " +
+                                         std::to_string(mesh.n_vertices()));
+    }
+    InputTiles in;
+    in.vertex = fetch<std::uint32_t>(r, vt_result_vertex_tiles, nv);
+    in.face = fetch<std::uint32_t>(r, vt_result_face_tiles, vt_result_triangle_count(r));
+    if (in.face.size() != mesh.n_faces()) {
+        throw Error(VT_ERR_INTERNAL, "vtile::tile: the result has " +
+                                         std::to_string(in.face.size()) +
+                                         " input triangles, the mesh " +
+                                         std::to_string(mesh.n_faces()) + " faces");
+    }
+    return in;
+}
+
+// The tiles' colours and statistics and the run's statistics into `out`.
+template <class Mesh>
+void fetch_tiles_and_stats(const vt_result* r, Result<Mesh>& out) {
+    const auto rgb = fetch<std::uint8_t>(r, vt_result_tile_colors, 3 * out.tile_count);
+    out.tile_colors.resize(out.tile_count);
+    for (std::size_t t = 0; t < out.tile_count; ++t) {
+        out.tile_colors[t] = {rgb[3 * t], rgb[3 * t + 1], rgb[3 * t + 2]};
+    }
+    out.tile_stats = fetch<TileStats>(r, vt_result_tile_stats, out.tile_count);
+    check(vt_result_run_stats(r, &out.stats));
+}
+
+// The colour of tile `t`; Error if there is no such tile.
+template <class Mesh>
+typename Mesh::Color tile_color(const Result<Mesh>& out, std::uint32_t t) {
+    if (t >= out.tile_count) {
+        throw Error(VT_ERR_INTERNAL, "vtile::tile: tile " + std::to_string(t) + " out of range (" +
+                                         std::to_string(out.tile_count) + " tiles)");
+    }
+    return to_color<typename Mesh::Color>(out.tile_colors[t]);
+}
+
+// Result::retriangulated, with its tiles, sources and colours.
+template <class Mesh>
+void fill_retriangulated(const vt_result* r, Result<Mesh>& out) {
+    using OpenMesh::FaceHandle;
+    const std::size_t n = vt_result_retri_triangle_count(r);
+    build_mesh(out.retriangulated,
+               fetch<double>(r, vt_result_retri_positions, 3 * vt_result_retri_vertex_count(r)),
+               fetch<std::uint32_t>(r, vt_result_retri_indices, 3 * n), "retriangulated mesh");
+    const auto tiles = fetch<std::uint32_t>(r, vt_result_retri_face_tile, n);
+    const auto sources = fetch<std::uint32_t>(r, vt_result_retri_face_source, n);
+    auto ftile = OpenMesh::FProp<int>(out.retriangulated, property::tile);
+    auto fsource = OpenMesh::FProp<FaceHandle>(out.retriangulated, property::source);
+    ftile.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
+    out.retriangulated.request_face_colors();
+    for (std::size_t i = 0; i < n; ++i) {
+        const FaceHandle f(static_cast<int>(i));
+        ftile[f] = static_cast<int>(tiles[i]);
+        fsource[f] = FaceHandle(static_cast<int>(sources[i]));
+        out.retriangulated.set_color(f, tile_color(out, tiles[i]));
+    }
+}
+
+// Result::base, with its colours, seeds and sources. Seeds and triple
+// points are input vertices and faces with Method::Vertex, input faces and
+// vertices with Method::Face.
+template <class Mesh>
+void fill_base(const vt_result* r, const Options& options, Result<Mesh>& out) {
+    using OpenMesh::FaceHandle;
+    using OpenMesh::VertexHandle;
+    const std::size_t n = vt_result_base_triangle_count(r);
+    build_mesh(out.base,
+               fetch<double>(r, vt_result_base_positions, 3 * vt_result_base_vertex_count(r)),
+               fetch<std::uint32_t>(r, vt_result_base_indices, 3 * n), "base mesh");
+    const auto seeds = fetch<std::uint32_t>(r, vt_result_tile_seeds, out.tile_count);
+    const auto sources = fetch<std::uint32_t>(r, vt_result_base_face_source, n);
+    out.base.request_vertex_colors();
+    for (std::size_t t = 0; t < out.tile_count; ++t) {
+        out.base.set_color(VertexHandle(static_cast<int>(t)),
+                           tile_color(out, static_cast<std::uint32_t>(t)));
+    }
+    if (options.method == Method::Face) {
+        set_all(OpenMesh::VProp<FaceHandle>(out.base, property::seed_face), seeds);
+        set_all(OpenMesh::FProp<VertexHandle>(out.base, property::source_vertex), sources);
+    } else {
+        set_all(OpenMesh::VProp<VertexHandle>(out.base, property::seed), seeds);
+        set_all(OpenMesh::FProp<FaceHandle>(out.base, property::source), sources);
+    }
+}
+
+// Error if a base point of `what` lies in a triangle the base mesh does not
+// have.
+inline void check_base_points(const std::vector<vt_base_point>& points, std::size_t base_faces,
+                              const char* what) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        if (points[i].face != VT_NO_INDEX && points[i].face >= base_faces) {
+            throw Error(VT_ERR_INTERNAL, std::string("vtile::tile: ") + what + " vertex " +
+                                             std::to_string(i) + " lies in base triangle " +
+                                             std::to_string(points[i].face) + " of " +
+                                             std::to_string(base_faces));
+        }
+    }
+}
+
+// The parametrization and the remesh (vt_remesh_new, after fill_base):
+// Result::remesh and its measures. Returns the input's base points, for
+// write_input (the input is written last).
+template <class Mesh>
+std::vector<vt_base_point> fill_remesh(const vt_result* r, const Options& options,
+                                       Result<Mesh>& out) {
+    vt_remesh_options ro = vt_remesh_options_default();
+    ro.level = options.remesh_level;
+    ro.max_bytes = options.remesh_max_bytes;
+    ro.measure = options.remesh_measure ? 1u : 0u;
+    vt_remesh* raw = nullptr;
+    const vt_status status = vt_remesh_new(r, &ro, &raw);
+    const RemeshPtr remesh(raw);
+    check(status);
+    if (!remesh) {
+        throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
+    }
+    const vt_remesh* rm = remesh.get();
+    const std::size_t rv = vt_remesh_vertex_count(rm), rt = vt_remesh_triangle_count(rm);
+    build_mesh(out.remesh, fetch<double>(rm, vt_remesh_positions, 3 * rv),
+               fetch<std::uint32_t>(rm, vt_remesh_indices, 3 * rt), "remesh");
+    const std::size_t base_faces = out.base.n_faces();
+    const auto remesh_points = fetch<vt_base_point>(rm, vt_remesh_base_points, rv);
+    check_base_points(remesh_points, base_faces, "remesh");
+    set_base_points(out.remesh, remesh_points);
+    auto input_points =
+        fetch<vt_base_point>(rm, vt_remesh_input_base_points, vt_result_vertex_count(r));
+    check_base_points(input_points, base_faces, "input");
+    check(vt_remesh_get_measures(rm, &out.remesh_measures));
+    return input_points;
+}
+
+// prop[element i] = tile `tiles[i]` (-1 for VT_NO_TILE) and, when `colors`,
+// its colour, for the input's vertices or faces.
+template <class Mesh, class Prop>
+void set_tiles(Mesh& mesh, Prop&& prop, const std::vector<std::uint32_t>& tiles, bool colors,
+               const Result<Mesh>& out) {
+    using Element = typename std::decay_t<Prop>::Handle;
+    const auto no_color = to_color<typename Mesh::Color>(no_tile_color);
+    prop.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+        const Element e(static_cast<int>(i));
+        const std::uint32_t t = tiles[i];
+        prop[e] = t == VT_NO_TILE ? -1 : static_cast<int>(t);
+        if (colors) mesh.set_color(e, t == VT_NO_TILE ? no_color : tile_color(out, t));
+    }
+}
+
+// The input's properties and colours, after every check (so that the mesh
+// stays unchanged if one throws).
+template <class Mesh>
+void write_input(Mesh& mesh, const Result<Mesh>& out, const InputTiles& in,
+                 const std::vector<vt_base_point>* base_points) {
+    for (const auto* tiles : {&in.vertex, &in.face}) {
+        for (const std::uint32_t t : *tiles) {
+            if (t != VT_NO_TILE) tile_color(out, t);  // throws on a tile out of range
+        }
+    }
+    set_tiles(mesh, OpenMesh::VProp<int>(mesh, property::tile), in.vertex,
+              mesh.has_vertex_colors(), out);
+    set_tiles(mesh, OpenMesh::FProp<int>(mesh, property::tile), in.face, mesh.has_face_colors(),
+              out);
+    if (base_points != nullptr) set_base_points(mesh, *base_points);
+}
+
 }  // namespace detail
 
 /// Tiles `mesh` (an OpenMesh triangle mesh: TriMesh_ArrayKernelT with any
@@ -399,160 +577,20 @@ void build_mesh(Mesh& out, const std::vector<double>& xyz, const std::vector<std
 /// has no parametrization, VT_ERR_UNSUPPORTED. The mesh is unchanged then.
 template <class Mesh>
 Result<Mesh> tile(Mesh& mesh, const Options& options = Options{}) {
-    using OpenMesh::FaceHandle;
-    using OpenMesh::VertexHandle;
     const std::vector<std::uint32_t> indices = detail::input_triangles(mesh);
     const ResultPtr handle = detail::run(mesh, options, indices);
     const vt_result* r = handle.get();
 
     Result<Mesh> out;
     out.tile_count = vt_result_tile_count(r);
-    const std::size_t nv = vt_result_vertex_count(r);
-    if (nv != mesh.n_vertices()) {
-        throw Error(VT_ERR_INTERNAL, "vtile::tile: the result has " + std::to_string(nv) +
-                                         " input vertices, the mesh " +
-                                         std::to_string(mesh.n_vertices()));
-    }
-    const auto vertex_tiles = fetch<std::uint32_t>(r, vt_result_vertex_tiles, nv);
-    const auto face_tiles =
-        fetch<std::uint32_t>(r, vt_result_face_tiles, vt_result_triangle_count(r));
-    if (face_tiles.size() != mesh.n_faces()) {
-        throw Error(VT_ERR_INTERNAL, "vtile::tile: the result has " +
-                                         std::to_string(face_tiles.size()) +
-                                         " input triangles, the mesh " +
-                                         std::to_string(mesh.n_faces()) + " faces");
-    }
-    const auto rgb = fetch<std::uint8_t>(r, vt_result_tile_colors, 3 * out.tile_count);
-    out.tile_colors.resize(out.tile_count);
-    for (std::size_t t = 0; t < out.tile_count; ++t) {
-        out.tile_colors[t] = {rgb[3 * t], rgb[3 * t + 1], rgb[3 * t + 2]};
-    }
-    out.tile_stats = fetch<TileStats>(r, vt_result_tile_stats, out.tile_count);
-    check(vt_result_run_stats(r, &out.stats));
-    auto color_of = [&out](std::uint32_t t) {
-        if (t >= out.tile_count) {
-            throw Error(VT_ERR_INTERNAL, "vtile::tile: tile " + std::to_string(t) +
-                                             " out of range (" + std::to_string(out.tile_count) +
-                                             " tiles)");
-        }
-        return to_color<typename Mesh::Color>(out.tile_colors[t]);
-    };
-
-    // The retriangulated mesh.
-    {
-        const std::size_t n = vt_result_retri_triangle_count(r);
-        detail::build_mesh(
-            out.retriangulated,
-            fetch<double>(r, vt_result_retri_positions, 3 * vt_result_retri_vertex_count(r)),
-            fetch<std::uint32_t>(r, vt_result_retri_indices, 3 * n), "retriangulated mesh");
-        const auto tiles = fetch<std::uint32_t>(r, vt_result_retri_face_tile, n);
-        const auto sources = fetch<std::uint32_t>(r, vt_result_retri_face_source, n);
-        auto ftile = OpenMesh::FProp<int>(out.retriangulated, property::tile);
-        auto fsource = OpenMesh::FProp<FaceHandle>(out.retriangulated, property::source);
-        ftile.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
-        out.retriangulated.request_face_colors();
-        for (std::size_t i = 0; i < n; ++i) {
-            const FaceHandle f(static_cast<int>(i));
-            ftile[f] = static_cast<int>(tiles[i]);
-            fsource[f] = FaceHandle(static_cast<int>(sources[i]));
-            out.retriangulated.set_color(f, color_of(tiles[i]));
-        }
-    }
-
-    // The base mesh. Seeds and triple points are input vertices and faces
-    // with Method::Vertex, input faces and vertices with Method::Face.
-    {
-        const std::size_t n = vt_result_base_triangle_count(r);
-        detail::build_mesh(
-            out.base,
-            fetch<double>(r, vt_result_base_positions, 3 * vt_result_base_vertex_count(r)),
-            fetch<std::uint32_t>(r, vt_result_base_indices, 3 * n), "base mesh");
-        const auto seeds = fetch<std::uint32_t>(r, vt_result_tile_seeds, out.tile_count);
-        const auto sources = fetch<std::uint32_t>(r, vt_result_base_face_source, n);
-        out.base.request_vertex_colors();
-        for (std::size_t t = 0; t < out.tile_count; ++t) {
-            out.base.set_color(VertexHandle(static_cast<int>(t)),
-                               color_of(static_cast<std::uint32_t>(t)));
-        }
-        if (options.method == Method::Face) {
-            detail::set_all(OpenMesh::VProp<FaceHandle>(out.base, property::seed_face), seeds);
-            detail::set_all(OpenMesh::FProp<VertexHandle>(out.base, property::source_vertex),
-                            sources);
-        } else {
-            detail::set_all(OpenMesh::VProp<VertexHandle>(out.base, property::seed), seeds);
-            detail::set_all(OpenMesh::FProp<FaceHandle>(out.base, property::source), sources);
-        }
-    }
-
-    // The parametrization and the remesh (vt_remesh_new). Its input base points
-    // are written on the input below, with everything else.
+    const detail::InputTiles in = detail::fetch_input_tiles(r, mesh);
+    detail::fetch_tiles_and_stats(r, out);
+    detail::fill_retriangulated(r, out);
+    detail::fill_base(r, options, out);
     std::vector<vt_base_point> input_base_points;
-    if (options.remesh_level > 0) {
-        vt_remesh_options ro = vt_remesh_options_default();
-        ro.level = options.remesh_level;
-        ro.max_bytes = options.remesh_max_bytes;
-        ro.measure = options.remesh_measure ? 1u : 0u;
-        vt_remesh* raw = nullptr;
-        const vt_status status = vt_remesh_new(r, &ro, &raw);
-        const RemeshPtr remesh(raw);
-        check(status);
-        if (!remesh) {
-            throw Error(VT_ERR_INTERNAL, "vtile::tile: vt_remesh_new returned VT_OK but no remesh");
-        }
-        const vt_remesh* rm = remesh.get();
-        const std::size_t rv = vt_remesh_vertex_count(rm), rt = vt_remesh_triangle_count(rm);
-        detail::build_mesh(out.remesh,
-                           fetch<double>(rm, vt_remesh_positions, 3 * rv),
-                           fetch<std::uint32_t>(rm, vt_remesh_indices, 3 * rt),
-                           "remesh");
-        const std::size_t base_faces = out.base.n_faces();
-        auto check_points = [base_faces](const std::vector<vt_base_point>& points,
-                                         const char* what) {
-            for (std::size_t i = 0; i < points.size(); ++i) {
-                if (points[i].face != VT_NO_INDEX && points[i].face >= base_faces) {
-                    throw Error(VT_ERR_INTERNAL, std::string("vtile::tile: ") + what + " vertex " +
-                                                     std::to_string(i) + " lies in base triangle " +
-                                                     std::to_string(points[i].face) + " of " +
-                                                     std::to_string(base_faces));
-                }
-            }
-        };
-        const auto remesh_points =
-            fetch<vt_base_point>(rm, vt_remesh_base_points, rv);
-        check_points(remesh_points, "remesh");
-        detail::set_base_points(out.remesh, remesh_points);
-        input_base_points =
-            fetch<vt_base_point>(rm, vt_remesh_input_base_points, nv);
-        check_points(input_base_points, "input");
-        check(vt_remesh_get_measures(rm, &out.remesh_measures));
-    }
-
+    if (options.remesh_level > 0) input_base_points = detail::fill_remesh(r, options, out);
     // The input, last, so that it stays unchanged if anything above throws.
-    for (const auto* tiles : {&vertex_tiles, &face_tiles}) {
-        for (const std::uint32_t t : *tiles) {
-            if (t != VT_NO_TILE) color_of(t);  // throws on a tile out of range
-        }
-    }
-    const auto no_color = to_color<typename Mesh::Color>(no_tile_color);
-    auto vtile_prop = OpenMesh::VProp<int>(mesh, property::tile);
-    vtile_prop.set_persistent(true);  // written by OpenMesh::IO with Options::Custom
-    const bool vcolors = mesh.has_vertex_colors();
-    for (std::size_t i = 0; i < nv; ++i) {
-        const VertexHandle v(static_cast<int>(i));
-        const std::uint32_t t = vertex_tiles[i];
-        vtile_prop[v] = t == VT_NO_TILE ? -1 : static_cast<int>(t);
-        if (vcolors) mesh.set_color(v, t == VT_NO_TILE ? no_color : color_of(t));
-    }
-    auto ftile_prop = OpenMesh::FProp<int>(mesh, property::tile);
-    ftile_prop.set_persistent(true);
-    const bool fcolors = mesh.has_face_colors();
-    for (std::size_t i = 0; i < face_tiles.size(); ++i) {
-        const FaceHandle f(static_cast<int>(i));
-        const std::uint32_t t = face_tiles[i];
-        ftile_prop[f] = t == VT_NO_TILE ? -1 : static_cast<int>(t);
-        if (fcolors) mesh.set_color(f, t == VT_NO_TILE ? no_color : color_of(t));
-    }
-    if (options.remesh_level > 0) detail::set_base_points(mesh, input_base_points);
+    detail::write_input(mesh, out, in, options.remesh_level > 0 ? &input_base_points : nullptr);
     return out;
 }
 
