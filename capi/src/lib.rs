@@ -234,7 +234,8 @@ thread_local! {
 }
 
 fn set_last_error(message: String) {
-    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    let message = CString::new(message.replace('\0', "\\0"))
+        .expect("every NUL of the message was escaped as \\0");
     let _ = LAST_ERROR.try_with(|e| *e.borrow_mut() = message);
 }
 
@@ -311,15 +312,120 @@ fn require_buffer<T>(pointer: *const T, len: usize, name: &str) -> Result<(), Fa
     }
 }
 
-/// The result behind `result`, or `VT_ERR_NULL_ARGUMENT`.
+/// An opaque handle of the C API (`vt_result`, `vt_remesh`): a `Box` handed
+/// out by `hand_out` and freed by `free_handle`. The lookup, free, count,
+/// copy-out and struct getters below are written once for both.
+trait Handle: Sized + 'static {
+    /// What the getters read.
+    type Inner: 'static;
+    /// The handle's parameter name, for messages ("`result` is NULL").
+    const NAME: &'static str;
+    fn inner(&self) -> &Self::Inner;
+}
+
+impl Handle for vt_result {
+    type Inner = vt_result;
+    const NAME: &'static str = "result";
+    fn inner(&self) -> &vt_result {
+        self
+    }
+}
+
+impl Handle for vt_remesh {
+    type Inner = vtile_core::param::Remesh;
+    const NAME: &'static str = "remesh";
+    fn inner(&self) -> &vtile_core::param::Remesh {
+        &self.remesh
+    }
+}
+
+/// What the handle behind `handle` holds, or `VT_ERR_NULL_ARGUMENT`.
 ///
 /// # Safety
-/// `result` is NULL or a live handle from `vt_tile`.
-unsafe fn result_ref<'a>(result: *const vt_result) -> Result<&'a vt_result, Failure> {
-    require(result, "result")?;
-    // SAFETY: not NULL, and by the caller's contract a live handle from
-    // `vt_tile` (a `Box<vt_result>` that only `vt_result_free` releases).
-    Ok(unsafe { &*result })
+/// `handle` is NULL or a live handle (from `hand_out`).
+unsafe fn handle_ref<'a, H: Handle>(handle: *const H) -> Result<&'a H::Inner, Failure> {
+    require(handle, H::NAME)?;
+    // SAFETY: not NULL, and by the caller's contract a live handle: a
+    // `Box<H>` from `hand_out` that only `free_handle` releases.
+    Ok(unsafe { &*handle }.inner())
+}
+
+/// Boxes `value` and writes the new handle into `*out`.
+///
+/// # Safety
+/// `out` is not NULL and writable.
+unsafe fn hand_out<H: Handle>(value: H, out: *mut *mut H) {
+    let handle = Box::into_raw(Box::new(value));
+    // SAFETY: `out` is not NULL and writable by the caller's contract.
+    unsafe { out.write_unaligned(handle) };
+}
+
+/// Frees a handle; NULL is a no-op.
+///
+/// # Safety
+/// `handle` is NULL or a live handle, freed only once.
+unsafe fn free_handle<H: Handle>(handle: *mut H) {
+    boundary_or((), || {
+        if !handle.is_null() {
+            // SAFETY: a live handle is a `Box<H>` made by `Box::into_raw` in
+            // `hand_out`, and the caller frees it only once.
+            drop(unsafe { Box::from_raw(handle) });
+        }
+    })
+}
+
+/// A count of what the handle behind `handle` holds; 0 for NULL.
+///
+/// # Safety
+/// `handle` is NULL or a live handle.
+unsafe fn count_of<H: Handle>(handle: *const H, count: impl FnOnce(&H::Inner) -> usize) -> usize {
+    boundary_or(0, || {
+        // SAFETY: the caller's contract is `handle_ref`'s.
+        unsafe { handle_ref(handle) }.map_or(0, count)
+    })
+}
+
+/// The boundary, handle lookup and copy of every array getter.
+///
+/// # Safety
+/// `handle` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
+unsafe fn getter<'a, H: Handle, T, I: Iterator<Item = T>>(
+    function: &str,
+    handle: *const H,
+    out: *mut T,
+    out_len: usize,
+    what: &str,
+    items: impl FnOnce(&'a H::Inner) -> (usize, I),
+) -> vt_status {
+    boundary(function, || {
+        // SAFETY: the caller's contract is `handle_ref`'s.
+        let r: &'a H::Inner = unsafe { handle_ref(handle) }?;
+        let (need, items) = items(r);
+        // SAFETY: the caller's contract is `copy_out`'s.
+        unsafe { copy_out(items, need, out, out_len, what) }
+    })
+}
+
+/// The boundary, handle lookup and write of every struct getter: `*out =
+/// value(what the handle holds)`.
+///
+/// # Safety
+/// `handle` is NULL or a live handle; `out` is NULL or writable.
+unsafe fn struct_getter<H: Handle, T>(
+    function: &str,
+    handle: *const H,
+    out: *mut T,
+    value: impl FnOnce(&H::Inner) -> T,
+) -> vt_status {
+    boundary(function, || {
+        // SAFETY: the caller's contract is `handle_ref`'s.
+        let r = unsafe { handle_ref(handle) }?;
+        require(out, "out")?;
+        let v = value(r);
+        // SAFETY: `out` is not NULL and writable by the caller's contract.
+        unsafe { out.write_unaligned(v) };
+        Ok(())
+    })
 }
 
 // ---------------------------------------------------------------------------
@@ -545,26 +651,8 @@ unsafe fn read_mesh<T: Coordinate>(
     }
 }
 
-/// Checks the arguments of `vt_tile`/`vt_tile_f64`, copies the mesh, tiles
-/// it, verifies the result and hands it out through `out`.
-///
-/// # Safety
-/// As `vt_tile`: each non-NULL pointer is valid for what its count says.
-#[allow(clippy::too_many_arguments)]
-unsafe fn tile_impl<T: Coordinate>(
-    opts: *const vt_options,
-    positions: *const T,
-    vertex_count: usize,
-    stride_bytes: usize,
-    indices: *const u32,
-    index_count: usize,
-    progress: vt_progress_fn,
-    userdata: *mut c_void,
-    out: *mut *mut vt_result,
-) -> Result<(), Failure> {
-    require(out, "out")?;
-    require_buffer(positions, vertex_count, "positions")?;
-    require_buffer(indices, index_count, "indices")?;
+/// Checks that the counts of `vt_tile`'s buffers fit its 32-bit indices.
+fn check_counts(vertex_count: usize, index_count: usize) -> Result<(), Failure> {
     use vt_status::VT_ERR_INVALID_ARGUMENT as INVALID;
     if index_count % 3 != 0 {
         return fail(
@@ -590,6 +678,17 @@ unsafe fn tile_impl<T: Coordinate>(
             ),
         );
     }
+    Ok(())
+}
+
+/// The stride in bytes between `vertex_count` positions of three `T`s
+/// (`stride_bytes`, 0 for tightly packed), checked to hold a position and to
+/// keep the buffer inside the address space.
+fn position_stride<T: Coordinate>(
+    stride_bytes: usize,
+    vertex_count: usize,
+) -> Result<usize, Failure> {
+    use vt_status::VT_ERR_INVALID_ARGUMENT as INVALID;
     let size = 3 * std::mem::size_of::<T>();
     let stride = if stride_bytes == 0 {
         size
@@ -618,33 +717,85 @@ unsafe fn tile_impl<T: Coordinate>(
             ),
         );
     }
+    Ok(stride)
+}
+
+/// Passes the core's progress on to the caller's C callback, with the stage
+/// name as a C string (made again only when the stage changes).
+struct ProgressToC {
+    callback: vt_progress_fn,
+    userdata: *mut c_void,
+    /// The last stage reported, and it as a C string.
+    stage: String,
+    stage_c: CString,
+}
+
+impl ProgressToC {
+    /// # Safety
+    /// `callback` is NULL or a C function of its declared type, which may be
+    /// called with `userdata` for as long as this lives.
+    unsafe fn new(callback: vt_progress_fn, userdata: *mut c_void) -> Self {
+        ProgressToC {
+            callback,
+            userdata,
+            stage: String::new(),
+            stage_c: CString::default(),
+        }
+    }
+
+    fn report(&mut self, fraction: f32, name: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        if self.stage != name {
+            self.stage = name.to_owned();
+            self.stage_c = CString::new(name.replace('\0', ""))
+                .expect("every NUL of the stage name was removed");
+        }
+        // SAFETY: `callback` is a C function of this signature (the contract
+        // of `new`); `userdata` is passed back untouched and `stage_c`
+        // outlives the call.
+        unsafe { callback(self.userdata, fraction, self.stage_c.as_ptr()) };
+    }
+}
+
+/// Checks the arguments of `vt_tile`/`vt_tile_f64`, copies the mesh, tiles
+/// it, verifies the result and hands it out through `out`.
+///
+/// # Safety
+/// As `vt_tile`: each non-NULL pointer is valid for what its count says.
+#[allow(clippy::too_many_arguments)]
+unsafe fn tile_impl<T: Coordinate>(
+    opts: *const vt_options,
+    positions: *const T,
+    vertex_count: usize,
+    stride_bytes: usize,
+    indices: *const u32,
+    index_count: usize,
+    progress: vt_progress_fn,
+    userdata: *mut c_void,
+    out: *mut *mut vt_result,
+) -> Result<(), Failure> {
+    require(out, "out")?;
+    require_buffer(positions, vertex_count, "positions")?;
+    require_buffer(indices, index_count, "indices")?;
+    check_counts(vertex_count, index_count)?;
+    let stride = position_stride::<T>(stride_bytes, vertex_count)?;
     // SAFETY: `opts` is NULL or valid, by the caller's contract.
     let options = unsafe { read_options(opts) }?;
-
     // SAFETY: the pointers were checked against their counts above, and by
     // the caller's contract each non-NULL one is valid for its count.
     let input = unsafe { read_mesh(positions, vertex_count, stride, indices, index_count) };
-
-    let mut stage: (String, CString) = (String::new(), CString::default());
-    let mut report = |fraction: f32, name: &str| {
-        if let Some(callback) = progress {
-            if stage.0 != name {
-                stage = (
-                    name.to_owned(),
-                    CString::new(name.replace('\0', "")).unwrap_or_default(),
-                );
-            }
-            // SAFETY: `callback` is a C function of this signature by the
-            // caller's contract; `userdata` is passed back untouched and
-            // `stage.1` outlives the call.
-            unsafe { callback(userdata, fraction, stage.1.as_ptr()) };
-        }
-    };
-    let tiling = vtile_core::tile_with_progress(&input, &options, &mut report)
-        .map_err(|e| (error_status(&e), e.to_string()))?;
-    let handle = Box::into_raw(Box::new(verified_result(input, tiling)?));
-    // SAFETY: `out` is not NULL and by the caller's contract writable.
-    unsafe { out.write_unaligned(handle) };
+    // SAFETY: `progress` is NULL or of its declared type, by the caller's
+    // contract, and `userdata` is the caller's for the whole call.
+    let mut to_c = unsafe { ProgressToC::new(progress, userdata) };
+    let tiling = vtile_core::tile_with_progress(&input, &options, &mut |fraction, name| {
+        to_c.report(fraction, name)
+    })
+    .map_err(|e| (error_status(&e), e.to_string()))?;
+    // SAFETY: `out` is not NULL (checked above) and writable by the caller's
+    // contract.
+    unsafe { hand_out(verified_result(input, tiling)?, out) };
     Ok(())
 }
 
@@ -758,31 +909,12 @@ pub unsafe extern "C" fn vt_tile_f64(
 /// `result` is NULL or a live handle from `vt_tile`, freed only once.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_free(result: *mut vt_result) {
-    boundary_or((), || {
-        if !result.is_null() {
-            // SAFETY: a live handle from `vt_tile` is a `Box<vt_result>` made
-            // by `Box::into_raw`, and the caller frees it only once.
-            drop(unsafe { Box::from_raw(result) });
-        }
-    })
+    // SAFETY: the caller's contract is `free_handle`'s.
+    unsafe { free_handle(result) }
 }
 
 // ---------------------------------------------------------------------------
 // Sizes.
-
-/// A size of the result behind `result`; 0 for NULL.
-///
-/// # Safety
-/// `result` is NULL or a live handle from `vt_tile`.
-unsafe fn size_of_result(
-    result: *const vt_result,
-    size: impl FnOnce(&vt_result) -> usize,
-) -> usize {
-    boundary_or(0, || {
-        // SAFETY: the caller's contract is `result_ref`'s.
-        unsafe { result_ref(result) }.map_or(0, size)
-    })
-}
 
 /// Number of tiles (and of base-mesh vertices); 0 for NULL.
 ///
@@ -790,8 +922,8 @@ unsafe fn size_of_result(
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_tile_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.tile_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.tile_count()) }
 }
 
 /// Number of input vertices (the length of `vt_result_vertex_tiles`); 0 for NULL.
@@ -800,8 +932,8 @@ pub unsafe extern "C" fn vt_result_tile_count(result: *const vt_result) -> usize
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_vertex_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.input.vertex_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.input.vertex_count()) }
 }
 
 /// Number of input triangles; 0 for NULL.
@@ -810,8 +942,8 @@ pub unsafe extern "C" fn vt_result_vertex_count(result: *const vt_result) -> usi
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_triangle_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.input.triangle_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.input.triangle_count()) }
 }
 
 /// Number of base-mesh vertices (one per tile); 0 for NULL.
@@ -820,8 +952,8 @@ pub unsafe extern "C" fn vt_result_triangle_count(result: *const vt_result) -> u
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_base_vertex_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.base.vertex_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.base.vertex_count()) }
 }
 
 /// Number of base-mesh triangles (one per triple point); 0 for NULL.
@@ -830,8 +962,8 @@ pub unsafe extern "C" fn vt_result_base_vertex_count(result: *const vt_result) -
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_base_triangle_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.base.triangle_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.base.triangle_count()) }
 }
 
 /// Number of vertices of the retriangulated mesh: the input vertices, then
@@ -841,8 +973,8 @@ pub unsafe extern "C" fn vt_result_base_triangle_count(result: *const vt_result)
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_retri_vertex_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.retriangulated.vertex_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.retriangulated.vertex_count()) }
 }
 
 /// Number of triangles of the retriangulated mesh; 0 for NULL.
@@ -851,8 +983,8 @@ pub unsafe extern "C" fn vt_result_retri_vertex_count(result: *const vt_result) 
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_retri_triangle_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.retriangulated.triangle_count()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.retriangulated.triangle_count()) }
 }
 
 /// Number of new vertices of the retriangulated mesh (those after the input
@@ -862,8 +994,8 @@ pub unsafe extern "C" fn vt_result_retri_triangle_count(result: *const vt_result
 /// `result` is NULL or a live handle from `vt_tile`.
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_new_vertex_count(result: *const vt_result) -> usize {
-    // SAFETY: the caller's contract is `size_of_result`'s.
-    unsafe { size_of_result(result, |r| r.tiling.new_vertex_source.len()) }
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(result, |r| r.tiling.new_vertex_source.len()) }
 }
 
 // ---------------------------------------------------------------------------
@@ -894,27 +1026,6 @@ unsafe fn copy_out<T>(
         unsafe { out.add(i).write_unaligned(item) };
     }
     Ok(())
-}
-
-/// The boundary, result lookup and copy of every array getter.
-///
-/// # Safety
-/// `result` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
-unsafe fn getter<'a, T, I: Iterator<Item = T>>(
-    function: &str,
-    result: *const vt_result,
-    out: *mut T,
-    out_len: usize,
-    what: &str,
-    items: impl FnOnce(&'a vt_result) -> (usize, I),
-) -> vt_status {
-    boundary(function, || {
-        // SAFETY: the caller's contract is `result_ref`'s.
-        let r: &'a vt_result = unsafe { result_ref(result) }?;
-        let (need, items) = items(r);
-        // SAFETY: the caller's contract is `copy_out`'s.
-        unsafe { copy_out(items, need, out, out_len, what) }
-    })
 }
 
 fn tile_index(t: TileId) -> u32 {
@@ -1334,14 +1445,12 @@ pub unsafe extern "C" fn vt_result_run_stats(
     result: *const vt_result,
     out: *mut vt_run_stats,
 ) -> vt_status {
-    boundary("vt_result_run_stats", || {
-        // SAFETY: the caller's contract is `result_ref`'s.
-        let r = unsafe { result_ref(result) }?;
-        require(out, "out")?;
-        // SAFETY: `out` is not NULL and writable by the caller's contract.
-        unsafe { out.write_unaligned(run_stats(&r.tiling.stats)) };
-        Ok(())
-    })
+    // SAFETY: the caller's contract is `struct_getter`'s.
+    unsafe {
+        struct_getter("vt_result_run_stats", result, out, |r| {
+            run_stats(&r.tiling.stats)
+        })
+    }
 }
 
 /// Runs the verifier on the result, against the input it was made from, with
@@ -1358,8 +1467,8 @@ pub unsafe extern "C" fn vt_result_run_stats(
 #[no_mangle]
 pub unsafe extern "C" fn vt_result_verify(result: *const vt_result, cut_ratio: f64) -> vt_status {
     boundary("vt_result_verify", || {
-        // SAFETY: the caller's contract is `result_ref`'s.
-        let r = unsafe { result_ref(result) }?;
+        // SAFETY: the caller's contract is `handle_ref`'s.
+        let r = unsafe { handle_ref(result) }?;
         if !(cut_ratio.is_finite() && Options::CUT_RATIO_RANGE.contains(&cut_ratio)) {
             return fail(
                 vt_status::VT_ERR_INVALID_ARGUMENT,
@@ -1478,8 +1587,8 @@ pub unsafe extern "C" fn vt_remesh_new(
     out: *mut *mut vt_remesh,
 ) -> vt_status {
     boundary("vt_remesh_new", || {
-        // SAFETY: the caller's contract is `result_ref`'s.
-        let r = unsafe { result_ref(result) }?;
+        // SAFETY: the caller's contract is `handle_ref`'s.
+        let r = unsafe { handle_ref(result) }?;
         require(out, "out")?;
         let o = if opts.is_null() {
             vt_remesh_options_default()
@@ -1500,9 +1609,9 @@ pub unsafe extern "C" fn vt_remesh_new(
             .with_measure(o.measure == 1);
         let remesh = vtile_core::param::remesh(&r.input, &r.tiling, &options)
             .map_err(|e| (remesh_status(&e), e.to_string()))?;
-        let handle = Box::into_raw(Box::new(vt_remesh { remesh }));
-        // SAFETY: `out` is not NULL and writable by the caller's contract.
-        unsafe { out.write_unaligned(handle) };
+        // SAFETY: `out` is not NULL (checked above) and writable by the
+        // caller's contract.
+        unsafe { hand_out(vt_remesh { remesh }, out) };
         Ok(())
     })
 }
@@ -1513,46 +1622,8 @@ pub unsafe extern "C" fn vt_remesh_new(
 /// `remesh` is NULL or a live handle from `vt_remesh_new`, freed only once.
 #[no_mangle]
 pub unsafe extern "C" fn vt_remesh_free(remesh: *mut vt_remesh) {
-    boundary_or((), || {
-        if !remesh.is_null() {
-            // SAFETY: a live handle is a `Box<vt_remesh>` from `Box::into_raw`,
-            // freed only once by the caller's contract.
-            drop(unsafe { Box::from_raw(remesh) });
-        }
-    })
-}
-
-/// The remesh behind `remesh`, or `VT_ERR_NULL_ARGUMENT`.
-///
-/// # Safety
-/// `remesh` is NULL or a live handle from `vt_remesh_new`.
-unsafe fn remesh_ref<'a>(
-    remesh: *const vt_remesh,
-) -> Result<&'a vtile_core::param::Remesh, Failure> {
-    require(remesh, "remesh")?;
-    // SAFETY: not NULL, and by the caller's contract a live handle.
-    Ok(unsafe { &(*remesh).remesh })
-}
-
-/// A copy-out getter of a remesh.
-///
-/// # Safety
-/// `remesh` is NULL or a live handle; `out` is NULL or valid for `out_len` elements.
-unsafe fn remesh_getter<'a, T, I: Iterator<Item = T>>(
-    function: &str,
-    remesh: *const vt_remesh,
-    out: *mut T,
-    out_len: usize,
-    what: &str,
-    items: impl FnOnce(&'a vtile_core::param::Remesh) -> (usize, I),
-) -> vt_status {
-    boundary(function, || {
-        // SAFETY: the caller's contract is `remesh_ref`'s.
-        let r: &'a vtile_core::param::Remesh = unsafe { remesh_ref(remesh) }?;
-        let (need, items) = items(r);
-        // SAFETY: the caller's contract is `copy_out`'s.
-        unsafe { copy_out(items, need, out, out_len, what) }
-    })
+    // SAFETY: the caller's contract is `free_handle`'s.
+    unsafe { free_handle(remesh) }
 }
 
 /// The remesh's number of vertices; 0 for NULL.
@@ -1561,10 +1632,8 @@ unsafe fn remesh_getter<'a, T, I: Iterator<Item = T>>(
 /// `remesh` is NULL or a live handle.
 #[no_mangle]
 pub unsafe extern "C" fn vt_remesh_vertex_count(remesh: *const vt_remesh) -> usize {
-    // SAFETY: the caller's contract is `remesh_ref`'s.
-    boundary_or(0, || {
-        unsafe { remesh_ref(remesh) }.map_or(0, |r| r.mesh.positions.len())
-    })
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(remesh, |r| r.mesh.positions.len()) }
 }
 
 /// The remesh's number of triangles (F_base * 4^level); 0 for NULL.
@@ -1573,10 +1642,8 @@ pub unsafe extern "C" fn vt_remesh_vertex_count(remesh: *const vt_remesh) -> usi
 /// `remesh` is NULL or a live handle.
 #[no_mangle]
 pub unsafe extern "C" fn vt_remesh_triangle_count(remesh: *const vt_remesh) -> usize {
-    // SAFETY: the caller's contract is `remesh_ref`'s.
-    boundary_or(0, || {
-        unsafe { remesh_ref(remesh) }.map_or(0, |r| r.mesh.triangles.len())
-    })
+    // SAFETY: the caller's contract is `count_of`'s.
+    unsafe { count_of(remesh, |r| r.mesh.triangles.len()) }
 }
 
 /// Copies the remesh's positions (3 * `vt_remesh_vertex_count` doubles: the
@@ -1591,9 +1658,9 @@ pub unsafe extern "C" fn vt_remesh_positions(
     out: *mut f64,
     out_len: usize,
 ) -> vt_status {
-    // SAFETY: the caller's contract is `remesh_getter`'s.
+    // SAFETY: the caller's contract is `getter`'s.
     unsafe {
-        remesh_getter(
+        getter(
             "vt_remesh_positions",
             remesh,
             out,
@@ -1616,9 +1683,9 @@ pub unsafe extern "C" fn vt_remesh_indices(
     out: *mut u32,
     out_len: usize,
 ) -> vt_status {
-    // SAFETY: the caller's contract is `remesh_getter`'s.
+    // SAFETY: the caller's contract is `getter`'s.
     unsafe {
-        remesh_getter(
+        getter(
             "vt_remesh_indices",
             remesh,
             out,
@@ -1665,9 +1732,9 @@ pub unsafe extern "C" fn vt_remesh_input_base_points(
     out: *mut vt_base_point,
     out_len: usize,
 ) -> vt_status {
-    // SAFETY: the caller's contract is `remesh_getter`'s.
+    // SAFETY: the caller's contract is `getter`'s.
     unsafe {
-        remesh_getter(
+        getter(
             "vt_remesh_input_base_points",
             remesh,
             out,
@@ -1689,9 +1756,9 @@ pub unsafe extern "C" fn vt_remesh_base_points(
     out: *mut vt_base_point,
     out_len: usize,
 ) -> vt_status {
-    // SAFETY: the caller's contract is `remesh_getter`'s.
+    // SAFETY: the caller's contract is `getter`'s.
     unsafe {
-        remesh_getter(
+        getter(
             "vt_remesh_base_points",
             remesh,
             out,
@@ -1699,6 +1766,22 @@ pub unsafe extern "C" fn vt_remesh_base_points(
             "the remesh vertices' base points",
             |r| base_points(&r.mesh_vertex_base),
         )
+    }
+}
+
+fn remesh_measures(r: &vtile_core::param::Remesh) -> vt_remesh_measures {
+    let m = &r.measures;
+    vt_remesh_measures {
+        flipped: m.flipped as u64,
+        hausdorff: m.hausdorff,
+        rms: m.rms,
+        max_remesh_to_input: m.max_remesh_to_input,
+        rms_remesh_to_input: m.rms_remesh_to_input,
+        max_input_to_remesh: m.max_input_to_remesh,
+        rms_input_to_remesh: m.rms_input_to_remesh,
+        l2_stretch: m.l2_stretch,
+        min_angle_below_10: m.min_angle_below_10,
+        milliseconds: m.milliseconds,
     }
 }
 
@@ -1711,27 +1794,8 @@ pub unsafe extern "C" fn vt_remesh_get_measures(
     remesh: *const vt_remesh,
     out: *mut vt_remesh_measures,
 ) -> vt_status {
-    boundary("vt_remesh_get_measures", || {
-        // SAFETY: the caller's contract is `remesh_ref`'s.
-        let r = unsafe { remesh_ref(remesh) }?;
-        require(out, "out")?;
-        let m = &r.measures;
-        let c = vt_remesh_measures {
-            flipped: m.flipped as u64,
-            hausdorff: m.hausdorff,
-            rms: m.rms,
-            max_remesh_to_input: m.max_remesh_to_input,
-            rms_remesh_to_input: m.rms_remesh_to_input,
-            max_input_to_remesh: m.max_input_to_remesh,
-            rms_input_to_remesh: m.rms_input_to_remesh,
-            l2_stretch: m.l2_stretch,
-            min_angle_below_10: m.min_angle_below_10,
-            milliseconds: m.milliseconds,
-        };
-        // SAFETY: `out` is not NULL and writable by the caller's contract.
-        unsafe { out.write_unaligned(c) };
-        Ok(())
-    })
+    // SAFETY: the caller's contract is `struct_getter`'s.
+    unsafe { struct_getter("vt_remesh_get_measures", remesh, out, remesh_measures) }
 }
 
 #[cfg(test)]
