@@ -5,11 +5,8 @@
 #   cmake -DBUILD_DIR=... -DWORK_DIR=... -DEXAMPLE_SOURCE=... -DVTILE_CLI=...
 #         [-DCONFIG=...] [-DSHARED_MESH=...] [-DCXX_COMPILER=...] [-DGENERATOR=...]
 #         -P InstallTest.cmake
-foreach(v BUILD_DIR WORK_DIR EXAMPLE_SOURCE VTILE_CLI)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "InstallTest.cmake: -D${v}=... missing")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/InstallTestCommon.cmake")
+vtile_require_definitions(InstallTest.cmake BUILD_DIR WORK_DIR EXAMPLE_SOURCE VTILE_CLI)
 
 set(prefix "${WORK_DIR}/prefix")
 set(example_build "${WORK_DIR}/example-build")
@@ -34,14 +31,8 @@ if(CONFIG)
 endif()
 run(${install})
 
-set(configure "${CMAKE_COMMAND}" -S "${EXAMPLE_SOURCE}" -B "${example_build}"
-    "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
-if(GENERATOR)
-  list(APPEND configure -G "${GENERATOR}")
-endif()
-if(CXX_COMPILER)
-  list(APPEND configure "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
-endif()
+vtile_configure_command(configure "${EXAMPLE_SOURCE}" "${example_build}"
+  "-DCMAKE_PREFIX_PATH=${prefix}")
 run(${configure})
 
 # The package must come from the temporary prefix, not from anywhere else.
@@ -108,11 +99,8 @@ int main(void) {
     return s == VT_OK ? 0 : 1;
 }
 ]=])
-set(configure_c "${CMAKE_COMMAND}" -S "${c_project}" -B "${c_project}/build"
-    "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_BUILD_TYPE=Release)
-if(GENERATOR)
-  list(APPEND configure_c -G "${GENERATOR}")
-endif()
+vtile_configure_command(configure_c "${c_project}" "${c_project}/build" C_ONLY
+  "-DCMAKE_PREFIX_PATH=${prefix}")
 run(${configure_c})
 run("${CMAKE_COMMAND}" --build "${c_project}/build")
 run("${c_project}/build/c_user")

@@ -5,11 +5,8 @@
 #
 #   cmake -DSOURCE_DIR=cpp -DWORK_DIR=... -DRUST_DIR=<folder of libvtile.a and vtile>
 #         [-DCXX_COMPILER=...] [-DGENERATOR=...] -P InstallWithoutTests.cmake
-foreach(v SOURCE_DIR WORK_DIR RUST_DIR)
-  if(NOT DEFINED ${v})
-    message(FATAL_ERROR "InstallWithoutTests.cmake: -D${v}=... missing")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/InstallTestCommon.cmake")
+vtile_require_definitions(InstallWithoutTests.cmake SOURCE_DIR WORK_DIR RUST_DIR)
 
 set(build "${WORK_DIR}/build")
 set(prefix "${WORK_DIR}/prefix")
@@ -27,15 +24,8 @@ function(run)
 endfunction()
 
 # The Rust library already built (cargo is not what this test is about).
-set(configure "${CMAKE_COMMAND}" -S "${SOURCE_DIR}" -B "${build}" -DCMAKE_BUILD_TYPE=Release
-    -DBUILD_TESTING=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON
-    "-DVTILE_PREBUILT_RUST_DIR=${RUST_DIR}")
-if(GENERATOR)
-  list(APPEND configure -G "${GENERATOR}")
-endif()
-if(CXX_COMPILER)
-  list(APPEND configure "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
-endif()
+vtile_configure_command(configure "${SOURCE_DIR}" "${build}"
+  -DBUILD_TESTING=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON "-DVTILE_PREBUILT_RUST_DIR=${RUST_DIR}")
 run(${configure})
 run("${CMAKE_COMMAND}" --build "${build}")
 
