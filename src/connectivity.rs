@@ -35,11 +35,36 @@ pub struct Connectivity {
     component_count: usize,
 }
 
-fn first_and_count<T: Copy>(found: &mut Option<T>, count: &mut usize, item: T) {
-    if found.is_none() {
-        *found = Some(item);
+/// The first offender of one kind and the count of all of them: what an error
+/// that names one element and counts the rest needs.
+struct Offenders<T> {
+    first: Option<T>,
+    count: usize,
+}
+
+impl<T> Offenders<T> {
+    fn new() -> Self {
+        Offenders {
+            first: None,
+            count: 0,
+        }
     }
-    *count += 1;
+
+    /// Counts `item`, keeping the first one seen.
+    fn note(&mut self, item: T) {
+        if self.first.is_none() {
+            self.first = Some(item);
+        }
+        self.count += 1;
+    }
+
+    /// Counts `item`, keeping the smallest by `key` (the first on ties).
+    fn note_min<K: Ord>(&mut self, item: T, key: impl Fn(&T) -> K) {
+        if self.first.as_ref().is_none_or(|m| key(&item) < key(m)) {
+            self.first = Some(item);
+        }
+        self.count += 1;
+    }
 }
 
 /// The first checks of any triangle list over `vertex_count` vertices: not
@@ -76,376 +101,576 @@ pub fn check_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<(), 
     Ok(())
 }
 
+/// No triangle uses a vertex twice.
+fn check_repeated_corners(triangles: &[[u32; 3]]) -> Result<(), MeshError> {
+    let mut repeated = Offenders::new();
+    for (f, t) in triangles.iter().enumerate() {
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            repeated.note(f);
+        }
+    }
+    match repeated.first {
+        Some(f) => Err(MeshError::RepeatedIndex {
+            triangle: FaceId::from(f),
+            count: repeated.count,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The faces at each vertex, in increasing order (CSR).
+struct VertexFaces {
+    offset: Vec<u32>,
+    faces: Vec<FaceId>,
+}
+
+impl VertexFaces {
+    /// By counting sort, so the faces of each vertex stay in increasing order.
+    fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Self {
+        let mut offset = vec![0u32; vertex_count + 1];
+        for t in triangles {
+            for &i in t {
+                offset[i as usize + 1] += 1;
+            }
+        }
+        for v in 0..vertex_count {
+            offset[v + 1] += offset[v];
+        }
+        let mut fill = offset.clone();
+        let mut faces = vec![FaceId::INVALID; 3 * triangles.len()];
+        for (f, t) in triangles.iter().enumerate() {
+            for &i in t {
+                faces[fill[i as usize] as usize] = FaceId::from(f);
+                fill[i as usize] += 1;
+            }
+        }
+        VertexFaces { offset, faces }
+    }
+
+    fn vertex_count(&self) -> usize {
+        self.offset.len() - 1
+    }
+
+    fn of(&self, v: usize) -> &[FaceId] {
+        &self.faces[self.offset[v] as usize..self.offset[v + 1] as usize]
+    }
+}
+
+/// A face seen from its smallest corner: the other two corners, sorted.
+/// Ordered by corners, then face, so repeats sort next to each other, the
+/// earlier face first.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct FaceFromSmallest {
+    second: u32,
+    third: u32,
+    face: u32,
+}
+
+/// A repeated triangle: the later face and the earlier one it repeats.
+#[derive(Clone, Copy)]
+struct Repeat {
+    later: usize,
+    first: usize,
+}
+
+/// No two triangles have the same three vertices: faces are grouped by their
+/// smallest vertex and sorted by the other two.
+fn check_duplicate_triangles(
+    triangles: &[[u32; 3]],
+    vertex_faces: &VertexFaces,
+) -> Result<(), MeshError> {
+    let mut scratch: Vec<FaceFromSmallest> = Vec::new();
+    let mut repeats = Offenders::new();
+    for v in 0..vertex_faces.vertex_count() {
+        scratch.clear();
+        for &f in vertex_faces.of(v) {
+            let mut t = triangles[f.idx()];
+            t.sort_unstable();
+            if t[0] as usize == v {
+                scratch.push(FaceFromSmallest {
+                    second: t[1],
+                    third: t[2],
+                    face: f.0,
+                });
+            }
+        }
+        scratch.sort_unstable();
+        for w in scratch.windows(2) {
+            if (w[0].second, w[0].third) == (w[1].second, w[1].third) {
+                let repeat = Repeat {
+                    later: w[1].face as usize,
+                    first: w[0].face as usize,
+                };
+                repeats.note_min(repeat, |r| r.later);
+            }
+        }
+    }
+    match repeats.first {
+        Some(r) => Err(MeshError::DuplicateTriangle {
+            triangle: FaceId::from(r.later),
+            first: FaceId::from(r.first),
+            count: repeats.count,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// One step along the link of a vertex `v`: the face `(v, a, b)` leads from
+/// the link neighbour `a` to `to` (= `b`).
+#[derive(Clone, Copy)]
+struct LinkStep {
+    face: u32,
+    to: u32,
+}
+
+/// A neighbour in the link of a vertex, with its first two steps and its
+/// degree (the number of faces on the edge to it: 1 or 2 when manifold).
+#[derive(Clone, Copy)]
+struct LinkNeighbour {
+    vertex: u32,
+    steps: [LinkStep; 2],
+    degree: u32,
+}
+
+impl LinkNeighbour {
+    /// The steps recorded (at most two).
+    fn steps(&self) -> &[LinkStep] {
+        &self.steps[..(self.degree as usize).min(2)]
+    }
+}
+
+/// A non-manifold edge: its ends (smaller first) and its number of faces.
+#[derive(Clone, Copy)]
+struct CrowdedEdge {
+    a: u32,
+    b: u32,
+    triangles: usize,
+}
+
+/// A vertex whose faces form several fans.
+#[derive(Clone, Copy)]
+struct BowTie {
+    vertex: u32,
+    fans: usize,
+}
+
+/// The link of one vertex at a time, with scratch reused across vertices:
+/// everything costs the vertex's valence, never the vertex count.
+struct Link {
+    neighbours: Vec<LinkNeighbour>,
+    /// Per mesh vertex, its index in `neighbours` (`u32::MAX`: not a neighbour).
+    slot_of: Vec<u32>,
+    visited: Vec<bool>,
+}
+
+/// The order of one fan walked around a vertex.
+struct Fan {
+    /// Whether it is open (the vertex is on the boundary).
+    open: bool,
+    /// Number of link neighbours it visits.
+    walked: usize,
+}
+
+impl Link {
+    fn new(vertex_count: usize) -> Self {
+        Link {
+            neighbours: Vec::new(),
+            slot_of: vec![u32::MAX; vertex_count],
+            visited: Vec::new(),
+        }
+    }
+
+    /// Gathers the link of `v`: one step each way per face `(v, a, b)`.
+    fn gather(&mut self, v: usize, faces: &[FaceId], triangles: &[[u32; 3]]) {
+        self.neighbours.clear();
+        for &f in faces {
+            let t = triangles[f.idx()];
+            let k = t
+                .iter()
+                .position(|&i| i as usize == v)
+                .expect("a face listed at a vertex has it as a corner");
+            let a = t[(k + 1) % 3];
+            let b = t[(k + 2) % 3];
+            for (x, y) in [(a, b), (b, a)] {
+                let s = self.slot(x);
+                let n = &mut self.neighbours[s];
+                if (n.degree as usize) < 2 {
+                    n.steps[n.degree as usize] = LinkStep { face: f.0, to: y };
+                }
+                n.degree += 1;
+            }
+        }
+        self.visited.clear();
+        self.visited.resize(self.neighbours.len(), false);
+    }
+
+    /// The slot of neighbour `x`, made on its first sight.
+    fn slot(&mut self, x: u32) -> usize {
+        let s = self.slot_of[x as usize];
+        if s != u32::MAX {
+            return s as usize;
+        }
+        self.slot_of[x as usize] = self.neighbours.len() as u32;
+        self.neighbours.push(LinkNeighbour {
+            vertex: x,
+            steps: [LinkStep {
+                face: u32::MAX,
+                to: u32::MAX,
+            }; 2],
+            degree: 0,
+        });
+        self.neighbours.len() - 1
+    }
+
+    /// Forgets the slots of this link (the scratch is clean for the next).
+    fn clear_slots(&mut self) {
+        for n in &self.neighbours {
+            self.slot_of[n.vertex as usize] = u32::MAX;
+        }
+    }
+
+    /// Notes the edges from `v` in more than two faces, each once (from its
+    /// smaller end); whether `v` has any.
+    fn note_crowded_edges(&self, v: usize, crowded: &mut Offenders<CrowdedEdge>) -> bool {
+        let mut any = false;
+        for n in &self.neighbours {
+            if n.degree > 2 {
+                any = true;
+                if (v as u32) < n.vertex {
+                    let edge = CrowdedEdge {
+                        a: v as u32,
+                        b: n.vertex,
+                        triangles: n.degree as usize,
+                    };
+                    crowded.note_min(edge, |e| (e.a, e.b));
+                }
+            }
+        }
+        any
+    }
+
+    /// Walks one fan, appending its neighbours and the faces between them to
+    /// the ring arrays. It starts at an end of an open fan (smallest vertex
+    /// id) if any, otherwise at the neighbour of smallest id: deterministic.
+    fn walk_fan(&mut self, ring_vertex: &mut Vec<VertexId>, ring_face: &mut Vec<FaceId>) -> Fan {
+        let nb = &self.neighbours;
+        let start = nb
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.degree == 1)
+            .min_by_key(|(_, n)| n.vertex)
+            .or_else(|| nb.iter().enumerate().min_by_key(|(_, n)| n.vertex))
+            .map(|(i, _)| i)
+            .expect("a referenced vertex has a non-empty link");
+        let open = nb[start].degree == 1;
+        let mut cur = start;
+        let mut prev_face = u32::MAX;
+        self.visited[cur] = true;
+        let mut walked = 1usize;
+        ring_vertex.push(VertexId(nb[cur].vertex));
+        loop {
+            let Some(step) = nb[cur].steps().iter().find(|s| s.face != prev_face) else {
+                ring_face.push(FaceId::INVALID);
+                break;
+            };
+            ring_face.push(FaceId(step.face));
+            let next = self.slot_of[step.to as usize] as usize;
+            if self.visited[next] {
+                break; // closed the cycle back at the start
+            }
+            self.visited[next] = true;
+            walked += 1;
+            ring_vertex.push(VertexId(step.to));
+            prev_face = step.face;
+            cur = next;
+        }
+        Fan { open, walked }
+    }
+
+    /// Number of fans the walk did not visit (for the message).
+    fn count_other_fans(&mut self) -> usize {
+        let mut fans = 0;
+        let mut rest: Vec<usize> = (0..self.neighbours.len())
+            .filter(|&i| !self.visited[i])
+            .collect();
+        while let Some(s0) = rest.pop() {
+            if self.visited[s0] {
+                continue;
+            }
+            fans += 1;
+            let mut stack = vec![s0];
+            self.visited[s0] = true;
+            while let Some(c) = stack.pop() {
+                for step in self.neighbours[c].steps() {
+                    let next = self.slot_of[step.to as usize] as usize;
+                    if !self.visited[next] {
+                        self.visited[next] = true;
+                        stack.push(next);
+                    }
+                }
+            }
+        }
+        fans
+    }
+}
+
+/// The ordered one-rings (CSR), as [`Connectivity`] keeps them.
+struct Rings {
+    offset: Vec<u32>,
+    vertex: Vec<VertexId>,
+    face: Vec<FaceId>,
+    boundary_vertex: Vec<bool>,
+}
+
+impl Rings {
+    /// For each vertex v, the link is the graph on its neighbours with one
+    /// edge (a, b) per face (v, a, b). Manifold: every neighbour has link
+    /// degree 1 or 2 (the edge v-a lies in 1 or 2 faces) and the link is one
+    /// path or one cycle. Non-manifold edges are reported before non-manifold
+    /// vertices.
+    fn build(triangles: &[[u32; 3]], vertex_faces: &VertexFaces) -> Result<Self, MeshError> {
+        let nv = vertex_faces.vertex_count();
+        let mut rings = Rings {
+            offset: vec![0u32; nv + 1],
+            vertex: Vec::with_capacity(2 * triangles.len() + nv),
+            face: Vec::with_capacity(2 * triangles.len() + nv),
+            boundary_vertex: vec![false; nv],
+        };
+        let mut link = Link::new(nv);
+        let mut crowded = Offenders::new();
+        let mut bow_ties = Offenders::new();
+        for v in 0..nv {
+            link.gather(v, vertex_faces.of(v), triangles);
+            rings.offset[v] = rings.vertex.len() as u32;
+            let crowded_here = link.note_crowded_edges(v, &mut crowded);
+            // After a non-manifold edge no ring is needed: it is reported.
+            if !link.neighbours.is_empty() && !crowded_here && crowded.first.is_none() {
+                let fan = link.walk_fan(&mut rings.vertex, &mut rings.face);
+                if fan.walked < link.neighbours.len() {
+                    let fans = 1 + link.count_other_fans();
+                    bow_ties.note(BowTie {
+                        vertex: v as u32,
+                        fans,
+                    });
+                }
+                rings.boundary_vertex[v] = fan.open;
+            }
+            link.clear_slots();
+        }
+        if let Some(e) = crowded.first {
+            return Err(MeshError::NonManifoldEdge {
+                edge: (VertexId(e.a), VertexId(e.b)),
+                triangles: e.triangles,
+                count: crowded.count,
+            });
+        }
+        if let Some(b) = bow_ties.first {
+            return Err(MeshError::NonManifoldVertex {
+                vertex: VertexId(b.vertex),
+                fans: b.fans,
+                count: bow_ties.count,
+            });
+        }
+        rings.offset[nv] = rings.vertex.len() as u32;
+        Ok(rings)
+    }
+
+    fn vertex_count(&self) -> usize {
+        self.boundary_vertex.len()
+    }
+
+    fn range(&self, v: usize) -> std::ops::Range<usize> {
+        self.offset[v] as usize..self.offset[v + 1] as usize
+    }
+
+    /// The faces on the edge from the centre of `ring` to its entry `k`:
+    /// `face[k]` and the one before it (cyclically), the valid ones first.
+    fn faces_on_edge(&self, ring: std::ops::Range<usize>, k: usize) -> [FaceId; 2] {
+        let f1 = self.face[k];
+        let f0 = if k > ring.start {
+            self.face[k - 1]
+        } else {
+            self.face[ring.end - 1]
+        };
+        match (f0.is_valid(), f1.is_valid()) {
+            (true, true) => [f0, f1],
+            (true, false) => [f0, FaceId::INVALID],
+            (false, true) => [f1, FaceId::INVALID],
+            (false, false) => [FaceId::INVALID, FaceId::INVALID],
+        }
+    }
+}
+
+/// Which edge of triangle `t` joins `a` and `b`: edge `i` joins corners `i`
+/// and `i + 1`.
+fn edge_slot_of(t: &[u32; 3], a: u32, b: u32) -> usize {
+    (0..3)
+        .find(|&i| {
+            let (x, y) = (t[i], t[(i + 1) % 3]);
+            (x == a && y == b) || (x == b && y == a)
+        })
+        .expect("a face on a ring edge has that edge")
+}
+
+/// The undirected edges, as [`Connectivity`] keeps them.
+struct Edges {
+    edges: Vec<[VertexId; 2]>,
+    edge_faces: Vec<[FaceId; 2]>,
+    face_edges: Vec<[EdgeId; 3]>,
+    ring_edge: Vec<EdgeId>,
+}
+
+impl Edges {
+    /// Edges numbered from their smaller endpoint, in ring order; then the
+    /// other direction of each.
+    fn build(triangles: &[[u32; 3]], rings: &Rings) -> Self {
+        let mut edges = Edges {
+            edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            face_edges: vec![[EdgeId::INVALID; 3]; triangles.len()],
+            ring_edge: vec![EdgeId::INVALID; rings.vertex.len()],
+        };
+        edges.number_from_smaller_ends(triangles, rings);
+        edges.fill_larger_ends(triangles, rings);
+        edges
+    }
+
+    fn number_from_smaller_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
+        for v in 0..rings.vertex_count() {
+            let ring = rings.range(v);
+            for k in ring.clone() {
+                let a = rings.vertex[k];
+                if (v as u32) >= a.0 {
+                    continue;
+                }
+                let e = EdgeId::from(self.edges.len());
+                self.edges.push([VertexId::from(v), a]);
+                let pair = rings.faces_on_edge(ring.clone(), k);
+                self.edge_faces.push(pair);
+                for f in pair.into_iter().filter(|f| f.is_valid()) {
+                    let t = &triangles[f.idx()];
+                    self.face_edges[f.idx()][edge_slot_of(t, v as u32, a.0)] = e;
+                }
+                self.ring_edge[k] = e;
+            }
+        }
+    }
+
+    /// The other direction of each edge, through a face on it (every face
+    /// knows its edges by now): constant time per entry whatever the valences.
+    fn fill_larger_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
+        for v in 0..rings.vertex_count() {
+            let ring = rings.range(v);
+            for k in ring.clone() {
+                if self.ring_edge[k].is_valid() {
+                    continue;
+                }
+                let [f, _] = rings.faces_on_edge(ring.clone(), k);
+                assert!(f.is_valid(), "every ring edge lies in a face");
+                let t = &triangles[f.idx()];
+                self.ring_edge[k] =
+                    self.face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
+            }
+        }
+    }
+}
+
+/// Boundary loops, each started at its smallest vertex and walked from the
+/// first neighbour of its open fan.
+fn boundary_loops(rings: &Rings) -> Vec<Vec<VertexId>> {
+    let nv = rings.vertex_count();
+    let mut loops = Vec::new();
+    let mut on_loop = vec![false; nv];
+    for v in 0..nv {
+        if !rings.boundary_vertex[v] || on_loop[v] {
+            continue;
+        }
+        let mut lp = vec![VertexId::from(v)];
+        on_loop[v] = true;
+        let mut prev = VertexId::from(v);
+        let mut cur = rings.vertex[rings.offset[v] as usize];
+        while cur.idx() != v {
+            on_loop[cur.idx()] = true;
+            lp.push(cur);
+            let ring = rings.range(cur.idx());
+            let (first, last) = (rings.vertex[ring.start], rings.vertex[ring.end - 1]);
+            let next = if first != prev { first } else { last };
+            prev = cur;
+            cur = next;
+        }
+        loops.push(lp);
+    }
+    loops
+}
+
+/// Connected components, as [`Connectivity`] keeps them.
+struct Components {
+    vertex: Vec<ComponentId>,
+    face: Vec<ComponentId>,
+    count: usize,
+}
+
+/// Components, numbered by their smallest vertex.
+fn components(triangles: &[[u32; 3]], rings: &Rings) -> Components {
+    let nv = rings.vertex_count();
+    let mut vertex = vec![ComponentId::INVALID; nv];
+    let mut count = 0usize;
+    let mut stack = Vec::new();
+    for v in 0..nv {
+        if vertex[v].is_valid() || rings.range(v).is_empty() {
+            continue;
+        }
+        let c = ComponentId::from(count);
+        count += 1;
+        vertex[v] = c;
+        stack.push(v);
+        while let Some(u) = stack.pop() {
+            for k in rings.range(u) {
+                let w = rings.vertex[k].idx();
+                if !vertex[w].is_valid() {
+                    vertex[w] = c;
+                    stack.push(w);
+                }
+            }
+        }
+    }
+    let face = triangles.iter().map(|t| vertex[t[0] as usize]).collect();
+    Components {
+        vertex,
+        face,
+        count,
+    }
+}
+
 impl Connectivity {
     /// Builds the connectivity of `triangles` over `vertex_count` vertices,
     /// refusing anything that is not a manifold simplicial surface (with
     /// boundary). Unreferenced vertices are allowed: they have an empty ring.
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Self, MeshError> {
-        let (nv, nf) = (vertex_count, triangles.len());
-        check_indices(nv, triangles)?;
-        // Repeated corners.
-        let (mut rep, mut rep_n) = (None, 0);
-        for (f, t) in triangles.iter().enumerate() {
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                first_and_count(&mut rep, &mut rep_n, f);
-            }
-        }
-        if let Some(f) = rep {
-            return Err(MeshError::RepeatedIndex {
-                triangle: FaceId::from(f),
-                count: rep_n,
-            });
-        }
-
-        // Vertex -> faces, by counting sort (faces stay in increasing order).
-        let mut vf_offset = vec![0u32; nv + 1];
-        for t in triangles {
-            for &i in t {
-                vf_offset[i as usize + 1] += 1;
-            }
-        }
-        for v in 0..nv {
-            vf_offset[v + 1] += vf_offset[v];
-        }
-        let mut fill = vf_offset.clone();
-        let mut vf = vec![FaceId::INVALID; 3 * nf];
-        for (f, t) in triangles.iter().enumerate() {
-            for &i in t {
-                vf[fill[i as usize] as usize] = FaceId::from(f);
-                fill[i as usize] += 1;
-            }
-        }
-        drop(fill);
-
-        // Duplicate triangles: group faces by their smallest vertex.
-        {
-            let mut scratch: Vec<(u32, u32, u32)> = Vec::new();
-            let (mut dup, mut dup_n) = (None::<(usize, usize)>, 0usize);
-            for v in 0..nv {
-                scratch.clear();
-                for &f in &vf[vf_offset[v] as usize..vf_offset[v + 1] as usize] {
-                    let mut t = triangles[f.idx()];
-                    t.sort_unstable();
-                    if t[0] as usize == v {
-                        scratch.push((t[1], t[2], f.0));
-                    }
-                }
-                scratch.sort_unstable();
-                for w in scratch.windows(2) {
-                    if w[0].0 == w[1].0 && w[0].1 == w[1].1 {
-                        dup_n += 1;
-                        let pair = (w[1].2 as usize, w[0].2 as usize);
-                        if dup.is_none_or(|d| pair.0 < d.0) {
-                            dup = Some(pair);
-                        }
-                    }
-                }
-            }
-            if let Some((later, first)) = dup {
-                return Err(MeshError::DuplicateTriangle {
-                    triangle: FaceId::from(later),
-                    first: FaceId::from(first),
-                    count: dup_n,
-                });
-            }
-        }
-
-        // Rings. For each vertex v, the link is the graph on its neighbours with
-        // one edge (a, b) per face (v, a, b). Manifold: every neighbour has link
-        // degree 1 or 2 (the edge v-a lies in 1 or 2 faces) and the link is one
-        // path or one cycle.
-        let mut slot_of = vec![u32::MAX; nv];
-        // Per local neighbour: vertex, up to two (face, other neighbour) links.
-        let mut local: Vec<(u32, [(u32, u32); 2], u32)> = Vec::new();
-        let mut ring_offset = vec![0u32; nv + 1];
-        let mut ring_vertex = Vec::with_capacity(2 * nf + nv);
-        let mut ring_face = Vec::with_capacity(2 * nf + nv);
-        let mut boundary_vertex = vec![false; nv];
-        let (mut nme, mut nme_n) = (None::<(u32, u32, usize)>, 0usize);
-        let (mut nmv, mut nmv_n) = (None::<(u32, usize)>, 0usize);
-        let mut visited_local: Vec<bool> = Vec::new();
-        for v in 0..nv {
-            local.clear();
-            let faces = &vf[vf_offset[v] as usize..vf_offset[v + 1] as usize];
-            for &f in faces {
-                let t = triangles[f.idx()];
-                let k = t.iter().position(|&i| i as usize == v).unwrap_or(0);
-                let a = t[(k + 1) % 3];
-                let b = t[(k + 2) % 3];
-                for (x, y) in [(a, b), (b, a)] {
-                    let s = slot_of[x as usize];
-                    let s = if s == u32::MAX {
-                        slot_of[x as usize] = local.len() as u32;
-                        local.push((x, [(u32::MAX, u32::MAX); 2], 0));
-                        local.len() - 1
-                    } else {
-                        s as usize
-                    };
-                    let entry = &mut local[s];
-                    if (entry.2 as usize) < 2 {
-                        entry.1[entry.2 as usize] = (f.0, y);
-                    }
-                    entry.2 += 1;
-                }
-            }
-            for e in &local {
-                slot_of[e.0 as usize] = u32::MAX;
-            }
-            ring_offset[v] = ring_vertex.len() as u32;
-            if local.is_empty() {
-                continue;
-            }
-            let mut bad_edge = false;
-            for e in &local {
-                if e.2 > 2 {
-                    bad_edge = true;
-                    if (v as u32) < e.0 {
-                        nme_n += 1;
-                        let cand = (v as u32, e.0, e.2 as usize);
-                        if nme.is_none_or(|m| (cand.0, cand.1) < (m.0, m.1)) {
-                            nme = Some(cand);
-                        }
-                    }
-                }
-            }
-            if bad_edge || nme.is_some() {
-                continue; // reported below; no ring needed
-            }
-            // Re-index slots for the walk.
-            for (i, e) in local.iter().enumerate() {
-                slot_of[e.0 as usize] = i as u32;
-            }
-            visited_local.clear();
-            visited_local.resize(local.len(), false);
-            // Start at an end of an open fan (smallest vertex id) if any,
-            // otherwise at the neighbour of smallest id: deterministic.
-            let start = local
-                .iter()
-                .enumerate()
-                .filter(|(_, e)| e.2 == 1)
-                .min_by_key(|(_, e)| e.0)
-                .or_else(|| local.iter().enumerate().min_by_key(|(_, e)| e.0))
-                .map(|(i, _)| i)
-                .unwrap_or(0);
-            let open = local[start].2 == 1;
-            let mut fans = 0usize;
-            let mut cur = start;
-            let mut prev_face = u32::MAX;
-            visited_local[cur] = true;
-            let mut walked = 1usize;
-            ring_vertex.push(VertexId(local[cur].0));
-            loop {
-                let e = &local[cur];
-                let next = e.1[..(e.2 as usize).min(2)]
-                    .iter()
-                    .find(|(f, _)| *f != prev_face)
-                    .copied();
-                match next {
-                    Some((f, y)) => {
-                        let ys = slot_of[y as usize] as usize;
-                        if visited_local[ys] {
-                            // Closed the cycle back at the start.
-                            ring_face.push(FaceId(f));
-                            break;
-                        }
-                        ring_face.push(FaceId(f));
-                        visited_local[ys] = true;
-                        walked += 1;
-                        ring_vertex.push(VertexId(y));
-                        prev_face = f;
-                        cur = ys;
-                    }
-                    None => {
-                        ring_face.push(FaceId::INVALID);
-                        break;
-                    }
-                }
-            }
-            fans += 1;
-            if walked < local.len() {
-                // More than one fan: count them for the message.
-                let mut rest: Vec<usize> =
-                    (0..local.len()).filter(|&i| !visited_local[i]).collect();
-                while let Some(s0) = rest.pop() {
-                    if visited_local[s0] {
-                        continue;
-                    }
-                    fans += 1;
-                    let mut stack = vec![s0];
-                    visited_local[s0] = true;
-                    while let Some(c) = stack.pop() {
-                        let e = &local[c];
-                        for &(_, y) in &e.1[..(e.2 as usize).min(2)] {
-                            let ys = slot_of[y as usize] as usize;
-                            if !visited_local[ys] {
-                                visited_local[ys] = true;
-                                stack.push(ys);
-                            }
-                        }
-                    }
-                }
-                nmv_n += 1;
-                if nmv.is_none() {
-                    nmv = Some((v as u32, fans));
-                }
-            }
-            boundary_vertex[v] = open;
-            for e in &local {
-                slot_of[e.0 as usize] = u32::MAX;
-            }
-        }
-        if let Some((a, b, n)) = nme {
-            return Err(MeshError::NonManifoldEdge {
-                edge: (VertexId(a), VertexId(b)),
-                triangles: n,
-                count: nme_n,
-            });
-        }
-        if let Some((v, fans)) = nmv {
-            return Err(MeshError::NonManifoldVertex {
-                vertex: VertexId(v),
-                fans,
-                count: nmv_n,
-            });
-        }
-        ring_offset[nv] = ring_vertex.len() as u32;
-        drop(vf);
-        drop(vf_offset);
-
-        // Edges: numbered from their smaller endpoint, in ring order.
-        let mut edges = Vec::with_capacity(ring_vertex.len() / 2 + 1);
-        let mut edge_faces = Vec::with_capacity(ring_vertex.len() / 2 + 1);
-        let mut ring_edge = vec![EdgeId::INVALID; ring_vertex.len()];
-        let mut face_edges = vec![[EdgeId::INVALID; 3]; nf];
-        let corner_slot = |t: &[u32; 3], a: u32, b: u32| -> usize {
-            (0..3)
-                .find(|&i| {
-                    let (x, y) = (t[i], t[(i + 1) % 3]);
-                    (x == a && y == b) || (x == b && y == a)
-                })
-                .unwrap_or(0)
-        };
-        for v in 0..nv {
-            let (lo, hi) = (ring_offset[v] as usize, ring_offset[v + 1] as usize);
-            let n = hi - lo;
-            for k in lo..hi {
-                let a = ring_vertex[k];
-                if (v as u32) < a.0 {
-                    let e = EdgeId::from(edges.len());
-                    edges.push([VertexId::from(v), a]);
-                    // Faces on edge v-a: ring_face[k] and ring_face[k-1].
-                    let f1 = ring_face[k];
-                    let f0 = if k > lo {
-                        ring_face[k - 1]
-                    } else {
-                        ring_face[lo + n - 1]
-                    };
-                    let pair = match (f0.is_valid(), f1.is_valid()) {
-                        (true, true) => [f0, f1],
-                        (true, false) => [f0, FaceId::INVALID],
-                        (false, true) => [f1, FaceId::INVALID],
-                        (false, false) => [FaceId::INVALID, FaceId::INVALID],
-                    };
-                    edge_faces.push(pair);
-                    for f in pair.into_iter().filter(|f| f.is_valid()) {
-                        let t = &triangles[f.idx()];
-                        face_edges[f.idx()][corner_slot(t, v as u32, a.0)] = e;
-                    }
-                    ring_edge[k] = e;
-                }
-            }
-        }
-        // The other direction of each edge, through a face on it (every face
-        // knows its edges by now): constant time per entry whatever the valences.
-        for v in 0..nv {
-            let (lo, hi) = (ring_offset[v] as usize, ring_offset[v + 1] as usize);
-            for k in lo..hi {
-                if ring_edge[k].is_valid() {
-                    continue;
-                }
-                let a = ring_vertex[k].0;
-                // Faces on edge v-a: ring_face[k] and the one before it.
-                let before = if k > lo { k - 1 } else { hi - 1 };
-                let f = if ring_face[k].is_valid() {
-                    ring_face[k]
-                } else {
-                    ring_face[before]
-                };
-                if f.is_valid() {
-                    let t = &triangles[f.idx()];
-                    ring_edge[k] = face_edges[f.idx()][corner_slot(t, v as u32, a)];
-                }
-            }
-        }
-
-        // Boundary loops, each started at its smallest vertex.
-        let mut boundary_loops = Vec::new();
-        let mut on_loop = vec![false; nv];
-        for v in 0..nv {
-            if !boundary_vertex[v] || on_loop[v] {
-                continue;
-            }
-            let mut lp = vec![VertexId::from(v)];
-            on_loop[v] = true;
-            let mut prev = VertexId::from(v);
-            let mut cur = ring_vertex[ring_offset[v] as usize];
-            while cur.idx() != v {
-                on_loop[cur.idx()] = true;
-                lp.push(cur);
-                let (lo, hi) = (
-                    ring_offset[cur.idx()] as usize,
-                    ring_offset[cur.idx() + 1] as usize,
-                );
-                let (first, last) = (ring_vertex[lo], ring_vertex[hi - 1]);
-                let next = if first != prev { first } else { last };
-                prev = cur;
-                cur = next;
-            }
-            boundary_loops.push(lp);
-        }
-
-        // Components, numbered by their smallest vertex.
-        let mut vertex_component = vec![ComponentId::INVALID; nv];
-        let mut component_count = 0usize;
-        let mut stack = Vec::new();
-        for v in 0..nv {
-            if vertex_component[v].is_valid() || ring_offset[v] == ring_offset[v + 1] {
-                continue;
-            }
-            let c = ComponentId::from(component_count);
-            component_count += 1;
-            vertex_component[v] = c;
-            stack.push(v);
-            while let Some(u) = stack.pop() {
-                for k in ring_offset[u] as usize..ring_offset[u + 1] as usize {
-                    let w = ring_vertex[k].idx();
-                    if !vertex_component[w].is_valid() {
-                        vertex_component[w] = c;
-                        stack.push(w);
-                    }
-                }
-            }
-        }
-        let face_component = triangles
-            .iter()
-            .map(|t| vertex_component[t[0] as usize])
-            .collect();
-
+        check_indices(vertex_count, triangles)?;
+        check_repeated_corners(triangles)?;
+        let vertex_faces = VertexFaces::build(vertex_count, triangles);
+        check_duplicate_triangles(triangles, &vertex_faces)?;
+        let rings = Rings::build(triangles, &vertex_faces)?;
+        drop(vertex_faces);
+        let edges = Edges::build(triangles, &rings);
+        let boundary_loops = boundary_loops(&rings);
+        let components = components(triangles, &rings);
         Ok(Connectivity {
-            vertex_count: nv,
+            vertex_count,
             triangles: triangles.to_vec(),
-            edges,
-            edge_faces,
-            face_edges,
-            ring_offset,
-            ring_vertex,
-            ring_face,
-            ring_edge,
-            boundary_vertex,
+            edges: edges.edges,
+            edge_faces: edges.edge_faces,
+            face_edges: edges.face_edges,
+            ring_offset: rings.offset,
+            ring_vertex: rings.vertex,
+            ring_face: rings.face,
+            ring_edge: edges.ring_edge,
+            boundary_vertex: rings.boundary_vertex,
             boundary_loops,
-            vertex_component,
-            face_component,
-            component_count,
+            vertex_component: components.vertex,
+            face_component: components.face,
+            component_count: components.count,
         })
     }
 
