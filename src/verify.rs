@@ -16,10 +16,11 @@
 //! - condition (5), when enabled: the count of failures matches the reported one.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{TileId, VertexId};
+use crate::ids::{CutId, EdgeId, TileId, VertexId};
 use crate::mesh::TriMesh;
+use crate::retriangulate::NewVertex;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
-use crate::topology;
+use crate::topology::{self, ComponentTopology};
 use crate::validate::validate;
 
 /// What [`verify`] found.
@@ -80,6 +81,21 @@ impl UnionFind {
     }
 }
 
+/// A check found the outputs too broken for the checks that rely on them.
+struct Stop;
+
+/// What a check that may stop the verification returns.
+type Checked<T = ()> = Result<T, Stop>;
+
+/// Stops when any check so far has failed.
+fn stop_on_failure(r: &Report) -> Checked {
+    if r.is_ok() {
+        Ok(())
+    } else {
+        Err(Stop)
+    }
+}
+
 /// Checks `tiling` of `mesh` from the outputs alone, condition (5) at the
 /// cut ratio the tiling was made with (`tiling.options.cut_ratio`).
 pub fn verify(mesh: &TriMesh, tiling: &Tiling) -> Report {
@@ -95,149 +111,220 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
         tiles: tiling.tile_count(),
         ..Default::default()
     };
-    let conn_in = match validate(mesh) {
-        Ok(c) => c,
-        Err(e) => {
-            r.fail(format!("the input is not valid: {e}"));
-            return r;
-        }
+    // A stop is already a failure in the report.
+    let _ = check_all(&mut r, mesh, tiling, cut_ratio);
+    r
+}
+
+/// Every check, in order: each relies on what the ones before it established.
+fn check_all(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Checked {
+    let conn_in = validated(r, mesh, "the input is not valid")?;
+    check_method_kinds(r, tiling)?;
+    check_label_sizes(r, mesh, tiling)?;
+    match tiling.method {
+        Method::FaceBased => check_face_labels(r, mesh, tiling)?,
+        Method::VertexBased => check_vertex_labels(r, mesh, &conn_in, tiling)?,
+    }
+    stop_on_failure(r)?;
+    check_retriangulated_outputs(r, mesh, tiling)?;
+    // The input's invariants, then its connectivity is let go: the
+    // retriangulated mesh's is built next (the peak memory of the check).
+    let mut topo_in = topology::components(&conn_in);
+    drop(conn_in);
+    let retri = &tiling.retriangulated;
+    let conn_r = validated(r, retri, "the retriangulated mesh is not valid")?;
+    if tiling.method == Method::VertexBased {
+        check_subdivision(r, mesh, tiling);
+        check_corner_tiles(r, mesh.positions.len(), tiling);
+    }
+    topo_in.sort_unstable();
+    check_topology(
+        r,
+        "the retriangulated mesh's",
+        topology::components(&conn_r),
+        &topo_in,
+    );
+    let tiled = TiledMesh {
+        mesh: retri,
+        conn: &conn_r,
+        face_tile: &tiling.retriangulated_face_tile,
+        tiles: tiling.tile_count(),
     };
-    let nv = mesh.positions.len();
-    let nf = mesh.triangles.len();
-    let nt = tiling.tile_count();
+    check_tiles(r, &tiled, tiling, cut_ratio);
+    check_base(r, mesh, tiling, &topo_in)
+}
+
+/// The connectivity of `mesh`, or a failure "`what`: why".
+fn validated(r: &mut Report, mesh: &TriMesh, what: &str) -> Checked<Connectivity> {
+    validate(mesh).map_err(|e| {
+        r.fail(format!("{what}: {e}"));
+        Stop
+    })
+}
+
+/// `got` (any order) are the invariants `want` (sorted) of the input.
+fn check_topology(
+    r: &mut Report,
+    whose: &str,
+    mut got: Vec<ComponentTopology>,
+    want: &[ComponentTopology],
+) {
+    got.sort_unstable();
+    if got != want {
+        r.fail(format!(
+            "{whose} topology {got:?} differs from the input's {want:?}"
+        ));
+    }
+}
+
+/// The seeds and triple points are of the method's kind, and the method is
+/// the options'.
+fn check_method_kinds(r: &mut Report, tiling: &Tiling) -> Checked {
     let face_based = tiling.method == Method::FaceBased;
-    // The seeds and triple points are of the method's kind.
     let kinds_match = match (&tiling.seeds, &tiling.triple_points) {
         (Seeds::Vertices(_), TriplePoints::InFaces(_)) => !face_based,
         (Seeds::Faces(_), TriplePoints::AtVertices(_)) => face_based,
         _ => false,
     };
-    if !kinds_match || tiling.options.method != tiling.method {
-        r.fail(format!(
-            "a {:?} tiling with {} seeds and {} triple points (options: {:?})",
-            tiling.method,
-            if matches!(tiling.seeds, Seeds::Vertices(_)) {
-                "vertex"
-            } else {
-                "face"
-            },
-            if matches!(tiling.triple_points, TriplePoints::InFaces(_)) {
-                "in-face"
-            } else {
-                "at-vertex"
-            },
-            tiling.options.method
-        ));
-        return r;
+    if kinds_match && tiling.options.method == tiling.method {
+        return Ok(());
     }
-    // Outputs agree in size and with each other.
-    if tiling.vertex_tile.len() != nv || tiling.face_tile.len() != nf {
-        r.fail(format!(
-            "{} vertex tiles for {nv} vertices, {} face tiles for {nf} faces",
-            tiling.vertex_tile.len(),
-            tiling.face_tile.len()
-        ));
-        return r;
-    }
-    if face_based {
-        // Tiles are sets of faces: the retriangulated mesh is the input itself.
-        if tiling.vertex_tile.iter().any(|t| t.is_valid()) {
-            r.fail("a face-based tiling gives vertices a tile".into());
-        }
-        if tiling.retriangulated != *mesh || tiling.retriangulated_face_tile != tiling.face_tile {
-            r.fail(
-                "a face-based tiling's retriangulated mesh is not the input with its face tiles"
-                    .into(),
-            );
-        }
-        if tiling.seeds.faces().len() != nt {
-            r.fail(format!(
-                "{} seed faces for {nt} tiles",
-                tiling.seeds.faces().len()
-            ));
-            return r;
-        }
-        for (t, &s) in tiling.seeds.faces().iter().enumerate() {
-            if s.idx() >= nf || tiling.face_tile[s.idx()] != TileId::from(t) {
-                r.fail(format!("seed face {s} of tile {t} is not in tile {t}"));
-            }
-        }
-    } else {
-        for v in 0..nv {
-            let t = tiling.vertex_tile[v];
-            let unref = conn_in.is_unreferenced(VertexId::from(v));
-            if unref == t.is_valid() || (t.is_valid() && t.idx() >= nt) {
-                r.fail(format!(
-                    "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
-                ));
-            }
-        }
-        if tiling.seeds.vertices().len() != nt {
-            r.fail(format!(
-                "{} seeds for {nt} tiles",
-                tiling.seeds.vertices().len()
-            ));
-            return r;
-        }
-        for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
-            if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
-                r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
-            }
-        }
-        if !r.is_ok() {
-            return r;
-        }
-        for (f, tri) in mesh.triangles.iter().enumerate() {
-            let l = tri.map(|v| tiling.vertex_tile[v as usize]);
-            let whole = if l[0] == l[1] && l[1] == l[2] {
-                l[0]
-            } else {
-                TileId::INVALID
-            };
-            if tiling.face_tile[f] != whole {
-                r.fail(format!(
-                    "face {f} has tile {:?}, its corners {l:?}",
-                    tiling.face_tile[f]
-                ));
-            }
-        }
-    }
-    if !r.is_ok() {
-        return r;
-    }
+    r.fail(format!(
+        "a {:?} tiling with {} seeds and {} triple points (options: {:?})",
+        tiling.method,
+        if matches!(tiling.seeds, Seeds::Vertices(_)) {
+            "vertex"
+        } else {
+            "face"
+        },
+        if matches!(tiling.triple_points, TriplePoints::InFaces(_)) {
+            "in-face"
+        } else {
+            "at-vertex"
+        },
+        tiling.options.method
+    ));
+    Err(Stop)
+}
 
+/// One tile per input vertex and per input face.
+fn check_label_sizes(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked {
+    let (nv, nf) = (mesh.positions.len(), mesh.triangles.len());
+    if tiling.vertex_tile.len() == nv && tiling.face_tile.len() == nf {
+        return Ok(());
+    }
+    r.fail(format!(
+        "{} vertex tiles for {nv} vertices, {} face tiles for {nf} faces",
+        tiling.vertex_tile.len(),
+        tiling.face_tile.len()
+    ));
+    Err(Stop)
+}
+
+/// Face-based: tiles are sets of faces, the retriangulated mesh is the input
+/// itself, and every seed face is in its tile.
+fn check_face_labels(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked {
+    let (nf, nt) = (mesh.triangles.len(), tiling.tile_count());
+    if tiling.vertex_tile.iter().any(|t| t.is_valid()) {
+        r.fail("a face-based tiling gives vertices a tile".into());
+    }
+    if tiling.retriangulated != *mesh || tiling.retriangulated_face_tile != tiling.face_tile {
+        r.fail(
+            "a face-based tiling's retriangulated mesh is not the input with its face tiles".into(),
+        );
+    }
+    if tiling.seeds.faces().len() != nt {
+        r.fail(format!(
+            "{} seed faces for {nt} tiles",
+            tiling.seeds.faces().len()
+        ));
+        return Err(Stop);
+    }
+    for (t, &s) in tiling.seeds.faces().iter().enumerate() {
+        if s.idx() >= nf || tiling.face_tile[s.idx()] != TileId::from(t) {
+            r.fail(format!("seed face {s} of tile {t} is not in tile {t}"));
+        }
+    }
+    Ok(())
+}
+
+/// Vertex-based: every referenced vertex has a tile, every seed is in its
+/// tile, and a face is in a tile exactly when its three corners are.
+fn check_vertex_labels(
+    r: &mut Report,
+    mesh: &TriMesh,
+    conn_in: &Connectivity,
+    tiling: &Tiling,
+) -> Checked {
+    let (nv, nt) = (mesh.positions.len(), tiling.tile_count());
+    for v in 0..nv {
+        let t = tiling.vertex_tile[v];
+        let unref = conn_in.is_unreferenced(VertexId::from(v));
+        if unref == t.is_valid() || (t.is_valid() && t.idx() >= nt) {
+            r.fail(format!(
+                "vertex {v} has tile {t:?} (unreferenced: {unref}, tiles: {nt})"
+            ));
+        }
+    }
+    if tiling.seeds.vertices().len() != nt {
+        r.fail(format!(
+            "{} seeds for {nt} tiles",
+            tiling.seeds.vertices().len()
+        ));
+        return Err(Stop);
+    }
+    for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
+        if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
+            r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
+        }
+    }
+    stop_on_failure(r)?;
+    check_face_tiles(r, mesh, tiling);
+    Ok(())
+}
+
+/// A face is in the tile of its corners when they agree, in none otherwise.
+fn check_face_tiles(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
+    for (f, tri) in mesh.triangles.iter().enumerate() {
+        let l = tri.map(|v| tiling.vertex_tile[v as usize]);
+        let whole = if l[0] == l[1] && l[1] == l[2] {
+            l[0]
+        } else {
+            TileId::INVALID
+        };
+        if tiling.face_tile[f] != whole {
+            r.fail(format!(
+                "face {f} has tile {:?}, its corners {l:?}",
+                tiling.face_tile[f]
+            ));
+        }
+    }
+}
+
+/// The retriangulated mesh starts with the input vertices, unmoved, and each
+/// of its triangles has a tile.
+fn check_retriangulated_outputs(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked {
+    let nv = mesh.positions.len();
     let retri = &tiling.retriangulated;
     if retri.positions.len() < nv || retri.positions[..nv] != mesh.positions[..] {
         r.fail("the retriangulated mesh does not start with the input vertices, unmoved".into());
-        return r;
+        return Err(Stop);
     }
-    if tiling.retriangulated_face_tile.len() != retri.triangles.len()
-        || tiling
-            .retriangulated_face_tile
-            .iter()
-            .any(|t| t.idx() >= nt)
-    {
-        r.fail("retriangulated face tiles are missing or out of range".into());
-        return r;
-    }
-    // The input's invariants, then its connectivity is let go: the
-    // retriangulated mesh's is built next (the peak memory of the check).
-    let mut topo_in = topology::components(&conn_in);
-    drop(conn_in);
-    let conn_r = match validate(retri) {
-        Ok(c) => c,
-        Err(e) => {
-            r.fail(format!("the retriangulated mesh is not valid: {e}"));
-            return r;
-        }
-    };
-    if !face_based {
-        check_subdivision(&mut r, mesh, tiling);
-    }
+    let nt = tiling.tile_count();
     let ftile = &tiling.retriangulated_face_tile;
-    for (f, t) in retri.triangles.iter().enumerate() {
+    if ftile.len() != retri.triangles.len() || ftile.iter().any(|t| t.idx() >= nt) {
+        r.fail("retriangulated face tiles are missing or out of range".into());
+        return Err(Stop);
+    }
+    Ok(())
+}
+
+/// Every retriangulated triangle is in the tile of its input-vertex corners.
+fn check_corner_tiles(r: &mut Report, nv: usize, tiling: &Tiling) {
+    let ftile = &tiling.retriangulated_face_tile;
+    for (f, t) in tiling.retriangulated.triangles.iter().enumerate() {
         for &v in t {
-            if !face_based && (v as usize) < nv && tiling.vertex_tile[v as usize] != ftile[f] {
+            if (v as usize) < nv && tiling.vertex_tile[v as usize] != ftile[f] {
                 r.fail(format!(
                     "retriangulated triangle {f} is in tile {} but its corner {v} is in tile {}",
                     ftile[f], tiling.vertex_tile[v as usize]
@@ -245,17 +332,15 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
             }
         }
     }
-    let mut topo_r = topology::components(&conn_r);
-    topo_in.sort_unstable();
-    topo_r.sort_unstable();
-    if topo_in != topo_r {
-        r.fail(format!(
-            "the retriangulated mesh's topology {topo_r:?} differs from the input's {topo_in:?}"
-        ));
-    }
-    check_tiles(&mut r, retri, &conn_r, ftile, tiling, nt, cut_ratio);
-    check_base(&mut r, mesh, tiling, &topo_in);
-    r
+}
+
+/// The retriangulated mesh, its connectivity and its face tiles (each below
+/// `tiles`): what the checks of the tiles read.
+struct TiledMesh<'a> {
+    mesh: &'a TriMesh,
+    conn: &'a Connectivity,
+    face_tile: &'a [TileId],
+    tiles: usize,
 }
 
 fn edge_len(m: &TriMesh, a: VertexId, b: VertexId) -> f64 {
@@ -264,143 +349,257 @@ fn edge_len(m: &TriMesh, a: VertexId, b: VertexId) -> f64 {
 
 /// Disks, meeting points, cuts, boundary arcs and condition (5), in the
 /// retriangulated mesh.
-fn check_tiles(
-    r: &mut Report,
-    m: &TriMesh,
-    conn: &Connectivity,
-    ftile: &[TileId],
-    tiling: &Tiling,
-    nt: usize,
-    cut_ratio: f64,
-) {
-    let nv = conn.vertex_count();
-    // Per vertex: the tiles around it and whether each forms one fan.
-    let mut inc_offset = vec![0u32; nv + 1];
-    let mut inc_tile: Vec<TileId> = Vec::new();
-    let mut vcount = vec![0i64; nt];
-    let mut local: Vec<(TileId, u32)> = Vec::new();
-    let mut valid: Vec<TileId> = Vec::new();
+fn check_tiles(r: &mut Report, tm: &TiledMesh, tiling: &Tiling, cut_ratio: f64) {
+    let around = check_vertex_tiles(r, tm);
+    let mut borders = trace_borders(r, tm, &around);
+    check_disks(r, tm, &around, &mut borders);
+    let cuts = check_cuts(r, tm, &mut borders.cut_edges);
+    r.cuts = cuts.len.len();
+    check_boundary_arcs(r, tm, tiling, &mut borders.boundary_edges);
+    if cut_ratio > 0.0 {
+        count_cut_ratio_failures(r, tm, &around, &cuts, &borders.perimeter, cut_ratio);
+        check_cut_ratio_count(r, tiling, cut_ratio);
+    }
+}
+
+/// The tiles around each retriangulated vertex, each once (CSR over the
+/// vertices). An entry, a tile at a vertex, is a "tile corner".
+struct TilesAround {
+    offset: Vec<u32>,
+    tile: Vec<TileId>,
+    /// Per tile, the number of vertices it has.
+    vertices_per_tile: Vec<i64>,
+}
+
+impl TilesAround {
+    fn of(&self, v: VertexId) -> &[TileId] {
+        &self.tile[self.offset[v.idx()] as usize..self.offset[v.idx() + 1] as usize]
+    }
+
+    /// The tile corner of tile `t` at `v`, if `t` is around `v`.
+    fn corner(&self, v: VertexId, t: TileId) -> Option<u32> {
+        let (lo, hi) = (
+            self.offset[v.idx()] as usize,
+            self.offset[v.idx() + 1] as usize,
+        );
+        (lo..hi).find(|&i| self.tile[i] == t).map(|i| i as u32)
+    }
+
+    fn corner_count(&self) -> usize {
+        self.tile.len()
+    }
+}
+
+/// A tile around a vertex and its number of fans there (runs of consecutive
+/// faces in it).
+struct TileFans {
+    tile: TileId,
+    fans: u32,
+}
+
+/// At every vertex: each tile around it forms one fan (no pinch), and at most
+/// three tiles meet (two on the mesh boundary).
+fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
+    let nv = tm.conn.vertex_count();
+    let mut around = TilesAround {
+        offset: vec![0u32; nv + 1],
+        tile: Vec::new(),
+        vertices_per_tile: vec![0i64; tm.tiles],
+    };
+    let mut fans: Vec<TileFans> = Vec::new();
+    let mut ring_tiles: Vec<TileId> = Vec::new();
     for v in 0..nv {
         let vid = VertexId::from(v);
-        inc_offset[v] = inc_tile.len() as u32;
-        local.clear();
-        valid.clear();
-        valid.extend(
-            conn.ring_faces(vid)
-                .iter()
-                .filter(|f| f.is_valid())
-                .map(|f| ftile[f.idx()]),
-        );
-        let n = valid.len();
-        let open = conn.is_boundary_vertex(vid);
-        for i in 0..n {
-            let starts = if open {
-                i == 0 || valid[i - 1] != valid[i]
-            } else {
-                valid[(i + n - 1) % n] != valid[i]
-            };
-            match local.iter_mut().find(|(t, _)| *t == valid[i]) {
-                Some(e) => e.1 += starts as u32,
-                None => local.push((valid[i], starts as u32)),
-            }
-        }
-        if !open && local.len() == 1 {
-            local[0].1 = 1; // the whole ring in one tile
-        }
-        for &(t, runs) in &local {
+        around.offset[v] = around.tile.len() as u32;
+        tile_fans_at(tm, vid, &mut ring_tiles, &mut fans);
+        for &TileFans {
+            tile: t,
+            fans: runs,
+        } in &fans
+        {
             if runs > 1 {
                 r.fail(format!(
                     "tile {t} is pinched at retriangulated vertex {v} ({runs} fans)"
                 ));
             }
-            vcount[t.idx()] += 1;
-            inc_tile.push(t);
+            around.vertices_per_tile[t.idx()] += 1;
+            around.tile.push(t);
         }
+        let open = tm.conn.is_boundary_vertex(vid);
         let limit = if open { 2 } else { 3 };
-        if local.len() > limit {
+        if fans.len() > limit {
             r.fail(format!(
                 "{} tiles meet at retriangulated vertex {v} ({} vertex; at most {limit} allowed)",
-                local.len(),
+                fans.len(),
                 if open { "a boundary" } else { "an interior" }
             ));
         }
     }
-    inc_offset[nv] = inc_tile.len() as u32;
-    let inc = |v: VertexId, t: TileId| -> u32 {
-        let (lo, hi) = (
-            inc_offset[v.idx()] as usize,
-            inc_offset[v.idx() + 1] as usize,
-        );
-        (lo..hi)
-            .find(|&i| inc_tile[i] == t)
-            .map(|i| i as u32)
-            .unwrap_or(u32::MAX)
-    };
+    around.offset[nv] = around.tile.len() as u32;
+    around
+}
 
-    // Edges: per tile counts; tile borders; connectivity of each tile's faces.
-    let mut ecount = vec![0i64; nt];
-    let mut fcount = vec![0i64; nt];
-    for t in ftile {
-        fcount[t.idx()] += 1;
-    }
-    let mut face_uf = UnionFind::new(conn.face_count());
-    let mut loop_uf = UnionFind::new(inc_tile.len());
-    let mut on_tile_border = vec![false; inc_tile.len()];
-    let mut perimeter = vec![0.0f64; nt];
-    // Border edges between two tiles, and mesh-boundary edges per tile.
-    let mut cut_edges: Vec<([TileId; 2], VertexId, VertexId, f64, u32)> = Vec::new();
-    let mut bnd_edges: Vec<(TileId, VertexId, VertexId)> = Vec::new();
-    for e in 0..conn.edge_count() {
-        let e = crate::ids::EdgeId::from(e);
-        let [a, b] = conn.edge(e);
-        let [f1, f2] = conn.edge_faces(e);
-        let len = edge_len(m, a, b);
-        let mut border = |t: TileId, r: &mut Report| {
-            ecount[t.idx()] += 1;
-            let (ia, ib) = (inc(a, t), inc(b, t));
-            if ia == u32::MAX || ib == u32::MAX {
-                r.fail(format!(
-                    "edge ({a}, {b}) of tile {t} has a corner outside it"
-                ));
-                return;
-            }
-            on_tile_border[ia as usize] = true;
-            on_tile_border[ib as usize] = true;
-            loop_uf.union(ia, ib);
-            perimeter[t.idx()] += len;
-        };
-        if !f2.is_valid() {
-            let t = ftile[f1.idx()];
-            border(t, r);
-            bnd_edges.push((t, a, b));
-        } else if ftile[f1.idx()] == ftile[f2.idx()] {
-            ecount[ftile[f1.idx()].idx()] += 1;
-            face_uf.union(f1.0, f2.0);
+/// The tiles of the faces around `v`, in ring order of first sight, each with
+/// its number of fans; `ring_tiles` is scratch.
+fn tile_fans_at(
+    tm: &TiledMesh,
+    v: VertexId,
+    ring_tiles: &mut Vec<TileId>,
+    fans: &mut Vec<TileFans>,
+) {
+    ring_tiles.clear();
+    fans.clear();
+    ring_tiles.extend(
+        tm.conn
+            .ring_faces(v)
+            .iter()
+            .filter(|f| f.is_valid())
+            .map(|f| tm.face_tile[f.idx()]),
+    );
+    let n = ring_tiles.len();
+    let open = tm.conn.is_boundary_vertex(v);
+    for i in 0..n {
+        let starts = if open {
+            i == 0 || ring_tiles[i - 1] != ring_tiles[i]
         } else {
-            let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
-            border(t1, r);
-            border(t2, r);
-            cut_edges.push(([t1.min(t2), t1.max(t2)], a, b, len, e.0));
+            ring_tiles[(i + n - 1) % n] != ring_tiles[i]
+        };
+        match fans.iter_mut().find(|x| x.tile == ring_tiles[i]) {
+            Some(x) => x.fans += starts as u32,
+            None => fans.push(TileFans {
+                tile: ring_tiles[i],
+                fans: starts as u32,
+            }),
         }
     }
-    // Connected, Euler characteristic 1, one boundary loop. Both union-finds
-    // join elements of one tile only, so a tile's pieces (loops) are its
-    // faces (border corners) that are their own root.
+    if !open && fans.len() == 1 {
+        fans[0].fans = 1; // the whole ring in one tile
+    }
+}
+
+/// An edge between two tiles: the tiles (smaller first), its ends, its length.
+struct CutEdge {
+    tiles: [TileId; 2],
+    a: VertexId,
+    b: VertexId,
+    len: f64,
+    edge: EdgeId,
+}
+
+/// An edge on the mesh boundary, in `tile`.
+struct BoundaryEdge {
+    tile: TileId,
+    a: VertexId,
+    b: VertexId,
+}
+
+/// What the edges of the retriangulated mesh say about the tiles.
+struct Borders {
+    /// Per tile, its edges (inside it or on its border).
+    edges_per_tile: Vec<i64>,
+    /// Joins the two faces of every edge inside a tile.
+    faces: UnionFind,
+    /// Joins the two tile corners of every border edge of a tile.
+    border_loops: UnionFind,
+    /// Per tile corner, whether it is on a border edge of its tile.
+    on_border: Vec<bool>,
+    /// Per tile, the length of its border.
+    perimeter: Vec<f64>,
+    cut_edges: Vec<CutEdge>,
+    boundary_edges: Vec<BoundaryEdge>,
+}
+
+/// Sorts every edge: inside a tile, between two tiles (a cut edge, on the
+/// border of both), or on the mesh boundary (on its tile's border).
+fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Borders {
+    let conn = tm.conn;
+    let ftile = tm.face_tile;
+    let mut borders = Borders {
+        edges_per_tile: vec![0i64; tm.tiles],
+        faces: UnionFind::new(conn.face_count()),
+        border_loops: UnionFind::new(around.corner_count()),
+        on_border: vec![false; around.corner_count()],
+        perimeter: vec![0.0f64; tm.tiles],
+        cut_edges: Vec::new(),
+        boundary_edges: Vec::new(),
+    };
+    for e in 0..conn.edge_count() {
+        let e = EdgeId::from(e);
+        let [a, b] = conn.edge(e);
+        let [f1, f2] = conn.edge_faces(e);
+        let len = edge_len(tm.mesh, a, b);
+        if !f2.is_valid() {
+            let tile = ftile[f1.idx()];
+            borders.add_border_edge(r, around, tile, [a, b], len);
+            borders.boundary_edges.push(BoundaryEdge { tile, a, b });
+        } else if ftile[f1.idx()] == ftile[f2.idx()] {
+            borders.edges_per_tile[ftile[f1.idx()].idx()] += 1;
+            borders.faces.union(f1.0, f2.0);
+        } else {
+            let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
+            borders.add_border_edge(r, around, t1, [a, b], len);
+            borders.add_border_edge(r, around, t2, [a, b], len);
+            borders.cut_edges.push(CutEdge {
+                tiles: [t1.min(t2), t1.max(t2)],
+                a,
+                b,
+                len,
+                edge: e,
+            });
+        }
+    }
+    borders
+}
+
+impl Borders {
+    /// Counts the border edge `[a, b]` of tile `t`: its two tile corners are
+    /// on one border loop.
+    fn add_border_edge(
+        &mut self,
+        r: &mut Report,
+        around: &TilesAround,
+        t: TileId,
+        [a, b]: [VertexId; 2],
+        len: f64,
+    ) {
+        self.edges_per_tile[t.idx()] += 1;
+        let (Some(ia), Some(ib)) = (around.corner(a, t), around.corner(b, t)) else {
+            r.fail(format!(
+                "edge ({a}, {b}) of tile {t} has a corner outside it"
+            ));
+            return;
+        };
+        self.on_border[ia as usize] = true;
+        self.on_border[ib as usize] = true;
+        self.border_loops.union(ia, ib);
+        self.perimeter[t.idx()] += len;
+    }
+}
+
+/// Every tile is a disk: connected, Euler characteristic 1, one boundary
+/// loop. Both union-finds join elements of one tile only, so a tile's pieces
+/// (loops) are its faces (border corners) that are their own root.
+fn check_disks(r: &mut Report, tm: &TiledMesh, around: &TilesAround, borders: &mut Borders) {
+    let nt = tm.tiles;
+    let mut faces_per_tile = vec![0i64; nt];
+    for t in tm.face_tile {
+        faces_per_tile[t.idx()] += 1;
+    }
     let mut pieces = vec![0u32; nt];
-    for f in 0..conn.face_count() {
-        if face_uf.find(f as u32) == f as u32 {
-            pieces[ftile[f].idx()] += 1;
+    for f in 0..tm.conn.face_count() {
+        if borders.faces.find(f as u32) == f as u32 {
+            pieces[tm.face_tile[f].idx()] += 1;
         }
     }
     let mut loops = vec![0u32; nt];
-    for (i, &t) in inc_tile.iter().enumerate() {
-        if on_tile_border[i] && loop_uf.find(i as u32) == i as u32 {
+    for (i, &t) in around.tile.iter().enumerate() {
+        if borders.on_border[i] && borders.border_loops.find(i as u32) == i as u32 {
             loops[t.idx()] += 1;
         }
     }
     for t in 0..nt {
-        let chi = vcount[t] - ecount[t] + fcount[t];
-        if fcount[t] == 0 {
+        let chi = around.vertices_per_tile[t] - borders.edges_per_tile[t] + faces_per_tile[t];
+        if faces_per_tile[t] == 0 {
             r.fail(format!(
                 "tile {t} has no triangle in the retriangulated mesh"
             ));
@@ -411,110 +610,188 @@ fn check_tiles(
             ));
         }
     }
+}
 
-    // Cuts: per pair, connected pieces of its border edges; each an arc.
-    cut_edges.sort_unstable_by_key(|x| (x.0, x.4));
-    // Cut of each edge (u32::MAX: none), and per vertex its index within the
-    // current group (scratch, reset after each group).
-    let mut cut_of_edge = vec![u32::MAX; conn.edge_count()];
-    let mut local_id = vec![u32::MAX; nv];
-    let mut cut_len: Vec<f64> = Vec::new();
-    let mut cut_tiles: Vec<[TileId; 2]> = Vec::new();
-    let mut group_vertices: Vec<u32> = Vec::new();
-    let mut deg: Vec<u32> = Vec::new();
-    let mut ends: Vec<(u32, u32)> = Vec::new();
-    let mut uf = UnionFind::new(0);
-    let mut roots: Vec<u32> = Vec::new();
-    let mut per_vertex_root: Vec<u32> = Vec::new();
-    let mut d: Vec<u32> = Vec::new();
-    for group in cut_edges.chunk_by(|x, y| x.0 == y.0) {
-        let pair = group[0].0;
-        group_vertices.clear();
-        deg.clear();
-        ends.clear();
-        let mut id = |v: VertexId, deg: &mut Vec<u32>| -> u32 {
-            if local_id[v.idx()] == u32::MAX {
-                local_id[v.idx()] = group_vertices.len() as u32;
-                group_vertices.push(v.0);
-                deg.push(0);
-            }
-            local_id[v.idx()]
-        };
-        for &(_, a, b, _, _) in group {
-            let (ia, ib) = (id(a, &mut deg), id(b, &mut deg));
-            deg[ia as usize] += 1;
-            deg[ib as usize] += 1;
-            ends.push((ia, ib));
-        }
-        uf.0.clear();
-        uf.0.extend(0..deg.len() as u32);
-        for &(ia, ib) in &ends {
-            uf.union(ia, ib);
-        }
-        per_vertex_root.clear();
-        per_vertex_root.extend((0..deg.len() as u32).map(|i| uf.find(i)));
-        roots.clear();
-        roots.extend_from_slice(&per_vertex_root);
-        roots.sort_unstable();
-        roots.dedup();
-        if roots.len() > 1 {
+/// The cuts: per pair of tiles, each connected piece of their shared edges.
+struct Cuts {
+    /// Per cut, its length.
+    len: Vec<f64>,
+    /// Per cut, its two tiles (smaller first).
+    tiles: Vec<[TileId; 2]>,
+    /// Per edge, its cut (`INVALID`: none).
+    of_edge: Vec<CutId>,
+}
+
+/// Two tiles share at most one cut, and every cut is an arc with two ends.
+/// Cuts are numbered by pair of tiles, then by their smallest end.
+fn check_cuts(r: &mut Report, tm: &TiledMesh, cut_edges: &mut [CutEdge]) -> Cuts {
+    cut_edges.sort_unstable_by_key(|x| (x.tiles, x.edge));
+    let mut cuts = Cuts {
+        len: Vec::new(),
+        tiles: Vec::new(),
+        of_edge: vec![CutId::INVALID; tm.conn.edge_count()],
+    };
+    let mut pieces = PairPieces::new(tm.conn.vertex_count());
+    for group in cut_edges.chunk_by(|x, y| x.tiles == y.tiles) {
+        let pair = group[0].tiles;
+        pieces.split(group);
+        if pieces.roots.len() > 1 {
             r.fail(format!(
                 "tiles {} and {} share {} cuts",
                 pair[0],
                 pair[1],
-                roots.len()
+                pieces.roots.len()
             ));
         }
-        let first_cut = cut_len.len();
-        for root in &roots {
-            d.clear();
-            d.extend(
-                (0..deg.len())
-                    .filter(|&i| per_vertex_root[i] == *root)
-                    .map(|i| deg[i]),
-            );
-            let ones = d.iter().filter(|&&x| x == 1).count();
-            if d.iter().any(|&x| x > 2) || ones != 2 {
-                r.fail(format!(
-                    "a cut between tiles {} and {} is not an arc with two ends ({} ends{})",
-                    pair[0],
-                    pair[1],
-                    ones,
-                    if ones == 0 {
-                        ": it closes into a loop"
-                    } else {
-                        ""
-                    }
-                ));
+        let first_cut = cuts.len.len();
+        for i in 0..pieces.roots.len() {
+            check_arc(r, pair, pieces.degrees_of(i));
+            cuts.len.push(0.0);
+            cuts.tiles.push(pair);
+        }
+        for e in group {
+            let k = first_cut + pieces.piece_of(e.a);
+            cuts.len[k] += e.len;
+            cuts.of_edge[e.edge.idx()] = CutId::from(k);
+        }
+        pieces.forget_ends();
+    }
+    cuts
+}
+
+/// A piece of the edges between tiles `pair`, given by its vertices'
+/// degrees, is an arc: two ends, no branching.
+fn check_arc(r: &mut Report, pair: [TileId; 2], degrees: &[u32]) {
+    let ones = degrees.iter().filter(|&&x| x == 1).count();
+    if degrees.iter().any(|&x| x > 2) || ones != 2 {
+        r.fail(format!(
+            "a cut between tiles {} and {} is not an arc with two ends ({} ends{})",
+            pair[0],
+            pair[1],
+            ones,
+            if ones == 0 {
+                ": it closes into a loop"
+            } else {
+                ""
             }
-            cut_len.push(0.0);
-            cut_tiles.push(pair);
-        }
-        for &(_, a, _, len, e) in group {
-            let root = per_vertex_root[local_id[a.idx()] as usize];
-            let k = first_cut + roots.binary_search(&root).unwrap_or(0);
-            cut_len[k] += len;
-            cut_of_edge[e as usize] = k as u32;
-        }
-        for &v in &group_vertices {
-            local_id[v as usize] = u32::MAX;
+        ));
+    }
+}
+
+/// The edges between one pair of tiles as a graph on their ends, split into
+/// connected pieces. Scratch reused across pairs: each pair costs its size.
+struct PairPieces {
+    /// Per mesh vertex, its index among the pair's ends (`u32::MAX`: none).
+    local_id: Vec<u32>,
+    /// The pair's ends, by index.
+    ends: Vec<u32>,
+    degree: Vec<u32>,
+    edges: Vec<[u32; 2]>,
+    uf: UnionFind,
+    /// Per end, the root of its piece.
+    root: Vec<u32>,
+    /// The distinct roots, sorted: piece `i` has root `roots[i]`.
+    roots: Vec<u32>,
+    /// The degrees of one piece's ends (scratch of `degrees_of`).
+    piece_degrees: Vec<u32>,
+}
+
+impl PairPieces {
+    fn new(vertex_count: usize) -> Self {
+        PairPieces {
+            local_id: vec![u32::MAX; vertex_count],
+            ends: Vec::new(),
+            degree: Vec::new(),
+            edges: Vec::new(),
+            uf: UnionFind::new(0),
+            root: Vec::new(),
+            roots: Vec::new(),
+            piece_degrees: Vec::new(),
         }
     }
-    r.cuts = cut_len.len();
 
-    // Boundary: one arc per tile, holding its seed.
-    bnd_edges.sort_unstable_by_key(|x| x.0);
+    /// The index of end `v`, made on its first sight.
+    fn local(&mut self, v: VertexId) -> u32 {
+        if self.local_id[v.idx()] == u32::MAX {
+            self.local_id[v.idx()] = self.ends.len() as u32;
+            self.ends.push(v.0);
+            self.degree.push(0);
+        }
+        self.local_id[v.idx()]
+    }
+
+    /// Splits the edges of one pair into pieces.
+    fn split(&mut self, group: &[CutEdge]) {
+        self.ends.clear();
+        self.degree.clear();
+        self.edges.clear();
+        for e in group {
+            let (ia, ib) = (self.local(e.a), self.local(e.b));
+            self.degree[ia as usize] += 1;
+            self.degree[ib as usize] += 1;
+            self.edges.push([ia, ib]);
+        }
+        self.uf.0.clear();
+        self.uf.0.extend(0..self.degree.len() as u32);
+        for &[ia, ib] in &self.edges {
+            self.uf.union(ia, ib);
+        }
+        self.root.clear();
+        self.root
+            .extend((0..self.degree.len() as u32).map(|i| self.uf.find(i)));
+        self.roots.clear();
+        self.roots.extend_from_slice(&self.root);
+        self.roots.sort_unstable();
+        self.roots.dedup();
+    }
+
+    /// The degrees of the ends of piece `i`.
+    fn degrees_of(&mut self, i: usize) -> &[u32] {
+        let root = self.roots[i];
+        self.piece_degrees.clear();
+        self.piece_degrees.extend(
+            (0..self.degree.len())
+                .filter(|&k| self.root[k] == root)
+                .map(|k| self.degree[k]),
+        );
+        &self.piece_degrees
+    }
+
+    /// The piece of end `v`.
+    fn piece_of(&self, v: VertexId) -> usize {
+        let root = self.root[self.local_id[v.idx()] as usize];
+        self.roots
+            .binary_search(&root)
+            .expect("the roots are every end's root, sorted")
+    }
+
+    /// Clears the ends' indices for the next pair.
+    fn forget_ends(&mut self) {
+        for &v in &self.ends {
+            self.local_id[v as usize] = u32::MAX;
+        }
+    }
+}
+
+/// A tile touching the mesh boundary does so along one arc that holds its seed.
+fn check_boundary_arcs(
+    r: &mut Report,
+    tm: &TiledMesh,
+    tiling: &Tiling,
+    boundary_edges: &mut [BoundaryEdge],
+) {
+    boundary_edges.sort_unstable_by_key(|x| x.tile);
     // Per vertex, its count of boundary edges in the current group (scratch).
-    let mut bdeg = vec![0u32; nv];
-    for group in bnd_edges.chunk_by(|x, y| x.0 == y.0) {
-        let t = group[0].0;
-        for &(_, a, b) in group {
-            bdeg[a.idx()] += 1;
-            bdeg[b.idx()] += 1;
+    let mut degree = vec![0u32; tm.conn.vertex_count()];
+    for group in boundary_edges.chunk_by(|x, y| x.tile == y.tile) {
+        let t = group[0].tile;
+        for e in group {
+            degree[e.a.idx()] += 1;
+            degree[e.b.idx()] += 1;
         }
         let mut ones = 0usize;
-        for &(_, a, b) in group {
-            ones += (bdeg[a.idx()] == 1) as usize + (bdeg[b.idx()] == 1) as usize;
+        for e in group {
+            ones += (degree[e.a.idx()] == 1) as usize + (degree[e.b.idx()] == 1) as usize;
         }
         let arcs = ones / 2 + usize::from(ones == 0);
         if ones != 2 {
@@ -523,75 +800,96 @@ fn check_tiles(
                 if ones == 0 { "closed loop(s)" } else { "arcs" }
             ));
         }
-        // The seed (a vertex, or a face for the face-based method) on the arc.
-        let on_arc = match tiling.method {
-            Method::VertexBased => bdeg[tiling.seeds.vertices()[t.idx()].idx()] > 0,
-            Method::FaceBased => {
-                let f = tiling.seeds.faces()[t.idx()];
-                let tri = m.triangles[f.idx()];
-                tri.iter().any(|&v| bdeg[v as usize] > 0)
-            }
-        };
-        if !on_arc {
+        if !seed_on_boundary(tm.mesh, tiling, t, &degree) {
             r.fail(format!(
                 "tile {t} meets the mesh boundary but its seed is not on it"
             ));
         }
-        for &(_, a, b) in group {
-            bdeg[a.idx()] = 0;
-            bdeg[b.idx()] = 0;
+        for e in group {
+            degree[e.a.idx()] = 0;
+            degree[e.b.idx()] = 0;
         }
     }
+}
 
-    // Condition (5): at every triple point, each tile's two cuts there.
-    if cut_ratio > 0.0 {
-        let ring_tiles =
-            |v: VertexId| &inc_tile[inc_offset[v.idx()] as usize..inc_offset[v.idx() + 1] as usize];
-        let mut cuts: Vec<usize> = Vec::new();
-        let mut mine: Vec<usize> = Vec::new();
-        for v in 0..nv {
-            let vid = VertexId::from(v);
-            if ring_tiles(vid).len() != 3 || conn.is_boundary_vertex(vid) {
+/// Whether the seed of tile `t` (a vertex, or a face for the face-based
+/// method) touches the boundary edges counted in `degree`.
+fn seed_on_boundary(m: &TriMesh, tiling: &Tiling, t: TileId, degree: &[u32]) -> bool {
+    match tiling.method {
+        Method::VertexBased => degree[tiling.seeds.vertices()[t.idx()].idx()] > 0,
+        Method::FaceBased => {
+            let f = tiling.seeds.faces()[t.idx()];
+            let tri = m.triangles[f.idx()];
+            tri.iter().any(|&v| degree[v as usize] > 0)
+        }
+    }
+}
+
+/// Condition (5): at every triple point, each tile's two cuts there must be
+/// longer together than `cut_ratio` of its perimeter. Counts the clear
+/// failures and those within rounding of the threshold.
+fn count_cut_ratio_failures(
+    r: &mut Report,
+    tm: &TiledMesh,
+    around: &TilesAround,
+    cuts: &Cuts,
+    perimeter: &[f64],
+    cut_ratio: f64,
+) {
+    let mut cuts_here: Vec<CutId> = Vec::new();
+    let mut mine: Vec<CutId> = Vec::new();
+    for v in 0..tm.conn.vertex_count() {
+        let vid = VertexId::from(v);
+        if around.of(vid).len() != 3 || tm.conn.is_boundary_vertex(vid) {
+            continue;
+        }
+        cuts_here.clear();
+        cuts_here.extend(
+            tm.conn
+                .ring_edges(vid)
+                .iter()
+                .map(|e| cuts.of_edge[e.idx()])
+                .filter(|c| c.is_valid()),
+        );
+        for &t in around.of(vid) {
+            mine.clear();
+            mine.extend(
+                cuts_here
+                    .iter()
+                    .copied()
+                    .filter(|c| cuts.tiles[c.idx()].contains(&t)),
+            );
+            if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
                 continue;
             }
-            cuts.clear();
-            cuts.extend(
-                conn.ring_edges(vid)
-                    .iter()
-                    .map(|e| cut_of_edge[e.idx()])
-                    .filter(|&c| c != u32::MAX)
-                    .map(|c| c as usize),
-            );
-            for &t in ring_tiles(vid) {
-                mine.clear();
-                mine.extend(cuts.iter().copied().filter(|&c| cut_tiles[c].contains(&t)));
-                if mine.len() != 2 || perimeter[t.idx()] <= 0.0 {
-                    continue;
-                }
-                let ratio = (cut_len[mine[0]] + cut_len[mine[1]]) / perimeter[t.idx()];
-                if ratio <= cut_ratio * (1.0 - 1e-9) {
-                    r.cut_ratio_violations += 1;
-                } else if ratio <= cut_ratio * (1.0 + 1e-9) {
-                    r.cut_ratio_borderline += 1;
-                }
+            let ratio = (cuts.len[mine[0].idx()] + cuts.len[mine[1].idx()]) / perimeter[t.idx()];
+            if ratio <= cut_ratio * (1.0 - 1e-9) {
+                r.cut_ratio_violations += 1;
+            } else if ratio <= cut_ratio * (1.0 + 1e-9) {
+                r.cut_ratio_borderline += 1;
             }
         }
-        let reported = tiling.stats.cut_ratio_violations as usize;
-        if cut_ratio != tiling.options.cut_ratio {
-            if r.cut_ratio_violations > 0 {
-                r.fail(format!(
-                    "{} condition (5) failures at cut_ratio {cut_ratio} (the tiling was made with cut_ratio {})",
-                    r.cut_ratio_violations, tiling.options.cut_ratio
-                ));
-            }
-        } else if reported < r.cut_ratio_violations
-            || reported > r.cut_ratio_violations + r.cut_ratio_borderline
-        {
+    }
+}
+
+/// At the tiling's own cut ratio, the failures found are those it reports
+/// (within the borderline cases); at another, none is allowed.
+fn check_cut_ratio_count(r: &mut Report, tiling: &Tiling, cut_ratio: f64) {
+    let reported = tiling.stats.cut_ratio_violations as usize;
+    if cut_ratio != tiling.options.cut_ratio {
+        if r.cut_ratio_violations > 0 {
             r.fail(format!(
-                "{} condition (5) failures found, {} reported",
-                r.cut_ratio_violations, reported
+                "{} condition (5) failures at cut_ratio {cut_ratio} (the tiling was made with cut_ratio {})",
+                r.cut_ratio_violations, tiling.options.cut_ratio
             ));
         }
+    } else if reported < r.cut_ratio_violations
+        || reported > r.cut_ratio_violations + r.cut_ratio_borderline
+    {
+        r.fail(format!(
+            "{} condition (5) failures found, {} reported",
+            r.cut_ratio_violations, reported
+        ));
     }
 }
 
@@ -600,8 +898,8 @@ fn check_base(
     r: &mut Report,
     mesh: &TriMesh,
     tiling: &Tiling,
-    topo_in: &[topology::ComponentTopology],
-) {
+    topo_in: &[ComponentTopology],
+) -> Checked {
     let base = &tiling.base;
     let nt = tiling.tile_count();
     if base.positions.len() != nt {
@@ -610,29 +908,40 @@ fn check_base(
             base.positions.len(),
             nt
         ));
-        return;
+        return Err(Stop);
     }
-    if tiling.method == Method::FaceBased {
-        check_face_based_base(r, mesh, tiling);
-    } else {
-        for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
-            if base.positions[t] != mesh.positions[s.idx()] {
-                r.fail(format!("base vertex {t} is not at its seed {s}"));
-            }
+    match tiling.method {
+        Method::FaceBased => check_face_based_base(r, mesh, tiling),
+        Method::VertexBased => check_vertex_based_base(r, mesh, tiling)?,
+    }
+    let conn_b = validated(
+        r,
+        base,
+        "the base mesh is not a manifold simplicial surface",
+    )?;
+    if let Some(t) = (0..nt).find(|&t| conn_b.is_unreferenced(VertexId::from(t))) {
+        r.fail(format!("base vertex {t} is in no base triangle"));
+    }
+    check_topology(r, "the base mesh's", topology::components(&conn_b), topo_in);
+    Ok(())
+}
+
+/// A vertex-based base mesh: vertices at the seeds, a triangle for every input
+/// triangle whose corners lie in three tiles, on those tiles.
+fn check_vertex_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked {
+    let base = &tiling.base;
+    for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
+        if base.positions[t] != mesh.positions[s.idx()] {
+            r.fail(format!("base vertex {t} is not at its seed {s}"));
         }
     }
-    if tiling.method == Method::VertexBased
-        && tiling.triple_points.in_faces().len() != base.triangles.len()
-    {
+    let sources = tiling.triple_points.in_faces();
+    if sources.len() != base.triangles.len() {
         r.fail("the base mesh's face sources are missing".into());
-        return;
+        return Err(Stop);
     }
-    for (i, (bt, f)) in base
-        .triangles
-        .iter()
-        .zip(tiling.triple_points.in_faces())
-        .enumerate()
-    {
+    for (i, (bt, f)) in base.triangles.iter().zip(sources).enumerate() {
+        // An input triangle that does not exist has no tiles (u32::MAX).
         let t = mesh
             .triangles
             .get(f.idx())
@@ -645,27 +954,8 @@ fn check_base(
             ));
         }
     }
-    let conn_b = match validate(base) {
-        Ok(c) => c,
-        Err(e) => {
-            r.fail(format!(
-                "the base mesh is not a manifold simplicial surface: {e}"
-            ));
-            return;
-        }
-    };
-    if let Some(t) = (0..nt).find(|&t| conn_b.is_unreferenced(VertexId::from(t))) {
-        r.fail(format!("base vertex {t} is in no base triangle"));
-    }
-    let mut topo_b = topology::components(&conn_b);
-    topo_b.sort_unstable();
-    if topo_b != topo_in {
-        r.fail(format!(
-            "the base mesh's topology {topo_b:?} differs from the input's {topo_in:?}"
-        ));
-    }
+    Ok(())
 }
-
 /// A face-based base mesh: vertices at the centroids of the seed faces, a
 /// triangle for every vertex where three tiles meet, on those three tiles.
 fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
@@ -726,16 +1016,21 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
 /// triangles of a face have positive area summing to the face's: they cover
 /// it once, without overlap, oriented like it.
 fn check_subdivision(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
-    use crate::tiling::NewVertex;
-    let nv = mesh.positions.len();
-    let nf = mesh.triangles.len();
     let retri = &tiling.retriangulated;
-    if retri.positions.len() != nv + tiling.new_vertex_source.len()
+    if retri.positions.len() != mesh.positions.len() + tiling.new_vertex_source.len()
         || tiling.retriangulated_face_source.len() != retri.triangles.len()
     {
         r.fail("the retriangulated mesh's vertex or face sources are missing".into());
         return;
     }
+    check_new_vertices(r, mesh, tiling);
+    check_source_faces_covered(r, mesh, tiling);
+}
+
+/// Every new vertex is at its source.
+fn check_new_vertices(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
+    let nv = mesh.positions.len();
+    let nf = mesh.triangles.len();
     let pos = &mesh.positions;
     for (i, src) in tiling.new_vertex_source.iter().enumerate() {
         let want = match *src {
@@ -754,7 +1049,7 @@ fn check_subdivision(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
                 continue;
             }
         };
-        let got = retri.positions[nv + i];
+        let got = tiling.retriangulated.positions[nv + i];
         if (got - want).length() > 1e-12 * (1.0 + want.length()) {
             r.fail(format!(
                 "new vertex {} is not at its source {src:?}",
@@ -762,30 +1057,41 @@ fn check_subdivision(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
             ));
         }
     }
-    // Barycentric coordinates (in sixths) of a retriangulated vertex in face f.
-    let bary = |f: usize, v: u32| -> Option<[i64; 3]> {
-        let t = mesh.triangles[f];
-        let corner = |x: u32| t.iter().position(|&c| c == x);
-        if (v as usize) < nv {
-            let k = corner(v)?;
+}
+
+/// Barycentric coordinates, in sixths, of retriangulated vertex `v` in input
+/// face `f`; `None` if `v` is not a corner, edge midpoint or centroid of `f`.
+fn barycentric_sixths(mesh: &TriMesh, tiling: &Tiling, f: usize, v: u32) -> Option<[i64; 3]> {
+    let nv = mesh.positions.len();
+    let t = mesh.triangles[f];
+    let corner = |x: u32| t.iter().position(|&c| c == x);
+    if (v as usize) < nv {
+        let k = corner(v)?;
+        let mut b = [0; 3];
+        b[k] = 6;
+        return Some(b);
+    }
+    match tiling.new_vertex_source[v as usize - nv] {
+        NewVertex::EdgeMidpoint(a, c) => {
+            let (i, j) = (corner(a.0)?, corner(c.0)?);
             let mut b = [0; 3];
-            b[k] = 6;
-            return Some(b);
+            b[i] = 3;
+            b[j] = 3;
+            Some(b)
         }
-        match tiling.new_vertex_source[v as usize - nv] {
-            NewVertex::EdgeMidpoint(a, c) => {
-                let (i, j) = (corner(a.0)?, corner(c.0)?);
-                let mut b = [0; 3];
-                b[i] = 3;
-                b[j] = 3;
-                Some(b)
-            }
-            NewVertex::FaceCentroid(g) if g.idx() == f => Some([2, 2, 2]),
-            NewVertex::FaceCentroid(_) => None,
-        }
-    };
+        NewVertex::FaceCentroid(g) if g.idx() == f => Some([2, 2, 2]),
+        NewVertex::FaceCentroid(_) => None,
+    }
+}
+
+/// The retriangulated triangles of each input face cover it once, oriented
+/// like it.
+fn check_source_faces_covered(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
+    let nf = mesh.triangles.len();
+    let bary = |f: usize, v: u32| barycentric_sixths(mesh, tiling, f, v);
     let mut area = vec![0i64; nf];
-    for (k, (tri, src)) in retri
+    for (k, (tri, src)) in tiling
+        .retriangulated
         .triangles
         .iter()
         .zip(&tiling.retriangulated_face_source)
