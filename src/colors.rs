@@ -3,6 +3,7 @@
 //! Every layer (CLI, C API, C++ adapter, MeshLab plugin) takes its colours
 //! from here, so a tiling looks the same wherever it is shown.
 
+use crate::ids::TileId;
 use crate::tiling::Tiling;
 
 /// The colour of vertices and faces in no tile (unreferenced vertices, faces
@@ -29,44 +30,77 @@ const PALETTE: [[u8; 3]; 12] = [
 /// graph (tiles meeting at a vertex of the retriangulated mesh are adjacent)
 /// over [`PALETTE`]; beyond it, further colours are derived from the index.
 pub fn tile_colors(tiling: &Tiling) -> Vec<[u8; 3]> {
-    let n = tiling.tile_count();
+    let adjacent = tile_adjacency(tiling);
+    greedy_colors(tiling.tile_count(), &adjacent)
+        .into_iter()
+        .map(color_of)
+        .collect()
+}
+
+/// A tile at a vertex of the retriangulated mesh.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct TileAt {
+    vertex: u32,
+    tile: TileId,
+}
+
+/// Two different tiles that meet at a vertex.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Adjacent {
+    tile: TileId,
+    other: TileId,
+}
+
+/// Every pair of adjacent tiles, both ways, sorted and once each.
+fn tile_adjacency(tiling: &Tiling) -> Vec<Adjacent> {
     let r = &tiling.retriangulated;
-    let mut at: Vec<(u32, u32)> = Vec::with_capacity(3 * r.triangles.len());
-    for (t, tri) in r.triangles.iter().zip(&tiling.retriangulated_face_tile) {
-        for &v in t {
-            at.push((v, tri.0));
+    let mut at: Vec<TileAt> = Vec::with_capacity(3 * r.triangles.len());
+    for (tri, &tile) in r.triangles.iter().zip(&tiling.retriangulated_face_tile) {
+        for &vertex in tri {
+            at.push(TileAt { vertex, tile });
         }
     }
     at.sort_unstable();
     at.dedup();
-    let mut adj: Vec<(u32, u32)> = Vec::new();
-    for group in at.chunk_by(|a, b| a.0 == b.0) {
+    let mut adjacent: Vec<Adjacent> = Vec::new();
+    for group in at.chunk_by(|a, b| a.vertex == b.vertex) {
         for a in group {
             for b in group {
-                if a.1 != b.1 {
-                    adj.push((a.1, b.1));
+                if a.tile != b.tile {
+                    adjacent.push(Adjacent {
+                        tile: a.tile,
+                        other: b.tile,
+                    });
                 }
             }
         }
     }
-    adj.sort_unstable();
-    adj.dedup();
-    let mut color = vec![usize::MAX; n];
+    adjacent.sort_unstable();
+    adjacent.dedup();
+    adjacent
+}
+
+/// Per tile, in tile order, the smallest colour index that none of its
+/// neighbours coloured before it has; `adjacent` sorted by tile.
+fn greedy_colors(tiles: usize, adjacent: &[Adjacent]) -> Vec<usize> {
+    let mut color = vec![usize::MAX; tiles];
     let mut used = Vec::new();
     let mut k = 0;
-    for t in 0..n {
+    for t in 0..tiles {
         used.clear();
-        while k < adj.len() && adj[k].0 < t as u32 {
+        while k < adjacent.len() && adjacent[k].tile.idx() < t {
             k += 1;
         }
         let mut j = k;
-        while j < adj.len() && adj[j].0 == t as u32 {
-            used.push(color[adj[j].1 as usize]);
+        while j < adjacent.len() && adjacent[j].tile.idx() == t {
+            used.push(color[adjacent[j].other.idx()]);
             j += 1;
         }
-        color[t] = (0..).find(|c| !used.contains(c)).unwrap_or(0);
+        color[t] = (0..)
+            .find(|c| !used.contains(c))
+            .expect("a tile has finitely many neighbours: some colour is free");
     }
-    color.into_iter().map(color_of).collect()
+    color
 }
 
 fn color_of(i: usize) -> [u8; 3] {

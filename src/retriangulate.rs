@@ -7,7 +7,7 @@
 
 use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
-use crate::mesh::TriMesh;
+use crate::mesh::{centroid, midpoint, TriMesh};
 use glam::DVec3;
 
 /// Where a vertex of the retriangulated mesh that is not an input vertex comes from.
@@ -41,7 +41,7 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
         let [a, b] = conn.edge(e.into());
         if labels[a.idx()] != labels[b.idx()] {
             edge_mid[e] = positions.len() as u32;
-            positions.push((pos[a.idx()] + pos[b.idx()]) * 0.5);
+            positions.push(midpoint(pos[a.idx()], pos[b.idx()]));
             new_vertex_source.push(NewVertex::EdgeMidpoint(a, b));
         }
     }
@@ -59,7 +59,7 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
             continue;
         }
         let c = positions.len() as u32;
-        positions.push((pos[t[0].idx()] + pos[t[1].idx()] + pos[t[2].idx()]) / 3.0);
+        positions.push(centroid(pos[t[0].idx()], pos[t[1].idx()], pos[t[2].idx()]));
         new_vertex_source.push(NewVertex::FaceCentroid(fid));
         let fe = conn.face_edges(fid);
         for i in 0..3 {

@@ -3,7 +3,7 @@
 //! components they classify a compact surface up to homeomorphism.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{FaceId, VertexId};
+use crate::ids::{EdgeId, FaceId, VertexId};
 
 /// Invariants of one connected component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -56,11 +56,12 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
     let mut ok = vec![true; conn.component_count()];
     let mut stack = Vec::new();
     // Direction of edge e in face f: +1 if f runs from edge(e)[0] to edge(e)[1].
-    let dir = |f: FaceId, e: crate::ids::EdgeId| -> u8 {
-        let t = conn.face(f);
+    let dir = |f: FaceId, e: EdgeId| -> u8 {
         let [a, b] = conn.edge(e);
-        let i = t.iter().position(|&x| x == a).unwrap_or(0);
-        u8::from(t[(i + 1) % 3] == b)
+        let i = conn
+            .corner_slot(f, a)
+            .expect("an edge's ends are corners of its faces");
+        u8::from(conn.face(f)[(i + 1) % 3] == b)
     };
     for f0 in 0..nf {
         if flip[f0] != u8::MAX {
@@ -70,11 +71,9 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
         stack.push(FaceId::from(f0));
         while let Some(f) = stack.pop() {
             for e in conn.face_edges(f) {
-                let [g1, g2] = conn.edge_faces(e);
-                let g = if g1 == f { g2 } else { g1 };
-                if !g.is_valid() {
+                let Some(g) = conn.face_across(f, e) else {
                     continue;
-                }
+                };
                 // Oriented directions must differ: dir(f)^flip(f) != dir(g)^flip(g).
                 let want = dir(f, e) ^ flip[f.idx()] ^ 1 ^ dir(g, e);
                 if flip[g.idx()] == u8::MAX {

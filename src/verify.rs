@@ -16,8 +16,8 @@
 //! - condition (5), when enabled: the count of failures matches the reported one.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{CutId, EdgeId, TileId, VertexId};
-use crate::mesh::TriMesh;
+use crate::ids::{CutId, EdgeId, FaceId, TileId, VertexId};
+use crate::mesh::{midpoint, TriMesh};
 use crate::retriangulate::NewVertex;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
 use crate::topology::{self, ComponentTopology};
@@ -959,15 +959,8 @@ fn check_vertex_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> C
 /// A face-based base mesh: vertices at the centroids of the seed faces, a
 /// triangle for every vertex where three tiles meet, on those three tiles.
 fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
-    let centroid = |f: crate::ids::FaceId| {
-        let t = mesh.triangles[f.idx()];
-        (mesh.positions[t[0] as usize]
-            + mesh.positions[t[1] as usize]
-            + mesh.positions[t[2] as usize])
-            / 3.0
-    };
     for (t, &s) in tiling.seeds.faces().iter().enumerate() {
-        if tiling.base.positions[t] != centroid(s) {
+        if tiling.base.positions[t] != mesh.face_centroid(s) {
             r.fail(format!(
                 "base vertex {t} is not at the centroid of its seed face {s}"
             ));
@@ -1035,12 +1028,9 @@ fn check_new_vertices(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
     for (i, src) in tiling.new_vertex_source.iter().enumerate() {
         let want = match *src {
             NewVertex::EdgeMidpoint(a, b) if a.idx() < nv && b.idx() < nv => {
-                (pos[a.idx()] + pos[b.idx()]) * 0.5
+                midpoint(pos[a.idx()], pos[b.idx()])
             }
-            NewVertex::FaceCentroid(f) if f.idx() < nf => {
-                let t = mesh.triangles[f.idx()];
-                (pos[t[0] as usize] + pos[t[1] as usize] + pos[t[2] as usize]) / 3.0
-            }
+            NewVertex::FaceCentroid(f) if f.idx() < nf => mesh.face_centroid(f),
             _ => {
                 r.fail(format!(
                     "new vertex {} has a source outside the input",
@@ -1063,17 +1053,16 @@ fn check_new_vertices(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
 /// face `f`; `None` if `v` is not a corner, edge midpoint or centroid of `f`.
 fn barycentric_sixths(mesh: &TriMesh, tiling: &Tiling, f: usize, v: u32) -> Option<[i64; 3]> {
     let nv = mesh.positions.len();
-    let t = mesh.triangles[f];
-    let corner = |x: u32| t.iter().position(|&c| c == x);
+    let corner = |x: VertexId| mesh.corner_slot(FaceId::from(f), x);
     if (v as usize) < nv {
-        let k = corner(v)?;
+        let k = corner(VertexId(v))?;
         let mut b = [0; 3];
         b[k] = 6;
         return Some(b);
     }
     match tiling.new_vertex_source[v as usize - nv] {
         NewVertex::EdgeMidpoint(a, c) => {
-            let (i, j) = (corner(a.0)?, corner(c.0)?);
+            let (i, j) = (corner(a)?, corner(c)?);
             let mut b = [0; 3];
             b[i] = 3;
             b[j] = 3;
