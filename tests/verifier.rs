@@ -138,3 +138,45 @@ fn seeds_of_the_other_method_are_caught() {
     );
     fails(&m, &t, "face seeds in a vertex-based tiling");
 }
+
+#[test]
+fn swapped_face_tiles_are_caught() {
+    let (m, mut t) = good();
+    let ft = &mut t.retriangulated_face_tile;
+    let j = (1..ft.len()).find(|&j| ft[j] != ft[0]).unwrap();
+    ft.swap(0, j);
+    fails(&m, &t, "two retriangulated triangles in each other's tile");
+}
+
+#[test]
+fn a_face_based_island_is_caught() {
+    let m = shapes::torus(32, 12, 1.0, 0.4);
+    let mut t = check(
+        "torus",
+        &m,
+        &Options::default().with_method(vtile::Method::FaceBased),
+    );
+    // Move a face none of whose corners touches tile 0 into tile 0: the
+    // earlier checks all pass, tile 0 is then in two pieces.
+    let mut near_0 = vec![false; m.positions.len()];
+    for (tri, tile) in m.triangles.iter().zip(&t.face_tile) {
+        if tile.0 == 0 {
+            tri.iter().for_each(|&v| near_0[v as usize] = true);
+        }
+    }
+    let f = (0..m.triangles.len())
+        .find(|&f| {
+            !t.seeds.faces().contains(&vtile::FaceId(f as u32))
+                && m.triangles[f].iter().all(|&v| !near_0[v as usize])
+        })
+        .unwrap();
+    t.face_tile[f] = TileId(0);
+    t.retriangulated_face_tile[f] = TileId(0);
+    let r = verify(&m, &t);
+    assert!(
+        r.failures
+            .iter()
+            .any(|x| x.starts_with("tile 0 is not a disk")),
+        "{r}"
+    );
+}
