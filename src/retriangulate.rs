@@ -33,60 +33,82 @@ pub struct Retriangulated {
 
 /// Splits the input along the borders of `labels`.
 pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangulated {
-    let nv = pos.len();
-    let mut positions = pos.to_vec();
-    let mut new_vertex_source = Vec::new();
-    let mut edge_mid = vec![u32::MAX; conn.edge_count()];
-    for e in 0..conn.edge_count() {
-        let [a, b] = conn.edge(e.into());
-        if labels[a.idx()] != labels[b.idx()] {
-            edge_mid[e] = positions.len() as u32;
-            positions.push(midpoint(pos[a.idx()], pos[b.idx()]));
-            new_vertex_source.push(NewVertex::EdgeMidpoint(a, b));
-        }
-    }
-    let mut triangles = Vec::with_capacity(conn.face_count());
-    let mut face_tile = Vec::with_capacity(conn.face_count());
-    let mut face_source = Vec::with_capacity(conn.face_count());
+    let mut out = Retriangulated {
+        mesh: TriMesh {
+            positions: pos.to_vec(),
+            triangles: Vec::with_capacity(conn.face_count()),
+        },
+        face_tile: Vec::with_capacity(conn.face_count()),
+        face_source: Vec::with_capacity(conn.face_count()),
+        new_vertex_source: Vec::new(),
+    };
+    let edge_mid = out.add_edge_midpoints(conn, pos, labels);
     for f in 0..conn.face_count() {
-        let fid = FaceId::from(f);
-        let t = conn.face(fid);
+        out.add_face(conn, pos, labels, &edge_mid, FaceId::from(f));
+    }
+    out
+}
+
+impl Retriangulated {
+    /// A midpoint on every edge whose ends lie in different tiles, in edge
+    /// order; per edge, its midpoint (`INVALID`: none).
+    fn add_edge_midpoints(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        labels: &[TileId],
+    ) -> Vec<VertexId> {
+        let mut edge_mid = vec![VertexId::INVALID; conn.edge_count()];
+        for (e, mid) in edge_mid.iter_mut().enumerate() {
+            let [a, b] = conn.edge(e.into());
+            if labels[a.idx()] != labels[b.idx()] {
+                *mid = VertexId::from(self.mesh.positions.len());
+                self.mesh
+                    .positions
+                    .push(midpoint(pos[a.idx()], pos[b.idx()]));
+                self.new_vertex_source.push(NewVertex::EdgeMidpoint(a, b));
+            }
+        }
+        edge_mid
+    }
+
+    /// Face `f` as it is when its corners share a tile; otherwise a fan around
+    /// its centroid, one triangle per corner and side, split at midpoints.
+    fn add_face(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        labels: &[TileId],
+        edge_mid: &[VertexId],
+        f: FaceId,
+    ) {
+        let t = conn.face(f);
         let l = [labels[t[0].idx()], labels[t[1].idx()], labels[t[2].idx()]];
         if l[0] == l[1] && l[1] == l[2] {
-            triangles.push([t[0].0, t[1].0, t[2].0]);
-            face_tile.push(l[0]);
-            face_source.push(fid);
-            continue;
+            self.push_triangle([t[0].0, t[1].0, t[2].0], l[0], f);
+            return;
         }
-        let c = positions.len() as u32;
-        positions.push(centroid(pos[t[0].idx()], pos[t[1].idx()], pos[t[2].idx()]));
-        new_vertex_source.push(NewVertex::FaceCentroid(fid));
-        let fe = conn.face_edges(fid);
+        let c = self.mesh.positions.len() as u32;
+        self.mesh
+            .positions
+            .push(centroid(pos[t[0].idx()], pos[t[1].idx()], pos[t[2].idx()]));
+        self.new_vertex_source.push(NewVertex::FaceCentroid(f));
+        let fe = conn.face_edges(f);
         for i in 0..3 {
             let (v, w) = (t[i].0, t[(i + 1) % 3].0);
             let m = edge_mid[fe[i].idx()];
-            if m == u32::MAX {
-                triangles.push([v, w, c]);
-                face_tile.push(l[i]);
-                face_source.push(fid);
+            if m.is_valid() {
+                self.push_triangle([v, m.0, c], l[i], f);
+                self.push_triangle([m.0, w, c], l[(i + 1) % 3], f);
             } else {
-                triangles.push([v, m, c]);
-                face_tile.push(l[i]);
-                face_source.push(fid);
-                triangles.push([m, w, c]);
-                face_tile.push(l[(i + 1) % 3]);
-                face_source.push(fid);
+                self.push_triangle([v, w, c], l[i], f);
             }
         }
     }
-    debug_assert!(positions.len() >= nv);
-    Retriangulated {
-        mesh: TriMesh {
-            positions,
-            triangles,
-        },
-        face_tile,
-        face_source,
-        new_vertex_source,
+
+    fn push_triangle(&mut self, tri: [u32; 3], tile: TileId, source: FaceId) {
+        self.mesh.triangles.push(tri);
+        self.face_tile.push(tile);
+        self.face_source.push(source);
     }
 }

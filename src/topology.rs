@@ -55,13 +55,13 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
     let mut flip = vec![u8::MAX; nf];
     let mut ok = vec![true; conn.component_count()];
     let mut stack = Vec::new();
-    // Direction of edge e in face f: +1 if f runs from edge(e)[0] to edge(e)[1].
+    // Direction of edge e in face f: +1 if f runs from edge(e)[0] to edge(e)[1],
+    // that is if edge(e)[0] is corner i of f where e is edge i (corners i, i + 1).
     let dir = |f: FaceId, e: EdgeId| -> u8 {
-        let [a, b] = conn.edge(e);
         let i = conn
-            .corner_slot(f, a)
-            .expect("an edge's ends are corners of its faces");
-        u8::from(conn.face(f)[(i + 1) % 3] == b)
+            .edge_slot(f, e)
+            .expect("the edges walked are edges of the face");
+        u8::from(conn.face(f)[i] == conn.edge(e)[0])
     };
     for f0 in 0..nf {
         if flip[f0] != u8::MAX {

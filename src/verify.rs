@@ -224,7 +224,6 @@ fn check_label_sizes(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked
 /// Face-based: tiles are sets of faces, the retriangulated mesh is the input
 /// itself, and every seed face is in its tile.
 fn check_face_labels(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked {
-    let (nf, nt) = (mesh.triangles.len(), tiling.tile_count());
     if tiling.vertex_tile.iter().any(|t| t.is_valid()) {
         r.fail("a face-based tiling gives vertices a tile".into());
     }
@@ -233,16 +232,26 @@ fn check_face_labels(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) -> Checked
             "a face-based tiling's retriangulated mesh is not the input with its face tiles".into(),
         );
     }
-    if tiling.seeds.faces().len() != nt {
-        r.fail(format!(
-            "{} seed faces for {nt} tiles",
-            tiling.seeds.faces().len()
-        ));
+    check_seeds(r, tiling, &tiling.face_tile, ["seed face", "seed faces"])
+}
+
+/// One seed per tile, each in its tile; `tile_of` is the tile of each element
+/// a seed can be (vertex or face), `[one, many]` how the messages name seeds.
+/// The seeds are of the method's kind (checked before).
+fn check_seeds(
+    r: &mut Report,
+    tiling: &Tiling,
+    tile_of: &[TileId],
+    [one, many]: [&str; 2],
+) -> Checked {
+    let nt = tiling.tile_count();
+    if tiling.seeds.len() != nt {
+        r.fail(format!("{} {many} for {nt} tiles", tiling.seeds.len()));
         return Err(Stop);
     }
-    for (t, &s) in tiling.seeds.faces().iter().enumerate() {
-        if s.idx() >= nf || tiling.face_tile[s.idx()] != TileId::from(t) {
-            r.fail(format!("seed face {s} of tile {t} is not in tile {t}"));
+    for (t, s) in tiling.seeds.indices().enumerate() {
+        if s as usize >= tile_of.len() || tile_of[s as usize] != TileId::from(t) {
+            r.fail(format!("{one} {s} of tile {t} is not in tile {t}"));
         }
     }
     Ok(())
@@ -266,18 +275,7 @@ fn check_vertex_labels(
             ));
         }
     }
-    if tiling.seeds.vertices().len() != nt {
-        r.fail(format!(
-            "{} seeds for {nt} tiles",
-            tiling.seeds.vertices().len()
-        ));
-        return Err(Stop);
-    }
-    for (t, &s) in tiling.seeds.vertices().iter().enumerate() {
-        if s.idx() >= nv || tiling.vertex_tile[s.idx()] != TileId::from(t) {
-            r.fail(format!("seed {s} of tile {t} is not in tile {t}"));
-        }
-    }
+    check_seeds(r, tiling, &tiling.vertex_tile, ["seed", "seeds"])?;
     stop_on_failure(r)?;
     check_face_tiles(r, mesh, tiling);
     Ok(())
