@@ -263,7 +263,7 @@ struct Link {
     visited: Vec<bool>,
 }
 
-/// The order of one fan walked around a vertex.
+/// One fan walked around a vertex.
 struct Fan {
     /// Whether it is open (the vertex is on the boundary).
     open: bool,
