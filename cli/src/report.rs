@@ -1,7 +1,7 @@
 //! `report.json`, written by hand: a flat, stable set of fields.
 
 use std::fmt::Write;
-use vtile::{Options, Report, Summary, Tiling, TriMesh};
+use vtile::{Options, Report, RunStats, Summary, Tiling, TriMesh};
 
 pub struct Inputs<'a> {
     pub name: &'a str,
@@ -59,28 +59,55 @@ fn remesh_json(r: &vtile::param::Remesh) -> String {
     )
 }
 
+/// The report: one object, its fields in a fixed order.
 pub fn json(i: &Inputs) -> String {
     let t = i.tiling;
     let s = &t.stats;
-    let tris: Vec<u32> = t.tile_stats.iter().map(|x| x.triangles).collect();
-    let (min, max) = (
-        tris.iter().min().copied().unwrap_or(0),
-        tris.iter().max().copied().unwrap_or(0),
-    );
-    let mean = if tris.is_empty() {
-        0.0
-    } else {
-        tris.iter().map(|&x| x as f64).sum::<f64>() / tris.len() as f64
-    };
-    let failures: Vec<String> = i.verdict.failures.iter().map(|f| esc(f)).collect();
-    let method = match i.options.method {
-        vtile::Method::VertexBased => "vertex",
-        vtile::Method::FaceBased => "face",
-    };
     format!(
         r#"{{
   "vtile_version": {ver},
-  "input": {{
+  "input": {input},
+  "options": {options},
+  "warnings": [{warn}],
+  "tiles": {tiles},
+  "triangles_per_tile": {sizes},
+  "restarts": {restarts},
+  "seeds_added": {seeds},
+  "condition_5_violations": {c5},
+  "base_mesh": {base},
+  "retriangulated": {retri},
+  "verification": {verification},
+  "remesh": {remesh},
+  "milliseconds": {ms}
+}}
+"#,
+        ver = esc(vtile::VERSION),
+        input = input_json(i),
+        options = options_json(i.options, i.f32),
+        warn = strings(i.warnings),
+        tiles = s.tiles,
+        sizes = tile_sizes_json(t),
+        restarts = s.restarts,
+        seeds = seeds_json(s),
+        c5 = s.cut_ratio_violations,
+        base = mesh_size_json(&t.base),
+        retri = mesh_size_json(&t.retriangulated),
+        verification = verification_json(i.verdict),
+        remesh = i.remesh.map_or_else(|| "null".to_string(), remesh_json),
+        ms = milliseconds_json(i),
+    )
+}
+
+/// `"a", "b"`: the items of a JSON list of strings.
+fn strings(items: &[String]) -> String {
+    items.iter().map(|w| esc(w)).collect::<Vec<_>>().join(", ")
+}
+
+/// The `input` object: the file and the mesh as read.
+fn input_json(i: &Inputs) -> String {
+    let m = i.summary;
+    format!(
+        r#"{{
     "name": {name},
     "format": {fmt},
     "vertices": {nv},
@@ -93,75 +120,97 @@ pub fn json(i: &Inputs) -> String {
     "euler_characteristic": {chi},
     "orientable": {ori},
     "polygons_split": {ps}
-  }},
-  "options": {{ "tiles": {tt}, "seed": {seed}, "cut_ratio": {cr}, "method": "{method}", "f32": {f32} }},
-  "warnings": [{warn}],
-  "tiles": {tiles},
-  "triangles_per_tile": {{ "min": {min}, "max": {max}, "mean": {mean:.3} }},
-  "restarts": {restarts},
-  "seeds_added": {{
-    "initial": {si}, "target": {st}, "condition_1_disk": {sd}, "condition_2_boundary_seed": {sb}, "condition_3_meeting": {s3},
-    "condition_4_cuts": {sc}, "simplicial_base_mesh": {ss}, "condition_5_cut_ratio": {s5}
-  }},
-  "condition_5_violations": {c5},
-  "base_mesh": {{ "vertices": {bv}, "triangles": {bt} }},
-  "retriangulated": {{ "vertices": {rtv}, "triangles": {rtt} }},
-  "verification": {{ "ok": {vok}, "cuts": {vcuts}, "failures": [{vf}] }},
-  "remesh": {remesh},
-  "milliseconds": {{
-    "read": {mr:.3}, "connectivity": {mc:.3}, "tiling": {mt:.3}, "base_mesh": {mb:.3},
-    "retriangulate": {mrt:.3}, "verify": {mv:.3}, "write": {mw:.3}
-  }}
-}}
-"#,
-        ver = esc(vtile::VERSION),
+  }}"#,
         name = esc(i.name),
         fmt = esc(i.format),
         nv = i.mesh.positions.len(),
         nf = i.mesh.triangles.len(),
-        rv = i.summary.vertices,
-        uv = s.unreferenced_vertices,
-        ne = i.summary.edges,
-        nc = i.summary.components,
-        nb = i.summary.boundary_loops,
-        chi = i.summary.euler,
-        ori = i.summary.orientable,
+        rv = m.vertices,
+        uv = i.tiling.stats.unreferenced_vertices,
+        ne = m.edges,
+        nc = m.components,
+        nb = m.boundary_loops,
+        chi = m.euler,
+        ori = m.orientable,
         ps = i.polygons_split,
-        tt = i.options.target_tiles,
-        f32 = i.f32,
-        warn = i
-            .warnings
-            .iter()
-            .map(|w| esc(w))
-            .collect::<Vec<_>>()
-            .join(", "),
-        seed = i.options.seed,
-        cr = i.options.cut_ratio,
-        tiles = s.tiles,
-        restarts = s.restarts,
-        si = s.seeds_initial,
-        st = s.seeds_target,
-        sd = s.seeds_disk,
-        sb = s.seeds_boundary_seed,
-        s3 = s.seeds_meeting,
-        sc = s.seeds_cuts,
-        ss = s.seeds_simplicial,
-        s5 = s.seeds_cut_ratio,
-        c5 = s.cut_ratio_violations,
-        bv = t.base.positions.len(),
-        bt = t.base.triangles.len(),
-        rtv = t.retriangulated.positions.len(),
-        rtt = t.retriangulated.triangles.len(),
-        vok = i.verdict.is_ok(),
-        vcuts = i.verdict.cuts,
-        vf = failures.join(", "),
-        remesh = i.remesh.map_or_else(|| "null".to_string(), remesh_json),
-        mr = i.ms_read,
-        mc = s.ms_connectivity,
-        mt = s.ms_tiling,
-        mb = s.ms_base_mesh,
-        mrt = s.ms_retriangulate,
-        mv = i.ms_verify,
-        mw = i.ms_write,
+    )
+}
+
+/// The `options` object: the options the tiling was made with.
+fn options_json(o: &Options, f32: bool) -> String {
+    let method = match o.method {
+        vtile::Method::VertexBased => "vertex",
+        vtile::Method::FaceBased => "face",
+    };
+    format!(
+        r#"{{ "tiles": {}, "seed": {}, "cut_ratio": {}, "method": "{method}", "f32": {f32} }}"#,
+        o.target_tiles, o.seed, o.cut_ratio
+    )
+}
+
+/// The `triangles_per_tile` object: the fewest, the most and the mean
+/// number of retriangulated faces per tile.
+fn tile_sizes_json(t: &Tiling) -> String {
+    let tris: Vec<u32> = t.tile_stats.iter().map(|x| x.triangles).collect();
+    // A tiling of a valid mesh has a seed, so a tile, in each component.
+    let why = "a tiling has at least one tile";
+    let min = tris.iter().min().copied().expect(why);
+    let max = tris.iter().max().copied().expect(why);
+    let mean = tris.iter().map(|&x| x as f64).sum::<f64>() / tris.len() as f64;
+    format!(r#"{{ "min": {min}, "max": {max}, "mean": {mean:.3} }}"#)
+}
+
+/// The `seeds_added` object: the seeds each stage of the tiler added.
+fn seeds_json(s: &RunStats) -> String {
+    format!(
+        r#"{{
+    "initial": {}, "target": {}, "condition_1_disk": {}, "condition_2_boundary_seed": {}, "condition_3_meeting": {},
+    "condition_4_cuts": {}, "simplicial_base_mesh": {}, "condition_5_cut_ratio": {}
+  }}"#,
+        s.seeds_initial,
+        s.seeds_target,
+        s.seeds_disk,
+        s.seeds_boundary_seed,
+        s.seeds_meeting,
+        s.seeds_cuts,
+        s.seeds_simplicial,
+        s.seeds_cut_ratio,
+    )
+}
+
+/// `{ "vertices": V, "triangles": T }`.
+fn mesh_size_json(m: &TriMesh) -> String {
+    format!(
+        r#"{{ "vertices": {}, "triangles": {} }}"#,
+        m.positions.len(),
+        m.triangles.len()
+    )
+}
+
+/// The `verification` object: the verifier's verdict.
+fn verification_json(r: &Report) -> String {
+    format!(
+        r#"{{ "ok": {}, "cuts": {}, "failures": [{}] }}"#,
+        r.is_ok(),
+        r.cuts,
+        strings(&r.failures)
+    )
+}
+
+/// The `milliseconds` object: the time of each stage.
+fn milliseconds_json(i: &Inputs) -> String {
+    let s = &i.tiling.stats;
+    format!(
+        r#"{{
+    "read": {:.3}, "connectivity": {:.3}, "tiling": {:.3}, "base_mesh": {:.3},
+    "retriangulate": {:.3}, "verify": {:.3}, "write": {:.3}
+  }}"#,
+        i.ms_read,
+        s.ms_connectivity,
+        s.ms_tiling,
+        s.ms_base_mesh,
+        s.ms_retriangulate,
+        i.ms_verify,
+        i.ms_write,
     )
 }
