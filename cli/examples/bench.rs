@@ -64,15 +64,26 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Runs `f`, returning its result, seconds, and peak heap bytes above the
-/// bytes live before it.
-fn measure<T>(f: impl FnOnce() -> T) -> (T, f64, usize) {
+/// A result of [`measure`] and what it took.
+struct Measured<T> {
+    value: T,
+    seconds: f64,
+    /// Peak heap bytes above the bytes live before.
+    peak_bytes: usize,
+}
+
+/// Runs `f`, measuring its time and peak heap bytes.
+fn measure<T>(f: impl FnOnce() -> T) -> Measured<T> {
     let base = LIVE.load(Relaxed);
     PEAK.store(base, Relaxed);
     let t = Instant::now();
-    let r = f();
-    let s = t.elapsed().as_secs_f64();
-    (r, s, PEAK.load(Relaxed) - base)
+    let value = f();
+    let seconds = t.elapsed().as_secs_f64();
+    Measured {
+        value,
+        seconds,
+        peak_bytes: PEAK.load(Relaxed) - base,
+    }
 }
 
 /// The yardstick: plain CSR adjacency, edge lengths, one multi-source
@@ -107,17 +118,24 @@ struct Row {
 
 fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let mesh_bytes = m.positions.len() * 24 + m.triangles.len() * 12;
-    let (res, total, bytes) = measure(|| {
+    let Measured {
+        value: (tiling, report),
+        seconds: total,
+        peak_bytes: bytes,
+    } = measure(|| {
         let tiling = tile(m, opts).expect("tiling failed");
         let report = verify(m, &tiling);
         (tiling, report)
     });
-    let (tiling, report) = res;
     let s = tiling.stats.clone();
     drop(tiling);
     // Again, apart: the tiler's own peak (the stage times are the first
     // run's), then the verifier's time.
-    let (tiling, _, tile_bytes) = measure(|| tile(m, opts).expect("tiling failed"));
+    let Measured {
+        value: tiling,
+        peak_bytes: tile_bytes,
+        ..
+    } = measure(|| tile(m, opts).expect("tiling failed"));
     let t = Instant::now();
     let _ = verify(m, &tiling);
     let verify_s = t.elapsed().as_secs_f64();
@@ -127,9 +145,10 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let mut bare = f64::INFINITY;
     let mut bare_bytes = 0;
     for _ in 0..3 {
-        let ((csr, pass), _, b) = measure(|| bare_pass(m, &seeds));
+        let run = measure(|| bare_pass(m, &seeds));
+        let (csr, pass) = run.value;
         bare = bare.min(csr + pass);
-        bare_bytes = b;
+        bare_bytes = run.peak_bytes;
     }
     Row {
         name: name.into(),

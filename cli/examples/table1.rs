@@ -17,55 +17,96 @@ use vtile::{tile, Error, Method, Options, Tiling};
 
 const SEEDS: u64 = 9;
 
+/// A mesh of the paper's Table 1 and its figures there, as printed.
+struct PaperRow {
+    name: &'static str,
+    faces: &'static str,
+    smallest: &'static str,
+    largest: &'static str,
+    average: &'static str,
+    tiles: &'static str,
+    /// Eck et al.'s (face-based) tiles.
+    eck_tiles: &'static str,
+}
+
+const CAT: PaperRow = PaperRow {
+    name: "cat",
+    faces: "698",
+    smallest: "119",
+    largest: "262",
+    average: "166.11",
+    tiles: "9",
+    eck_tiles: "7",
+};
+const HOLES3: PaperRow = PaperRow {
+    name: "holes3",
+    faces: "11,776",
+    smallest: "266",
+    largest: "942",
+    average: "575.18",
+    tiles: "34",
+    eck_tiles: "31",
+};
+const BUNNY: PaperRow = PaperRow {
+    name: "bunny",
+    faces: "69,473",
+    smallest: "11",
+    largest: "8482",
+    average: "1090.26",
+    tiles: "82",
+    eck_tiles: "88",
+};
+const DINO: PaperRow = PaperRow {
+    name: "dino",
+    faces: "103,713",
+    smallest: "380",
+    largest: "6538",
+    average: "1874.97",
+    tiles: "70",
+    eck_tiles: "117",
+};
+
+/// A stand-in of `../shared/meshes` for a mesh of the paper.
 struct Row {
-    paper: &'static str,
+    paper: &'static PaperRow,
     file: &'static str,
-    /// The paper's figures: faces, smallest, largest, average tile, tiles, Eck's tiles.
-    figures: (
-        &'static str,
-        &'static str,
-        &'static str,
-        &'static str,
-        &'static str,
-        &'static str,
-    ),
 }
 
 const ROWS: &[Row] = &[
     Row {
-        paper: "cat",
+        paper: &CAT,
         file: "hoppe_mechpart_coarse.ply",
-        figures: ("698", "119", "262", "166.11", "9", "7"),
     },
     Row {
-        paper: "cat",
+        paper: &CAT,
         file: "gc_cat_head.obj",
-        figures: ("698", "119", "262", "166.11", "9", "7"),
     },
     Row {
-        paper: "holes3",
+        paper: &HOLES3,
         file: "libigl_3holes.off",
-        figures: ("11,776", "266", "942", "575.18", "34", "31"),
     },
     Row {
-        paper: "holes3",
+        paper: &HOLES3,
         file: "hoppe_mechpart.ply",
-        figures: ("11,776", "266", "942", "575.18", "34", "31"),
     },
     Row {
-        paper: "bunny",
+        paper: &BUNNY,
         file: "stanford_bun_zipper.ply",
-        figures: ("69,473", "11", "8482", "1090.26", "82", "88"),
     },
     Row {
-        paper: "dino",
+        paper: &DINO,
         file: "cyberware_horse.ply",
-        figures: ("103,713", "380", "6538", "1874.97", "70", "117"),
     },
 ];
 
-/// Faces per tile: (smallest, largest, average).
-fn faces_per_tile(mesh: &vtile::TriMesh, t: &Tiling) -> (f64, f64, f64) {
+/// Input faces in a tile: the smallest, largest and average of a tiling.
+struct TileFaces {
+    smallest: f64,
+    largest: f64,
+    average: f64,
+}
+
+fn faces_per_tile(mesh: &vtile::TriMesh, t: &Tiling) -> TileFaces {
     let mut thirds = vec![0u64; t.tile_count()];
     match t.method {
         Method::FaceBased => t.face_tile.iter().for_each(|x| thirds[x.idx()] += 3),
@@ -80,7 +121,11 @@ fn faces_per_tile(mesh: &vtile::TriMesh, t: &Tiling) -> (f64, f64, f64) {
     let f: Vec<f64> = thirds.iter().map(|&x| x as f64 / 3.0).collect();
     let min = f.iter().cloned().fold(f64::INFINITY, f64::min);
     let max = f.iter().cloned().fold(0.0, f64::max);
-    (min, max, f.iter().sum::<f64>() / f.len() as f64)
+    TileFaces {
+        smallest: min,
+        largest: max,
+        average: f.iter().sum::<f64>() / f.len() as f64,
+    }
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -121,10 +166,10 @@ fn run(mesh: &vtile::TriMesh, method: Method) -> Summary {
             Ok(t) => {
                 let report = vtile::verify(mesh, &t);
                 assert!(report.is_ok(), "{method:?} seed {seed}: {report}");
-                let (a, b, c) = faces_per_tile(mesh, &t);
-                mins.push(a);
-                maxs.push(b);
-                means.push(c);
+                let faces = faces_per_tile(mesh, &t);
+                mins.push(faces.smallest);
+                maxs.push(faces.largest);
+                means.push(faces.average);
                 tiles.push(t.tile_count() as f64);
             }
             Err(Error::MethodFailed(_)) => failures += 1,
@@ -145,6 +190,15 @@ fn run(mesh: &vtile::TriMesh, method: Method) -> Summary {
         tiles_median,
         failures,
     }
+}
+
+/// What the discussion says of a mesh: the median tile counts of both
+/// methods (NaN: no seed succeeded) and the face-based method's failures.
+struct Note {
+    file: &'static str,
+    vertex_tiles: f64,
+    face_tiles: f64,
+    face_failures: usize,
 }
 
 fn main() {
@@ -172,11 +226,18 @@ fn main() {
         let mesh = loaded.mesh;
         let v = run(&mesh, Method::VertexBased);
         let f = run(&mesh, Method::FaceBased);
-        let (pf, ps, pl, pa, pt, pe) = row.figures;
+        let PaperRow {
+            name,
+            faces: pf,
+            smallest: ps,
+            largest: pl,
+            average: pa,
+            tiles: pt,
+            eck_tiles: pe,
+        } = row.paper;
         writeln!(
             md,
-            "| {} (paper) | | {pf} | vertex | {ps} | {pl} | {pa} | {pt} |",
-            row.paper
+            "| {name} (paper) | | {pf} | vertex | {ps} | {pl} | {pa} | {pt} |"
         )
         .unwrap();
         writeln!(md, "| | | | face (Eck et al.) | | | | {pe} |").unwrap();
@@ -193,32 +254,40 @@ fn main() {
             f.cells[0], f.cells[1], f.cells[2], f.cells[3]
         )
         .unwrap();
-        notes.push((row.file, v.tiles_median, f.tiles_median, f.failures));
+        notes.push(Note {
+            file: row.file,
+            vertex_tiles: v.tiles_median,
+            face_tiles: f.tiles_median,
+            face_failures: f.failures,
+        });
         eprintln!("table1: {} done", row.file);
     }
     writeln!(md, "\n## Discussion\n").unwrap();
     let ratio: Vec<String> = notes
         .iter()
-        .filter(|n| n.2.is_finite())
-        .map(|(file, v, f, _)| format!("`{file}` {f:.0} vs {v:.0}"))
+        .filter(|n| n.face_tiles.is_finite())
+        .map(|n| format!("`{}` {:.0} vs {:.0}", n.file, n.face_tiles, n.vertex_tiles))
         .collect();
     let bunny = notes
         .iter()
-        .find(|n| n.0 == "stanford_bun_zipper.ply")
-        .map_or(String::new(), |(_, v, f, _)| {
-            format!("{v:.0} vertex-based vs {f:.0} face-based tiles")
+        .find(|n| n.file == "stanford_bun_zipper.ply")
+        .map_or(String::new(), |n| {
+            format!(
+                "{:.0} vertex-based vs {:.0} face-based tiles",
+                n.vertex_tiles, n.face_tiles
+            )
         });
     let fewer = notes
         .iter()
-        .filter(|n| n.2.is_finite() && n.2 > n.1)
+        .filter(|n| n.face_tiles.is_finite() && n.face_tiles > n.vertex_tiles)
         .count();
-    let compared = notes.iter().filter(|n| n.2.is_finite()).count();
+    let compared = notes.iter().filter(|n| n.face_tiles.is_finite()).count();
     writeln!(md, "- **Tile counts, face-based vs vertex-based (medians):** {}. The face-based method needs more tiles on {fewer} of the {compared} meshes where both succeed. The paper found the two similar on its cat, holes3 and bunny, and the vertex-based one far better on the dino (70 vs 117 tiles); here the vertex-based method is far better on the horse, the dino's stand-in, as in the paper, and, unlike in the paper, on the bunny too ({bunny}; the paper's own vertex-based run had 82 tiles).", ratio.join("; ")).unwrap();
     writeln!(md, "- **Why vertex-based counts can be lower than the paper's:** vtile repairs condition (5) only where a repair helps: each repair is tried and undone unless the tiling, once valid again, has fewer (5) failures (`src/tiling/mod.rs`); the failures left are reported, not forced away with more tiles. The paper does not say how it repaired (5). With (5) off, the counts are those of conditions (1)–(4) alone (`scripts/shared_meshes_table.py` lists both).").unwrap();
     let failing: Vec<String> = notes
         .iter()
-        .filter(|n| n.3 > 0)
-        .map(|(file, _, _, k)| format!("`{file}` ({k}/{SEEDS} seeds)"))
+        .filter(|n| n.face_failures > 0)
+        .map(|n| format!("`{}` ({}/{SEEDS} seeds)", n.file, n.face_failures))
         .collect();
     if failing.is_empty() {
         writeln!(md, "- **Failures:** the face-based method did not hit its failure on these meshes with these seeds; `tests/face_based.rs` shows it on a strip one triangle wide, and the beetle of `../shared/meshes` (11 boundary loops) makes it fail too.").unwrap();
