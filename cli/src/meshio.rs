@@ -33,7 +33,7 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
-use vtile::MeshError;
+use vtile::{FaceId, MeshError, VertexId};
 
 /// The longest line the text readers accept, in bytes (1 MiB).
 pub const MAX_LINE: usize = 1 << 20;
@@ -102,12 +102,18 @@ pub struct Numbering {
     vertex_line: Vec<u32>,
     /// STL: the first facet that uses each (welded) vertex.
     vertex_facet: Vec<u32>,
-    /// The first face with a repeated corner, that corner, and the number
-    /// of such faces.
-    repeated: Option<(u32, u32)>,
+    /// The first face with a repeated corner, and the number of such faces.
+    repeated: Option<RepeatedCorner>,
     repeated_faces: usize,
     /// Number of faces in the file.
     faces: usize,
+}
+
+/// A file face that uses a vertex twice.
+#[derive(Clone, Copy)]
+struct RepeatedCorner {
+    face: u32,
+    vertex: u32,
 }
 
 /// Failure to read or write a mesh file.
@@ -225,6 +231,22 @@ pub struct PlyOut<'a> {
     pub face_color: Option<&'a [[u8; 3]]>,
     /// Header comments, one `comment` line each (line breaks become spaces).
     pub comments: Vec<String>,
+}
+
+impl<'a> PlyOut<'a> {
+    /// Positions and triangles only: no properties, colours or comments.
+    pub fn new(positions: &'a [glam::DVec3], triangles: &'a [[u32; 3]]) -> Self {
+        PlyOut {
+            positions,
+            vertex_int: vec![],
+            vertex_float: vec![],
+            vertex_color: None,
+            triangles,
+            face_int: vec![],
+            face_color: None,
+            comments: vec![],
+        }
+    }
 }
 
 /// Writes a PLY file: `format ascii 1.0` or `format binary_little_endian 1.0`,
@@ -387,7 +409,10 @@ impl Builder {
         }
         if let Some(v) = repeated_corner(c) {
             if self.n.repeated.is_none() {
-                self.n.repeated = Some((f as u32, v));
+                self.n.repeated = Some(RepeatedCorner {
+                    face: f as u32,
+                    vertex: v,
+                });
             }
             self.n.repeated_faces += 1;
         }
@@ -668,7 +693,7 @@ impl Loaded {
                 .to_array()
                 .into_iter()
                 .find(|c| c.is_finite() && !(*c as f32).is_finite())
-                .unwrap_or(p.x);
+                .expect("round_to_f32 names a vertex with such a coordinate");
             format!(
                 "{} has coordinate {} beyond the range of a 32-bit float (--f32)",
                 Ctx {
@@ -708,136 +733,30 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn repeated_corner(&self) -> Option<String> {
-        let (f, v) = self.numbering.repeated?;
+        let r = self.numbering.repeated?;
         Some(format!(
             "{} uses {} twice ({})",
-            self.face_ref(f),
-            self.vertex_ref(v),
+            self.face_ref(r.face),
+            self.vertex_ref(r.vertex),
             plural(self.numbering.repeated_faces, "such face")
         ))
     }
 
     fn explain(&self, e: &MeshError) -> String {
-        let m = self.mesh;
-        let n = self.numbering;
-        let nv = m.positions.len();
         match e {
-            MeshError::Empty { .. } => format!(
-                "empty mesh: {} and {} (need at least one face)",
-                plural(nv, "vertex"),
-                plural(n.faces, n.face_word_or_face())
-            ),
+            MeshError::Empty { .. } => self.empty(),
             MeshError::IndexOutOfRange {
                 triangle, index, ..
-            } => {
-                let faces = self.faces_where(|t| t.iter().any(|&i| i as usize >= nv));
-                format!(
-                    "{} refers to vertex {}, but the file has {} ({} with an index out of range)",
-                    self.face_ref(self.face_of(triangle.idx())),
-                    u64::from(*index) + n.base,
-                    plural(nv, "vertex"),
-                    plural(faces, "face")
-                )
-            }
+            } => self.index_out_of_range(*triangle, *index),
             MeshError::NonFiniteCoordinate { vertex, count } => {
-                let p = m.positions[vertex.idx()];
-                let (axis, value) = ["x", "y", "z"]
-                    .into_iter()
-                    .zip(p.to_array())
-                    .find(|(_, c)| !(c.is_finite() && c.abs() <= vtile::MAX_COORDINATE))
-                    .unwrap_or(("x", p.x));
-                let kind = if value.is_finite() {
-                    "a coordinate beyond 1e150"
-                } else {
-                    "a non-finite coordinate"
-                };
-                format!(
-                    "{} has {kind}, {axis} = {} ({}); coordinates must be finite and at most 1e150 in magnitude",
-                    self.vertex_ref(vertex.0),
-                    show_f64(value),
-                    plural(*count, "such vertex")
-                )
+                self.non_finite_coordinate(*vertex, *count)
             }
-            MeshError::RepeatedIndex { triangle, .. } => {
-                let t = m.triangles[triangle.idx()];
-                let v = if t[0] == t[1] || t[0] == t[2] {
-                    t[0]
-                } else {
-                    t[1]
-                };
-                let faces = self.faces_where(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]);
-                format!(
-                    "{} uses {} twice ({})",
-                    self.face_ref(self.face_of(triangle.idx())),
-                    self.vertex_ref(v),
-                    plural(faces, "such face")
-                )
-            }
+            MeshError::RepeatedIndex { triangle, .. } => self.repeated_index(*triangle),
             MeshError::DuplicateTriangle {
                 triangle, first, ..
-            } => {
-                let (fa, fb) = (self.face_of(triangle.idx()), self.face_of(first.idx()));
-                // Faces holding a triangle that an earlier face holds too.
-                let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(m.triangles.len());
-                let mut dup = vec![false; n.faces.max(1)];
-                for (i, t) in m.triangles.iter().enumerate() {
-                    let mut k = *t;
-                    k.sort_unstable();
-                    let f = self.face_of(i);
-                    match seen.get(&k) {
-                        Some(&g) if g != f => dup[f as usize] = true,
-                        Some(_) => {}
-                        None => {
-                            seen.insert(k, f);
-                        }
-                    }
-                }
-                let count = dup.iter().filter(|&&d| d).count().max(1);
-                let t = m.triangles[triangle.idx()];
-                let verts = t
-                    .iter()
-                    .map(|&v| self.vertex_number(v))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                let whole = self.face_is_triangle(fa) && self.face_is_triangle(fb);
-                if whole {
-                    format!(
-                        "{} has the same three vertices ({verts}) as {} ({} repeating an earlier one)",
-                        self.face_ref(fa),
-                        self.face_ref(fb),
-                        plural(count, "face")
-                    )
-                } else {
-                    format!(
-                        "{}, split into triangles, has a triangle with the same three vertices ({verts}) as one of {} ({} repeating an earlier one)",
-                        self.face_ref(fa),
-                        self.face_ref(fb),
-                        plural(count, "face")
-                    )
-                }
-            }
+            } => self.duplicate_triangle(*triangle, *first),
             MeshError::NonManifoldEdge { edge, count, .. } => {
-                let (a, b) = (edge.0 .0, edge.1 .0);
-                let mut faces: Vec<u32> = Vec::new();
-                for (i, t) in m.triangles.iter().enumerate() {
-                    let has = |x| t.contains(&x);
-                    if has(a) && has(b) {
-                        let f = self.face_of(i);
-                        if faces.last() != Some(&f) {
-                            faces.push(f);
-                        }
-                    }
-                }
-                let shown: Vec<String> = faces.iter().take(4).map(|&f| self.face_ref(f)).collect();
-                let more = if faces.len() > 4 { ", …" } else { "" };
-                format!(
-                    "non-manifold edge between {} and {} lies in {}: {}{more} ({})",
-                    self.vertex_ref(a),
-                    self.vertex_ref(b),
-                    plural(faces.len(), "face"),
-                    shown.join(", "),
-                    plural(*count, "non-manifold edge")
-                )
+                self.non_manifold_edge(edge.0 .0, edge.1 .0, *count)
             }
             MeshError::NonManifoldVertex {
                 vertex,
@@ -851,12 +770,140 @@ impl Ctx<'_> {
         }
     }
 
+    fn empty(&self) -> String {
+        let n = self.numbering;
+        format!(
+            "empty mesh: {} and {} (need at least one face)",
+            plural(self.mesh.positions.len(), "vertex"),
+            plural(n.faces, n.face_word_or_face())
+        )
+    }
+
+    fn index_out_of_range(&self, triangle: FaceId, index: u32) -> String {
+        let nv = self.mesh.positions.len();
+        let faces = self.faces_where(|t| t.iter().any(|&i| i as usize >= nv));
+        format!(
+            "{} refers to vertex {}, but the file has {} ({} with an index out of range)",
+            self.face_ref(self.face_of(triangle.idx())),
+            u64::from(index) + self.numbering.base,
+            plural(nv, "vertex"),
+            plural(faces, "face")
+        )
+    }
+
+    fn non_finite_coordinate(&self, vertex: VertexId, count: usize) -> String {
+        let p = self.mesh.positions[vertex.idx()];
+        let (axis, value) = ["x", "y", "z"]
+            .into_iter()
+            .zip(p.to_array())
+            .find(|(_, c)| !(c.is_finite() && c.abs() <= vtile::MAX_COORDINATE))
+            .expect("the library names a vertex with such a coordinate");
+        let kind = if value.is_finite() {
+            "a coordinate beyond 1e150"
+        } else {
+            "a non-finite coordinate"
+        };
+        format!(
+            "{} has {kind}, {axis} = {} ({}); coordinates must be finite and at most 1e150 in magnitude",
+            self.vertex_ref(vertex.0),
+            show_f64(value),
+            plural(count, "such vertex")
+        )
+    }
+
+    fn repeated_index(&self, triangle: FaceId) -> String {
+        let t = self.mesh.triangles[triangle.idx()];
+        let v = if t[0] == t[1] || t[0] == t[2] {
+            t[0]
+        } else {
+            t[1]
+        };
+        let faces = self.faces_where(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]);
+        format!(
+            "{} uses {} twice ({})",
+            self.face_ref(self.face_of(triangle.idx())),
+            self.vertex_ref(v),
+            plural(faces, "such face")
+        )
+    }
+
+    fn duplicate_triangle(&self, triangle: FaceId, first: FaceId) -> String {
+        let (fa, fb) = (self.face_of(triangle.idx()), self.face_of(first.idx()));
+        let count = self.faces_repeating_earlier().max(1);
+        let verts = self.mesh.triangles[triangle.idx()]
+            .iter()
+            .map(|&v| self.vertex_number(v))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let whole = self.face_is_triangle(fa) && self.face_is_triangle(fb);
+        if whole {
+            format!(
+                "{} has the same three vertices ({verts}) as {} ({} repeating an earlier one)",
+                self.face_ref(fa),
+                self.face_ref(fb),
+                plural(count, "face")
+            )
+        } else {
+            format!(
+                "{}, split into triangles, has a triangle with the same three vertices ({verts}) as one of {} ({} repeating an earlier one)",
+                self.face_ref(fa),
+                self.face_ref(fb),
+                plural(count, "face")
+            )
+        }
+    }
+
+    /// Number of file faces holding a triangle that an earlier face holds
+    /// too.
+    fn faces_repeating_earlier(&self) -> usize {
+        let m = self.mesh;
+        let mut seen: HashMap<[u32; 3], u32> = HashMap::with_capacity(m.triangles.len());
+        let mut dup = vec![false; self.numbering.faces.max(1)];
+        for (i, t) in m.triangles.iter().enumerate() {
+            let mut k = *t;
+            k.sort_unstable();
+            let f = self.face_of(i);
+            match seen.get(&k) {
+                Some(&g) if g != f => dup[f as usize] = true,
+                Some(_) => {}
+                None => {
+                    seen.insert(k, f);
+                }
+            }
+        }
+        dup.iter().filter(|&&d| d).count()
+    }
+
+    fn non_manifold_edge(&self, a: u32, b: u32, count: usize) -> String {
+        let mut faces: Vec<u32> = Vec::new();
+        for (i, t) in self.mesh.triangles.iter().enumerate() {
+            let has = |x| t.contains(&x);
+            if has(a) && has(b) {
+                let f = self.face_of(i);
+                if faces.last() != Some(&f) {
+                    faces.push(f);
+                }
+            }
+        }
+        let shown: Vec<String> = faces.iter().take(4).map(|&f| self.face_ref(f)).collect();
+        let more = if faces.len() > 4 { ", …" } else { "" };
+        format!(
+            "non-manifold edge between {} and {} lies in {}: {}{more} ({})",
+            self.vertex_ref(a),
+            self.vertex_ref(b),
+            plural(faces.len(), "face"),
+            shown.join(", "),
+            plural(count, "non-manifold edge")
+        )
+    }
+
+    /// The file's face that `triangle` comes from.
     fn face_of(&self, triangle: usize) -> u32 {
-        self.numbering
+        *self
+            .numbering
             .tri_face
             .get(triangle)
-            .copied()
-            .unwrap_or(triangle as u32)
+            .expect("the builder records the face of every triangle")
     }
 
     fn face_is_triangle(&self, f: u32) -> bool {
@@ -1066,33 +1113,25 @@ fn obj_corner(tok: &str, n_vertices: usize, line: u64, face: u64) -> Result<u32,
 /// anything is allocated (each vertex and face takes a line, at least 2
 /// bytes).
 fn parse_off<R: BufRead>(reader: R, len: Option<u64>) -> Result<Builder, Fail> {
-    #[derive(PartialEq)]
-    enum Stage {
-        Keyword,
-        Counts,
-        Vertices,
-        Faces,
-        Done,
-    }
-    let mut b = Builder::new(0, "face");
-    let mut stage = Stage::Keyword;
-    let (mut nv, mut nf) = (0u64, 0u64);
-    let mut corners: Vec<u32> = Vec::with_capacity(16);
+    let mut off = OffReader {
+        b: Builder::new(0, "face"),
+        stage: OffStage::Keyword,
+        counts: OffCounts {
+            vertices: 0,
+            faces: 0,
+        },
+        corners: Vec::with_capacity(16),
+    };
     let mut last_line = 0;
     let mut lines = Lines::new(reader);
-    loop {
-        let consumed_before = lines.consumed;
-        let Some((line, text)) = lines.next(Some('#'))? else {
-            break;
-        };
-        let _ = consumed_before;
+    while let Some((line, text)) = lines.next(Some('#'))? {
         last_line = line;
         let mut toks = text.split_ascii_whitespace().peekable();
         let Some(&first) = toks.peek() else {
             continue;
         };
-        if stage == Stage::Keyword {
-            stage = Stage::Counts;
+        if off.stage == OffStage::Keyword {
+            off.stage = OffStage::Counts;
             if first.parse::<u64>().is_err() {
                 // A keyword line, possibly followed by the counts.
                 toks.next();
@@ -1102,90 +1141,159 @@ fn parse_off<R: BufRead>(reader: R, len: Option<u64>) -> Result<Builder, Fail> {
                 }
             }
         }
-        match stage {
-            Stage::Keyword | Stage::Done => unreachable!(),
-            Stage::Counts => {
-                (nv, nf) = off_counts(toks, line)?;
+        match off.stage {
+            OffStage::Keyword | OffStage::Done => unreachable!(),
+            OffStage::Counts => {
+                let counts = off_counts(toks, line)?;
                 drop(text);
-                if let Some(len) = len {
-                    let left = len.saturating_sub(lines.consumed);
-                    let need = nv.saturating_add(nf).saturating_mul(2).saturating_sub(1);
-                    if nv + nf > 0 && need > left {
-                        return parse_fail(format!(
-                            "line {line}: the header announces {} and {}, which take at least {need} bytes, but only {left} bytes follow",
-                            plural(nv as usize, "vertex"),
-                            plural(nf as usize, "face")
-                        ));
-                    }
-                }
-                if nv > u64::from(u32::MAX) {
-                    return parse_fail(format!(
-                        "line {line}: {nv} vertices: more than {} are not supported",
-                        u32::MAX
-                    ));
-                }
-                b.positions.reserve(capped(nv));
-                b.triangles.reserve(capped(nf));
-                stage = if nv > 0 {
-                    Stage::Vertices
-                } else if nf > 0 {
-                    Stage::Faces
-                } else {
-                    Stage::Done
-                };
+                let left = len.map(|len| len.saturating_sub(lines.consumed));
+                off.start(counts, line, left)?;
             }
-            Stage::Vertices => {
-                let p = parse_xyz(&mut toks, line, "vertex")?;
-                b.vertex(p, Some(line))?;
-                if b.positions.len() as u64 == nv {
-                    stage = if nf > 0 { Stage::Faces } else { Stage::Done };
-                }
-            }
-            Stage::Faces => {
-                let face = b.next_face();
-                let Ok(n) = first.parse::<usize>() else {
-                    return parse_fail(format!(
-                        "line {line}: face {face}: invalid corner count {}",
-                        q(first)
-                    ));
-                };
+            OffStage::Vertices => off.vertex(&mut toks, line)?,
+            OffStage::Faces => {
                 toks.next();
-                if n < 3 {
-                    return too_few_corners(&format!("line {line}: face {face}"), n);
-                }
-                corners.clear();
-                for k in 0..n {
-                    let Some(tok) = toks.next() else {
-                        return parse_fail(format!(
-                            "line {line}: face {face}: expected {n} vertex indices, found {k}"
-                        ));
-                    };
-                    corners.push(parse_index(tok, line, face)?);
-                }
-                b.face(&corners, Some(line))?;
-                if b.n.faces as u64 == nf {
-                    stage = Stage::Done;
-                }
+                off.face(first, toks, line)?;
             }
         }
-        if stage == Stage::Done {
+        if off.stage == OffStage::Done {
             break; // anything after the last face is ignored
         }
     }
-    match stage {
-        Stage::Done => Ok(b),
-        Stage::Keyword => parse_fail("empty file: expected 'OFF'".into()),
-        Stage::Counts => parse_fail(format!(
-            "line {last_line}: unexpected end of file: expected the vertex and face counts"
-        )),
-        Stage::Vertices => parse_fail(format!(
-            "line {last_line}: unexpected end of file: expected {nv} vertices, found {}",
-            b.positions.len()
-        )),
-        Stage::Faces => parse_fail(format!(
-            "line {last_line}: unexpected end of file: expected {nf} faces, found {}",
-            b.n.faces
-        )),
+    off.finish(last_line)
+}
+
+/// Where an OFF reader is in the file.
+#[derive(PartialEq)]
+enum OffStage {
+    Keyword,
+    Counts,
+    Vertices,
+    Faces,
+    Done,
+}
+
+/// The counts of an OFF header.
+struct OffCounts {
+    vertices: u64,
+    faces: u64,
+}
+
+/// Reads an OFF file's lines after the keyword: the counts, then the
+/// vertices, then the faces.
+struct OffReader {
+    b: Builder,
+    stage: OffStage,
+    counts: OffCounts,
+    corners: Vec<u32>,
+}
+
+impl OffReader {
+    /// Takes the counts read on `line`, checked against the `left` bytes
+    /// after it (if known) before anything is allocated.
+    fn start(&mut self, counts: OffCounts, line: u64, left: Option<u64>) -> Result<(), Fail> {
+        let (nv, nf) = (counts.vertices, counts.faces);
+        self.counts = counts;
+        if let Some(left) = left {
+            let need = nv.saturating_add(nf).saturating_mul(2).saturating_sub(1);
+            if nv + nf > 0 && need > left {
+                return parse_fail(format!(
+                    "line {line}: the header announces {} and {}, which take at least {need} bytes, but only {left} bytes follow",
+                    plural(nv as usize, "vertex"),
+                    plural(nf as usize, "face")
+                ));
+            }
+        }
+        if nv > u64::from(u32::MAX) {
+            return parse_fail(format!(
+                "line {line}: {nv} vertices: more than {} are not supported",
+                u32::MAX
+            ));
+        }
+        self.b.positions.reserve(capped(nv));
+        self.b.triangles.reserve(capped(nf));
+        self.stage = if nv > 0 {
+            OffStage::Vertices
+        } else if nf > 0 {
+            OffStage::Faces
+        } else {
+            OffStage::Done
+        };
+        Ok(())
+    }
+
+    /// A vertex line, `x y z ...`.
+    fn vertex<'a>(
+        &mut self,
+        toks: &mut impl Iterator<Item = &'a str>,
+        line: u64,
+    ) -> Result<(), Fail> {
+        let p = parse_xyz(toks, line, "vertex")?;
+        self.b.vertex(p, Some(line))?;
+        if self.b.positions.len() as u64 == self.counts.vertices {
+            self.stage = if self.counts.faces > 0 {
+                OffStage::Faces
+            } else {
+                OffStage::Done
+            };
+        }
+        Ok(())
+    }
+
+    /// A face line, `n i1 .. in ...`: `first` is `n`, `toks` the rest.
+    fn face<'a>(
+        &mut self,
+        first: &str,
+        mut toks: impl Iterator<Item = &'a str>,
+        line: u64,
+    ) -> Result<(), Fail> {
+        let face = self.b.next_face();
+        let Ok(n) = first.parse::<usize>() else {
+            return parse_fail(format!(
+                "line {line}: face {face}: invalid corner count {}",
+                q(first)
+            ));
+        };
+        if n < 3 {
+            return too_few_corners(&format!("line {line}: face {face}"), n);
+        }
+        self.corners.clear();
+        for k in 0..n {
+            let Some(tok) = toks.next() else {
+                return parse_fail(format!(
+                    "line {line}: face {face}: expected {n} vertex indices, found {k}"
+                ));
+            };
+            self.corners.push(parse_index(tok, line, face)?);
+        }
+        self.b.face(&self.corners, Some(line))?;
+        if self.b.n.faces as u64 == self.counts.faces {
+            self.stage = OffStage::Done;
+        }
+        Ok(())
+    }
+
+    /// The mesh, if the file held all it announced; `last_line` is the
+    /// file's last.
+    fn finish(self, last_line: u64) -> Result<Builder, Fail> {
+        let OffCounts {
+            vertices: nv,
+            faces: nf,
+        } = self.counts;
+        match self.stage {
+            OffStage::Done => Ok(self.b),
+            OffStage::Keyword => parse_fail("empty file: expected 'OFF'".into()),
+            OffStage::Counts => parse_fail(format!(
+                "line {last_line}: unexpected end of file: expected the vertex and face counts"
+            )),
+            OffStage::Vertices => parse_fail(format!(
+                "line {last_line}: unexpected end of file: expected {nv} vertices, found {}",
+                self.b.positions.len()
+            )),
+            OffStage::Faces => parse_fail(format!(
+                "line {last_line}: unexpected end of file: expected {nf} faces, found {}",
+                self.b.n.faces
+            )),
+        }
     }
 }
 
@@ -1214,7 +1322,7 @@ fn off_keyword(kw: &str, next: Option<&str>, line: u64) -> Result<(), Fail> {
 }
 
 /// Parses `nv nf [ne]`.
-fn off_counts<'a>(mut toks: impl Iterator<Item = &'a str>, line: u64) -> Result<(u64, u64), Fail> {
+fn off_counts<'a>(mut toks: impl Iterator<Item = &'a str>, line: u64) -> Result<OffCounts, Fail> {
     let mut counts = [0u64; 2];
     for (c, what) in counts.iter_mut().zip(["vertex", "face"]) {
         let Some(tok) = toks.next() else {
@@ -1231,7 +1339,10 @@ fn off_counts<'a>(mut toks: impl Iterator<Item = &'a str>, line: u64) -> Result<
             return parse_fail(format!("line {line}: invalid edge count {}", q(tok)));
         }
     }
-    Ok((counts[0], counts[1]))
+    Ok(OffCounts {
+        vertices: counts[0],
+        faces: counts[1],
+    })
 }
 
 // ---------------------------------------------------------------------------
@@ -1307,6 +1418,17 @@ enum Enc {
     Be,
 }
 
+impl Enc {
+    /// The format as [`Loaded::format`] names it.
+    fn format(self) -> &'static str {
+        match self {
+            Enc::Ascii => "ply (ascii)",
+            Enc::Le => "ply (binary little endian)",
+            Enc::Be => "ply (binary big endian)",
+        }
+    }
+}
+
 #[derive(Clone, Copy)]
 enum Kind {
     Scalar(Scalar),
@@ -1362,6 +1484,35 @@ impl Element {
 /// twice, or both corner lists, are refused.
 fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
     let mut lines = Lines::new(reader);
+    let PlyHeader { enc, mut elements } = read_ply_header(&mut lines)?;
+    check_ply_header(&mut elements)?;
+    if let Some(len) = len {
+        check_ply_body_size(&elements, enc, len.saturating_sub(lines.consumed))?;
+    }
+    check_ply_elements_have_properties(&elements)?;
+    let mut b = ply_builder(&elements)?;
+    if enc == Enc::Ascii {
+        ply_ascii_body(&mut lines, &elements, &mut b)?;
+    } else {
+        let mut r = lines.into_inner()?;
+        ply_binary_body(&mut r, enc, &elements, &mut b)?;
+    }
+    Ok(b.finish(enc.format()))
+}
+
+/// A PLY header as declared, before its elements' roles are checked.
+struct PlyHeader {
+    enc: Enc,
+    elements: Vec<Element>,
+}
+
+/// `line N: invalid ply header: ...`.
+fn header_fail<T>(line: u64, message: impl fmt::Display) -> Result<T, Fail> {
+    parse_fail(format!("line {line}: invalid ply header: {message}"))
+}
+
+/// Reads the header's lines up to `end_header`, each checked on its own.
+fn read_ply_header<R: BufRead>(lines: &mut Lines<R>) -> Result<PlyHeader, Fail> {
     let mut enc = None;
     let mut elements: Vec<Element> = Vec::new();
     let mut saw_end = false;
@@ -1377,117 +1528,24 @@ fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
             }
             continue;
         }
-        let hdr = |m: String| parse_fail::<()>(format!("line {line}: invalid ply header: {m}"));
         match kw {
             "format" => {
                 if enc.is_some() {
-                    hdr("a second 'format' line".into())?;
+                    return header_fail(line, "a second 'format' line");
                 }
-                let e = match toks.next() {
-                    Some("ascii") => Enc::Ascii,
-                    Some("binary_little_endian") => Enc::Le,
-                    Some("binary_big_endian") => Enc::Be,
-                    other => {
-                        return parse_fail(format!(
-                            "line {line}: invalid ply header: unknown format {}, expected ascii, binary_little_endian or binary_big_endian",
-                            q(other.unwrap_or(""))
-                        ))
-                    }
-                };
-                match toks.next() {
-                    Some("1.0") | Some("1") => {}
-                    v => hdr(format!(
-                        "format version {}, expected 1.0",
-                        q(v.unwrap_or(""))
-                    ))?,
-                }
-                enc = Some(e);
+                enc = Some(ply_format(toks, line)?);
             }
             "comment" | "obj_info" | "" => {}
             "element" => {
-                let (Some(name), Some(count), None) = (toks.next(), toks.next(), toks.next())
-                else {
-                    return parse_fail(format!(
-                        "line {line}: invalid ply header: expected 'element NAME COUNT'"
-                    ));
-                };
-                let Ok(count) = count.parse::<u64>() else {
-                    return parse_fail(format!(
-                        "line {line}: invalid ply header: invalid element count {}",
-                        q(count)
-                    ));
-                };
-                if let Some(e) = elements.iter().find(|e| e.name == name) {
-                    return parse_fail(format!(
-                        "line {line}: invalid ply header: element {} is declared twice (first on line {})",
-                        q(name),
-                        e.line
-                    ));
-                }
-                elements.push(Element {
-                    name: name.to_string(),
-                    count,
-                    props: Vec::new(),
-                    line,
-                });
+                let e = ply_element(toks, line, &elements)?;
+                elements.push(e);
             }
-            "property" => {
-                let Some(e) = elements.last_mut() else {
-                    return parse_fail(format!(
-                        "line {line}: invalid ply header: 'property' before any 'element'"
-                    ));
-                };
-                let words: Vec<&str> = toks.collect();
-                let scalar = |s: &str| {
-                    Scalar::parse(s).ok_or_else(|| {
-                        Fail::Parse(format!(
-                            "line {line}: invalid ply header: unknown property type {}",
-                            q(s)
-                        ))
-                    })
-                };
-                let (kind, name) = match words.as_slice() {
-                    ["list", c, i, name] => {
-                        let c = scalar(c)?;
-                        if c.is_float() {
-                            hdr(format!(
-                                "the count of list {} is a {}, expected an integer type",
-                                q(name),
-                                c.name()
-                            ))?;
-                        }
-                        (Kind::List(c, scalar(i)?), *name)
-                    }
-                    [t, name] if *t != "list" => (Kind::Scalar(scalar(t)?), *name),
-                    _ => {
-                        return parse_fail(format!(
-                            "line {line}: invalid ply header: expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'"
-                        ))
-                    }
-                };
-                if e.props.iter().any(|p| p.name == name) {
-                    return parse_fail(format!(
-                        "line {line}: invalid ply header: property {} of element {} is declared twice",
-                        q(name),
-                        q(&e.name)
-                    ));
-                }
-                e.props.push(Prop {
-                    name: name.to_string(),
-                    kind,
-                    role: Role::Skip,
-                });
-            }
+            "property" => ply_property(toks, line, &mut elements)?,
             "end_header" => {
                 saw_end = true;
                 break;
             }
-            _ => {
-                return parse_fail(format!(
-                    "line {line}: invalid ply header: unknown keyword {}",
-                    q(kw)
-                ))
-            }
+            _ => return header_fail(line, format_args!("unknown keyword {}", q(kw))),
         }
     }
     if lines.line == 0 {
@@ -1502,46 +1560,171 @@ fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
     let Some(enc) = enc else {
         return parse_fail("invalid ply header: no 'format' line".into());
     };
-    check_ply_header(&mut elements)?;
-    let header_line = lines.line;
-    if let Some(len) = len {
-        let left = len.saturating_sub(lines.consumed);
-        let mut need = 0u64;
-        for e in &elements {
-            need = need.saturating_add(e.count.saturating_mul(e.min_bytes(enc)));
-            let need_now = if enc == Enc::Ascii {
-                need.saturating_sub(1)
-            } else {
-                need
-            };
-            if need_now > left {
-                return parse_fail(format!(
-                    "line {}: the header announces {} {} elements, which with the elements before take at least {need_now} bytes, but only {left} bytes follow the header (the file is cut short, or the count is wrong)",
-                    e.line, e.count, q(&e.name)
-                ));
-            }
+    Ok(PlyHeader { enc, elements })
+}
+
+/// `format ENCODING 1.0`.
+fn ply_format<'a>(mut toks: impl Iterator<Item = &'a str>, line: u64) -> Result<Enc, Fail> {
+    let enc = match toks.next() {
+        Some("ascii") => Enc::Ascii,
+        Some("binary_little_endian") => Enc::Le,
+        Some("binary_big_endian") => Enc::Be,
+        other => {
+            return header_fail(
+                line,
+                format_args!(
+                    "unknown format {}, expected ascii, binary_little_endian or binary_big_endian",
+                    q(other.unwrap_or(""))
+                ),
+            )
         }
+    };
+    match toks.next() {
+        Some("1.0") | Some("1") => Ok(enc),
+        v => header_fail(
+            line,
+            format_args!("format version {}, expected 1.0", q(v.unwrap_or(""))),
+        ),
     }
-    for e in &elements {
-        if e.count > 0 && e.props.is_empty() {
+}
+
+/// `element NAME COUNT`, a name not declared before.
+fn ply_element<'a>(
+    mut toks: impl Iterator<Item = &'a str>,
+    line: u64,
+    before: &[Element],
+) -> Result<Element, Fail> {
+    let (Some(name), Some(count), None) = (toks.next(), toks.next(), toks.next()) else {
+        return header_fail(line, "expected 'element NAME COUNT'");
+    };
+    let Ok(count) = count.parse::<u64>() else {
+        return header_fail(line, format_args!("invalid element count {}", q(count)));
+    };
+    if let Some(e) = before.iter().find(|e| e.name == name) {
+        return header_fail(
+            line,
+            format_args!(
+                "element {} is declared twice (first on line {})",
+                q(name),
+                e.line
+            ),
+        );
+    }
+    Ok(Element {
+        name: name.to_string(),
+        count,
+        props: Vec::new(),
+        line,
+    })
+}
+
+/// `property TYPE NAME` or `property list COUNT_TYPE TYPE NAME`, added to
+/// the last element; a name not declared before in it.
+fn ply_property<'a>(
+    toks: impl Iterator<Item = &'a str>,
+    line: u64,
+    elements: &mut [Element],
+) -> Result<(), Fail> {
+    let Some(e) = elements.last_mut() else {
+        return header_fail(line, "'property' before any 'element'");
+    };
+    let words: Vec<&str> = toks.collect();
+    let scalar = |s: &str| {
+        Scalar::parse(s).ok_or_else(|| {
+            Fail::Parse(format!(
+                "line {line}: invalid ply header: unknown property type {}",
+                q(s)
+            ))
+        })
+    };
+    let (kind, name) = match words.as_slice() {
+        ["list", c, i, name] => {
+            let c = scalar(c)?;
+            if c.is_float() {
+                return header_fail(
+                    line,
+                    format_args!(
+                        "the count of list {} is a {}, expected an integer type",
+                        q(name),
+                        c.name()
+                    ),
+                );
+            }
+            (Kind::List(c, scalar(i)?), *name)
+        }
+        [t, name] if *t != "list" => (Kind::Scalar(scalar(t)?), *name),
+        _ => {
+            return header_fail(
+                line,
+                "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'",
+            )
+        }
+    };
+    if e.props.iter().any(|p| p.name == name) {
+        return header_fail(
+            line,
+            format_args!(
+                "property {} of element {} is declared twice",
+                q(name),
+                q(&e.name)
+            ),
+        );
+    }
+    e.props.push(Prop {
+        name: name.to_string(),
+        kind,
+        role: Role::Skip,
+    });
+    Ok(())
+}
+
+/// Refuses counts that need more than the `left` bytes after the header,
+/// before anything is allocated for them.
+fn check_ply_body_size(elements: &[Element], enc: Enc, left: u64) -> Result<(), Fail> {
+    let mut need = 0u64;
+    for e in elements {
+        need = need.saturating_add(e.count.saturating_mul(e.min_bytes(enc)));
+        // The last ASCII line may lack its line end.
+        let need_now = if enc == Enc::Ascii {
+            need.saturating_sub(1)
+        } else {
+            need
+        };
+        if need_now > left {
             return parse_fail(format!(
-                "line {}: invalid ply header: element {} has {} but no properties",
-                e.line,
-                q(&e.name),
-                plural(e.count as usize, "element")
+                "line {}: the header announces {} {} elements, which with the elements before take at least {need_now} bytes, but only {left} bytes follow the header (the file is cut short, or the count is wrong)",
+                e.line, e.count, q(&e.name)
             ));
         }
     }
-    let (nv, nf) = (
+    Ok(())
+}
+
+/// Refuses an element with a count but nothing to read for it.
+fn check_ply_elements_have_properties(elements: &[Element]) -> Result<(), Fail> {
+    match elements.iter().find(|e| e.count > 0 && e.props.is_empty()) {
+        Some(e) => header_fail(
+            e.line,
+            format_args!(
+                "element {} has {} but no properties",
+                q(&e.name),
+                plural(e.count as usize, "element")
+            ),
+        ),
+        None => Ok(()),
+    }
+}
+
+/// A builder with room for the header's vertices and faces, at most
+/// [`u32::MAX`] of each.
+fn ply_builder(elements: &[Element]) -> Result<Builder, Fail> {
+    let count = |name: &str| {
         elements
             .iter()
-            .find(|e| e.name == "vertex")
-            .map_or(0, |e| e.count),
-        elements
-            .iter()
-            .find(|e| e.name == "face")
-            .map_or(0, |e| e.count),
-    );
+            .find(|e| e.name == name)
+            .map_or(0, |e| e.count)
+    };
+    let (nv, nf) = (count("vertex"), count("face"));
     if nv > u64::from(u32::MAX) || nf > u64::from(u32::MAX) {
         return parse_fail(format!(
             "the header announces {nv} vertices and {nf} faces: more than {} are not supported",
@@ -1551,19 +1734,7 @@ fn parse_ply<R: BufRead>(reader: R, len: Option<u64>) -> Result<Loaded, Fail> {
     let mut b = Builder::new(0, "face");
     b.positions.reserve(capped(nv));
     b.triangles.reserve(capped(nf));
-    let format = match enc {
-        Enc::Ascii => "ply (ascii)",
-        Enc::Le => "ply (binary little endian)",
-        Enc::Be => "ply (binary big endian)",
-    };
-    if enc == Enc::Ascii {
-        ply_ascii_body(&mut lines, &elements, &mut b)?;
-    } else {
-        let _ = header_line;
-        let mut r = lines.into_inner()?;
-        ply_binary_body(&mut r, enc, &elements, &mut b)?;
-    }
-    Ok(b.finish(format))
+    Ok(b)
 }
 
 /// Requires `vertex` with scalar `x`, `y`, `z` and `face` with one integer
@@ -1659,9 +1830,10 @@ struct Rec {
     corners: Vec<i64>,
 }
 
+/// Adds the element read into `rec`: a vertex, a face (its corners
+/// checked), nothing for the other elements.
 fn finish_element(
     e: &Element,
-    i: u64,
     rec: &mut Rec,
     at: &str,
     line: Option<u64>,
@@ -1680,7 +1852,6 @@ fn finish_element(
                 return too_few_corners(at, rec.corners.len());
             }
             let c: Vec<u32> = rec.corners.iter().map(|&c| c as u32).collect();
-            let _ = i;
             b.face(&c, line)
         }
         _ => Ok(()),
@@ -1714,64 +1885,81 @@ fn ply_ascii_body<R: BufRead>(
                 }
             };
             let at = format!("line {line}: {} {i}", e.name);
-            let mut toks = text.split_ascii_whitespace();
-            rec.corners.clear();
-            for p in &e.props {
-                let mut value = |s: Scalar, what: &str| -> Result<Val, Fail> {
-                    let Some(tok) = toks.next() else {
-                        return parse_fail(format!(
-                            "{at}: the line ends before {what} of property {}",
-                            q(&p.name)
-                        ));
-                    };
-                    ascii_value(tok, s).ok_or_else(|| {
-                        Fail::Parse(format!(
-                            "{at}: invalid {} value {} for property {}",
-                            s.name(),
-                            q(tok),
-                            q(&p.name)
-                        ))
-                    })
+            ply_ascii_record(&text, e, &at, &mut rec)?;
+            drop(text);
+            finish_element(e, &mut rec, &at, Some(line), b)?;
+        }
+    }
+    Ok(())
+}
+
+/// Reads one element's line, `text`, into `rec`: every property in order,
+/// and nothing after the last.
+fn ply_ascii_record(text: &str, e: &Element, at: &str, rec: &mut Rec) -> Result<(), Fail> {
+    let mut toks = text.split_ascii_whitespace();
+    rec.corners.clear();
+    for p in &e.props {
+        let mut value = |s: Scalar, what: &str| ascii_property_value(toks.next(), s, what, at, p);
+        match p.kind {
+            Kind::Scalar(s) => {
+                let v = value(s, "the value")?;
+                if let Role::Coord(k) = p.role {
+                    rec.p[k] = v.as_f64();
+                }
+            }
+            Kind::List(c, s) => {
+                let Val::Int(n) = value(c, "the list length")? else {
+                    unreachable!("list counts are integers")
                 };
-                match p.kind {
-                    Kind::Scalar(s) => {
-                        let v = value(s, "the value")?;
-                        if let Role::Coord(k) = p.role {
-                            rec.p[k] = v.as_f64();
-                        }
-                    }
-                    Kind::List(c, s) => {
-                        let Val::Int(n) = value(c, "the list length")? else {
-                            unreachable!("list counts are integers")
-                        };
-                        if n < 0 {
-                            return parse_fail(format!(
-                                "{at}: negative list length {n} for property {}",
-                                q(&p.name)
-                            ));
-                        }
-                        for _ in 0..n {
-                            let v = value(s, "an entry")?;
-                            if p.role == Role::Corners {
-                                if let Val::Int(x) = v {
-                                    rec.corners.push(x);
-                                }
-                            }
+                if n < 0 {
+                    return parse_fail(format!(
+                        "{at}: negative list length {n} for property {}",
+                        q(&p.name)
+                    ));
+                }
+                for _ in 0..n {
+                    let v = value(s, "an entry")?;
+                    if p.role == Role::Corners {
+                        if let Val::Int(x) = v {
+                            rec.corners.push(x);
                         }
                     }
                 }
             }
-            if let Some(tok) = toks.next() {
-                return parse_fail(format!(
-                    "{at}: more values than the header declares ({} after the last property)",
-                    q(tok)
-                ));
-            }
-            drop(text);
-            finish_element(e, i, &mut rec, &at, Some(line), b)?;
         }
     }
+    if let Some(tok) = toks.next() {
+        return parse_fail(format!(
+            "{at}: more values than the header declares ({} after the last property)",
+            q(tok)
+        ));
+    }
     Ok(())
+}
+
+/// The value `tok` of type `s` (`what`: which value of property `p`, for
+/// messages), if the line has one left and it is valid.
+fn ascii_property_value(
+    tok: Option<&str>,
+    s: Scalar,
+    what: &str,
+    at: &str,
+    p: &Prop,
+) -> Result<Val, Fail> {
+    let Some(tok) = tok else {
+        return parse_fail(format!(
+            "{at}: the line ends before {what} of property {}",
+            q(&p.name)
+        ));
+    };
+    ascii_value(tok, s).ok_or_else(|| {
+        Fail::Parse(format!(
+            "{at}: invalid {} value {} for property {}",
+            s.name(),
+            q(tok),
+            q(&p.name)
+        ))
+    })
 }
 
 fn read_scalar<R: Read>(r: &mut R, s: Scalar, enc: Enc) -> io::Result<Val> {
@@ -1853,7 +2041,7 @@ fn ply_binary_body<R: BufRead>(
                 }
             }
             let at = format!("{} {i}", e.name);
-            finish_element(e, i, &mut rec, &at, None, b)?;
+            finish_element(e, &mut rec, &at, None, b)?;
         }
     }
     Ok(())
@@ -1903,6 +2091,24 @@ fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
             "a binary stl is read only from a regular file: its size tells whether the triangle count is right".into(),
         );
     };
+    let count = binary_stl_count(n, len, solid)?;
+    let mut rest = rest;
+    io::copy(&mut rest.by_ref().take(84), &mut io::sink())?;
+    let mut l = parse_binary_stl(rest, count.triangles)?;
+    l.notes.extend(count.notes);
+    Ok(l)
+}
+
+/// How many triangles a binary STL holds.
+struct BinaryStlCount {
+    triangles: u64,
+    /// How the count was read, if not as the header says.
+    notes: Vec<String>,
+}
+
+/// The triangles to read from a binary STL of `len` bytes whose header
+/// says `n` (see [`parse_stl`]); `solid`: the header starts with `solid`.
+fn binary_stl_count(n: u32, len: u64, solid: bool) -> Result<BinaryStlCount, Fail> {
     let but = if solid {
         " (the file starts with 'solid' but holds binary data)"
     } else {
@@ -1949,11 +2155,10 @@ fn parse_stl<R: BufRead>(mut r: R, len: Option<u64>) -> Result<Loaded, Fail> {
             u32::MAX
         ));
     }
-    let mut rest = rest;
-    io::copy(&mut rest.by_ref().take(84), &mut io::sink())?;
-    let mut l = parse_binary_stl(rest, read)?;
-    l.notes.extend(notes);
-    Ok(l)
+    Ok(BinaryStlCount {
+        triangles: read,
+        notes,
+    })
 }
 /// Exactly-equal positions share a vertex (`0.0 == -0.0`), numbered in
 /// order of first appearance.
@@ -2052,124 +2257,180 @@ fn parse_binary_stl<R: Read>(mut r: R, n: u64) -> Result<Loaded, Fail> {
 /// solids in one file are concatenated. Loops of more than three vertices
 /// are fan-split.
 fn parse_ascii_stl<R: BufRead>(reader: R) -> Result<Loaded, Fail> {
-    #[derive(Clone, Copy, PartialEq)]
-    enum St {
-        Outside,
-        InSolid,
-        Facet,
-        Normal(u8),
-        AfterNormal,
-        Outer,
-        InLoop,
-        Vertex(u8),
-        AfterLoop,
-    }
-    let mut b = Builder::new(0, "facet");
-    let mut weld = Welder::default();
-    let mut st = St::Outside;
-    let mut facet_line = 0u64;
-    let mut pts: Vec<DVec3> = Vec::with_capacity(8);
-    let mut xyz = [0.0f64; 3];
-    let mut corners: Vec<u32> = Vec::with_capacity(8);
+    let mut stl = AsciiStl {
+        b: Builder::new(0, "facet"),
+        weld: Welder::default(),
+        st: StlState::Outside,
+        facet_line: 0,
+        pts: Vec::with_capacity(8),
+        xyz: [0.0; 3],
+        corners: Vec::with_capacity(8),
+    };
     let mut last_line = 0;
     let mut lines = Lines::new(reader);
     while let Some((line, text)) = lines.next(None)? {
         last_line = line;
-        let facet = b.n.faces;
+        // Messages name the facet being read when the line began.
+        let facet = stl.b.n.faces;
         for tok in text.split_ascii_whitespace() {
-            let is = |kw: &str| tok.eq_ignore_ascii_case(kw);
-            let expected = |what: &str| {
-                let at = match st {
-                    St::Outside | St::InSolid => String::new(),
-                    _ => format!("facet {facet}: "),
-                };
-                parse_fail::<()>(format!(
-                    "line {line}: {at}expected {what}, found {}",
-                    q(tok)
-                ))
-            };
-            match st {
-                St::Outside if is("solid") => {
-                    st = St::InSolid;
-                    break; // the rest of the line is the solid's name
-                }
-                St::Outside => expected("'solid'")?,
-                St::InSolid if is("facet") => {
-                    st = St::Facet;
-                    facet_line = line;
-                }
-                St::InSolid if is("endsolid") => {
-                    st = St::Outside;
-                    break;
-                }
-                St::InSolid => expected("'facet' or 'endsolid'")?,
-                St::Facet if is("normal") => st = St::Normal(0),
-                St::Facet | St::AfterNormal if is("outer") => st = St::Outer,
-                St::Facet => expected("'normal' or 'outer'")?,
-                St::AfterNormal => expected("'outer'")?,
-                St::Normal(k) => {
-                    if parse_coord(tok).is_none() {
-                        expected("a normal coordinate")?;
-                    }
-                    st = if k == 2 {
-                        St::AfterNormal
-                    } else {
-                        St::Normal(k + 1)
-                    };
-                }
-                St::Outer if is("loop") => st = St::InLoop,
-                St::Outer => expected("'loop'")?,
-                St::InLoop if is("vertex") => st = St::Vertex(0),
-                St::InLoop if is("endloop") => st = St::AfterLoop,
-                St::InLoop => expected("'vertex' or 'endloop'")?,
-                St::Vertex(k) => {
-                    let Some(v) = parse_coord(tok) else {
-                        return parse_fail(format!(
-                            "line {line}: facet {facet}: invalid coordinate {}",
-                            q(tok)
-                        ));
-                    };
-                    xyz[k as usize] = v;
-                    st = if k == 2 {
-                        if pts.len() >= MAX_LINE {
-                            return parse_fail(format!(
-                                "line {line}: facet {facet} has more than {MAX_LINE} vertices"
-                            ));
-                        }
-                        pts.push(DVec3::from_array(xyz));
-                        St::InLoop
-                    } else {
-                        St::Vertex(k + 1)
-                    };
-                }
-                St::AfterLoop if is("endfacet") => {
-                    if pts.len() < 3 {
-                        return too_few_corners(&format!("line {line}: facet {facet}"), pts.len());
-                    }
-                    corners.clear();
-                    for &p in &pts {
-                        corners.push(weld.vertex(&mut b, p));
-                    }
-                    pts.clear();
-                    b.face(&corners, Some(facet_line))?;
-                    st = St::InSolid;
-                }
-                St::AfterLoop => expected("'endfacet'")?,
+            if stl.token(tok, line, facet)? == StlLineRest::Skip {
+                break;
             }
         }
-        if st == St::Vertex(1) || st == St::Vertex(2) {
+        if stl.st == StlState::Vertex(1) || stl.st == StlState::Vertex(2) {
             return parse_fail(format!(
                 "line {line}: facet {facet}: expected 3 coordinates after 'vertex'"
             ));
         }
     }
-    match st {
-        // A missing `endsolid` is tolerated.
-        St::Outside | St::InSolid => Ok(b.finish("stl (ascii)")),
-        _ => parse_fail(format!(
-            "line {last_line}: unexpected end of file inside facet {}",
-            b.n.faces
-        )),
+    stl.finish(last_line)
+}
+
+/// Where an ASCII STL reader is: the keyword or value it expects next.
+#[derive(Clone, Copy, PartialEq)]
+enum StlState {
+    Outside,
+    InSolid,
+    Facet,
+    Normal(u8),
+    AfterNormal,
+    Outer,
+    InLoop,
+    Vertex(u8),
+    AfterLoop,
+}
+
+/// Whether the rest of a line is read after a token.
+#[derive(PartialEq)]
+enum StlLineRest {
+    Read,
+    /// After `solid` (the rest is the solid's name) and `endsolid`.
+    Skip,
+}
+
+/// An ASCII STL reader, one token at a time.
+struct AsciiStl {
+    b: Builder,
+    weld: Welder,
+    st: StlState,
+    /// The line of the current facet's `facet` keyword.
+    facet_line: u64,
+    /// The current facet's corners so far.
+    pts: Vec<DVec3>,
+    /// The current `vertex`'s coordinates so far.
+    xyz: [f64; 3],
+    corners: Vec<u32>,
+}
+
+impl AsciiStl {
+    /// Takes one token of `line`; `facet` is the facet read when the line
+    /// began.
+    fn token(&mut self, tok: &str, line: u64, facet: usize) -> Result<StlLineRest, Fail> {
+        use StlState as St;
+        let is = |kw: &str| tok.eq_ignore_ascii_case(kw);
+        let expected = |what: &str| self.expected(what, tok, line, facet);
+        match self.st {
+            St::Outside if is("solid") => {
+                self.st = St::InSolid;
+                return Ok(StlLineRest::Skip);
+            }
+            St::Outside => expected("'solid'")?,
+            St::InSolid if is("facet") => {
+                self.st = St::Facet;
+                self.facet_line = line;
+            }
+            St::InSolid if is("endsolid") => {
+                self.st = St::Outside;
+                return Ok(StlLineRest::Skip);
+            }
+            St::InSolid => expected("'facet' or 'endsolid'")?,
+            St::Facet if is("normal") => self.st = St::Normal(0),
+            St::Facet | St::AfterNormal if is("outer") => self.st = St::Outer,
+            St::Facet => expected("'normal' or 'outer'")?,
+            St::AfterNormal => expected("'outer'")?,
+            St::Normal(k) => {
+                if parse_coord(tok).is_none() {
+                    expected("a normal coordinate")?;
+                }
+                self.st = if k == 2 {
+                    St::AfterNormal
+                } else {
+                    St::Normal(k + 1)
+                };
+            }
+            St::Outer if is("loop") => self.st = St::InLoop,
+            St::Outer => expected("'loop'")?,
+            St::InLoop if is("vertex") => self.st = St::Vertex(0),
+            St::InLoop if is("endloop") => self.st = St::AfterLoop,
+            St::InLoop => expected("'vertex' or 'endloop'")?,
+            St::Vertex(k) => self.coordinate(k, tok, line, facet)?,
+            St::AfterLoop if is("endfacet") => self.end_facet(line, facet)?,
+            St::AfterLoop => expected("'endfacet'")?,
+        }
+        Ok(StlLineRest::Read)
+    }
+
+    /// `line N: [facet F: ]expected WHAT, found 'TOK'`.
+    fn expected(&self, what: &str, tok: &str, line: u64, facet: usize) -> Result<(), Fail> {
+        let at = match self.st {
+            StlState::Outside | StlState::InSolid => String::new(),
+            _ => format!("facet {facet}: "),
+        };
+        parse_fail(format!(
+            "line {line}: {at}expected {what}, found {}",
+            q(tok)
+        ))
+    }
+
+    /// Coordinate `k` of a `vertex`; the third completes the corner.
+    fn coordinate(&mut self, k: u8, tok: &str, line: u64, facet: usize) -> Result<(), Fail> {
+        let Some(v) = parse_coord(tok) else {
+            return parse_fail(format!(
+                "line {line}: facet {facet}: invalid coordinate {}",
+                q(tok)
+            ));
+        };
+        self.xyz[k as usize] = v;
+        if k < 2 {
+            self.st = StlState::Vertex(k + 1);
+            return Ok(());
+        }
+        if self.pts.len() >= MAX_LINE {
+            return parse_fail(format!(
+                "line {line}: facet {facet} has more than {MAX_LINE} vertices"
+            ));
+        }
+        self.pts.push(DVec3::from_array(self.xyz));
+        self.st = StlState::InLoop;
+        Ok(())
+    }
+
+    /// `endfacet`: the facet's corners, welded, become a face.
+    fn end_facet(&mut self, line: u64, facet: usize) -> Result<(), Fail> {
+        if self.pts.len() < 3 {
+            return too_few_corners(&format!("line {line}: facet {facet}"), self.pts.len());
+        }
+        self.corners.clear();
+        for &p in &self.pts {
+            self.corners.push(self.weld.vertex(&mut self.b, p));
+        }
+        self.pts.clear();
+        self.b.face(&self.corners, Some(self.facet_line))?;
+        self.st = StlState::InSolid;
+        Ok(())
+    }
+
+    /// The mesh, unless the file ends inside a facet; `last_line` is the
+    /// file's last.
+    fn finish(self, last_line: u64) -> Result<Loaded, Fail> {
+        match self.st {
+            // A missing `endsolid` is tolerated.
+            StlState::Outside | StlState::InSolid => Ok(self.b.finish("stl (ascii)")),
+            _ => parse_fail(format!(
+                "line {last_line}: unexpected end of file inside facet {}",
+                self.b.n.faces
+            )),
+        }
     }
 }
 
@@ -2478,16 +2739,7 @@ mod tests {
     #[test]
     fn ply_write_minimal_and_empty() {
         let positions = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
-        let data = PlyOut {
-            positions: &positions,
-            vertex_float: vec![],
-            vertex_int: vec![],
-            vertex_color: None,
-            triangles: &[[0, 1, 2]],
-            face_int: vec![],
-            face_color: None,
-            comments: vec![],
-        };
+        let data = PlyOut::new(&positions, &[[0, 1, 2]]);
         let t = Temp::new("min.ply");
         write_ply(&t.0, &data, true).unwrap();
         let text = std::fs::read_to_string(&t.0).unwrap();
@@ -2720,6 +2972,22 @@ mod tests {
         }
     }
 
+    /// An ASCII PLY file: `nv` vertices of float `x y z`, `nf` faces of
+    /// int `vertex_indices`, then `body`.
+    macro_rules! xyz_ply {
+        ($nv:literal, $nf:literal, $body:literal) => {
+            concat!(
+                "ply\nformat ascii 1.0\nelement vertex ",
+                $nv,
+                "\nproperty float x\nproperty float y\nproperty float z\nelement face ",
+                $nf,
+                "\nproperty list uchar int vertex_indices\nend_header\n",
+                $body
+            )
+            .as_bytes()
+        };
+    }
+
     #[test]
     fn malformed_files_name_the_line_or_element() {
         let cases: &[(&str, &[u8], &str)] = &[
@@ -2787,46 +3055,32 @@ mod tests {
             ),
             (
                 "vertex.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 0\n\
-                  property list uchar int vertex_indices\nend_header\n0 0 0\n1 oops 0\n",
+                xyz_ply!(2, 0, "0 0 0\n1 oops 0\n"),
                 "line 11: vertex 1: ",
             ),
             (
                 "value.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 1\n\
-                  property list uchar int vertex_indices\nend_header\n0 0 0\n3 0 1.5 2\n",
+                xyz_ply!(1, 1, "0 0 0\n3 0 1.5 2\n"),
                 "line 11: face 0: invalid int value '1.5' for property 'vertex_indices'",
             ),
             (
                 "count.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 1\n\
-                  property list uchar int vertex_indices\nend_header\n0 0 0\n3 0 1\n",
+                xyz_ply!(1, 1, "0 0 0\n3 0 1\n"),
                 "line 11: face 0: the line ends before an entry of property 'vertex_indices'",
             ),
             (
                 "neg.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 1\n\
-                  property list uchar int vertex_indices\nend_header\n\
-                  0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+                xyz_ply!(3, 1, "0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"),
                 "line 13: face 0: negative vertex index -1",
             ),
             (
                 "corners.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 1\n\
-                  property list uchar int vertex_indices\nend_header\n\
-                  0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+                xyz_ply!(3, 1, "0 0 0\n1 0 0\n0 1 0\n2 0 1\n"),
                 "line 13: face 0 has 2 corners, a face needs at least 3",
             ),
             (
                 "eof.ply",
-                b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n\
-                  property float y\nproperty float z\nelement face 0\n\
-                  property list uchar int vertex_indices\nend_header\n0 0 0\n",
+                xyz_ply!(3, 0, "0 0 0\n"),
                 "line 10: unexpected end of file: expected 3 'vertex' elements, found 1",
             ),
             (
@@ -2902,16 +3156,7 @@ mod tests {
     fn truncated_binary_files_name_the_element() {
         let positions = [v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0)];
         let tris = [[0, 1, 2], [2, 1, 0]];
-        let data = PlyOut {
-            positions: &positions,
-            vertex_float: vec![],
-            vertex_int: vec![],
-            vertex_color: None,
-            triangles: &tris,
-            face_int: vec![],
-            face_color: None,
-            comments: vec![],
-        };
+        let data = PlyOut::new(&positions, &tris);
         let t = Temp::new("trunc.ply");
         write_ply(&t.0, &data, false).unwrap();
         let mut bytes = std::fs::read(&t.0).unwrap();
