@@ -6,9 +6,11 @@
 //! mesh (the face-based method's known failure), 6 too large for memory (the
 //! mesh, or the remesh at the level asked for; refused before allocating).
 
+use std::ffi::OsString;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::str::FromStr;
 use std::time::Instant;
 use vtile::param::{Remesh, RemeshOptions};
 use vtile::{Error, Method, Options, TriMesh};
@@ -65,17 +67,15 @@ struct Args {
     remesh_level: u32,
 }
 
-enum Parsed {
-    Run(Args),
-    Exit(ExitCode),
-}
-
-fn usage_error(msg: &str) -> Parsed {
+/// Prints `msg` and the usage; the exit code of a usage error.
+fn usage_error(msg: &str) -> ExitCode {
     eprintln!("vtile: {msg}\n\n{USAGE}");
-    Parsed::Exit(ExitCode::from(2))
+    ExitCode::from(2)
 }
 
-fn parse_args() -> Parsed {
+/// The arguments to run with, or the exit code when there is nothing to
+/// run (help, version, a usage error: printed already).
+fn parse_args() -> Result<Args, ExitCode> {
     let mut a = Args {
         input: None,
         out: PathBuf::from("vtile-out"),
@@ -89,82 +89,95 @@ fn parse_args() -> Parsed {
     let mut options_done = false;
     while let Some(arg) = it.next() {
         let s = arg.to_string_lossy().into_owned();
-        if options_done || s == "--" {
-            if !options_done {
-                options_done = true;
-                continue;
-            }
+        if !options_done && s == "--" {
+            options_done = true;
+        } else if !options_done && s.starts_with('-') && s.len() > 1 {
+            parse_option(&s, &mut it, &mut a)?;
+        } else {
             if a.input.is_some() {
-                return usage_error("only one INPUT mesh is allowed");
+                return Err(usage_error("only one INPUT mesh is allowed"));
             }
             a.input = Some(PathBuf::from(arg));
-            continue;
-        }
-        let mut value = |name: &str| -> Result<String, Parsed> {
-            it.next()
-                .map(|v| v.to_string_lossy().into_owned())
-                .ok_or_else(|| usage_error(&format!("{name} needs a value")))
-        };
-        macro_rules! num {
-            ($name:expr, $t:ty) => {
-                match value($name) {
-                    Ok(v) => match v.parse::<$t>() {
-                        Ok(x) => x,
-                        Err(_) => {
-                            return usage_error(&format!("{}: not a valid number: {v}", $name))
-                        }
-                    },
-                    Err(p) => return p,
-                }
-            };
-        }
-        match s.as_str() {
-            "-h" | "--help" => {
-                println!("{USAGE}");
-                return Parsed::Exit(ExitCode::SUCCESS);
-            }
-            "-V" | "--version" => {
-                println!("vtile {}", vtile::VERSION);
-                return Parsed::Exit(ExitCode::SUCCESS);
-            }
-            "-o" | "--output" => match value(&s) {
-                Ok(v) if v.is_empty() => {
-                    return usage_error(&format!("{s} needs a folder name, got an empty string"))
-                }
-                Ok(v) => a.out = PathBuf::from(v),
-                Err(p) => return p,
-            },
-            "--tiles" => a.options.target_tiles = num!("--tiles", u32),
-            "--seed" => a.options.seed = num!("--seed", u64),
-            "--cut-ratio" => {
-                let r = num!("--cut-ratio", f64);
-                if !Options::CUT_RATIO_RANGE.contains(&r) {
-                    return usage_error(&format!("--cut-ratio must be in [0, 1), got {r}"));
-                }
-                a.options.cut_ratio = r;
-            }
-            "--method" => match value("--method").as_deref() {
-                Ok("vertex") => a.options.method = Method::VertexBased,
-                Ok("face") => a.options.method = Method::FaceBased,
-                Ok(m) => return usage_error(&format!("--method must be vertex or face, got {m}")),
-                Err(_) => return usage_error("--method needs a value"),
-            },
-            "--ascii" => a.ascii = true,
-            "--f32" => a.f32 = true,
-            "--remesh-level" => a.remesh_level = num!("--remesh-level", u32),
-            "--quiet" | "-q" => a.quiet = true,
-            _ if s.starts_with('-') && s.len() > 1 => {
-                return usage_error(&format!("unknown option {s}"))
-            }
-            _ => {
-                if a.input.is_some() {
-                    return usage_error("only one INPUT mesh is allowed");
-                }
-                a.input = Some(PathBuf::from(arg));
-            }
         }
     }
-    Parsed::Run(a)
+    Ok(a)
+}
+
+/// Applies option `s` to `a`, taking its value from `it` if it has one;
+/// `Err`: stop with this exit code (help, version, a usage error).
+fn parse_option(
+    s: &str,
+    it: &mut impl Iterator<Item = OsString>,
+    a: &mut Args,
+) -> Result<(), ExitCode> {
+    match s {
+        "-h" | "--help" => {
+            println!("{USAGE}");
+            return Err(ExitCode::SUCCESS);
+        }
+        "-V" | "--version" => {
+            println!("vtile {}", vtile::VERSION);
+            return Err(ExitCode::SUCCESS);
+        }
+        "-o" | "--output" => {
+            let v = option_value(it, s)?;
+            if v.is_empty() {
+                return Err(usage_error(&format!(
+                    "{s} needs a folder name, got an empty string"
+                )));
+            }
+            a.out = PathBuf::from(v);
+        }
+        "--tiles" => a.options.target_tiles = option_number(it, "--tiles")?,
+        "--seed" => a.options.seed = option_number(it, "--seed")?,
+        "--cut-ratio" => {
+            let r: f64 = option_number(it, "--cut-ratio")?;
+            if !Options::CUT_RATIO_RANGE.contains(&r) {
+                return Err(usage_error(&format!(
+                    "--cut-ratio must be in [0, 1), got {r}"
+                )));
+            }
+            a.options.cut_ratio = r;
+        }
+        "--method" => {
+            // Kept as it was: a missing value is reported twice (the second
+            // message with the usage again).
+            let m =
+                option_value(it, "--method").map_err(|_| usage_error("--method needs a value"))?;
+            a.options.method = match m.as_str() {
+                "vertex" => Method::VertexBased,
+                "face" => Method::FaceBased,
+                m => {
+                    return Err(usage_error(&format!(
+                        "--method must be vertex or face, got {m}"
+                    )))
+                }
+            }
+        }
+        "--ascii" => a.ascii = true,
+        "--f32" => a.f32 = true,
+        "--remesh-level" => a.remesh_level = option_number(it, "--remesh-level")?,
+        "--quiet" | "-q" => a.quiet = true,
+        _ => return Err(usage_error(&format!("unknown option {s}"))),
+    }
+    Ok(())
+}
+
+/// The value after option `name`.
+fn option_value(it: &mut impl Iterator<Item = OsString>, name: &str) -> Result<String, ExitCode> {
+    it.next()
+        .map(|v| v.to_string_lossy().into_owned())
+        .ok_or_else(|| usage_error(&format!("{name} needs a value")))
+}
+
+/// The number after option `name`.
+fn option_number<T: FromStr>(
+    it: &mut impl Iterator<Item = OsString>,
+    name: &str,
+) -> Result<T, ExitCode> {
+    let v = option_value(it, name)?;
+    v.parse::<T>()
+        .map_err(|_| usage_error(&format!("{name}: not a valid number: {v}")))
 }
 
 /// A progress bar on stderr, drawn only on a terminal and once a run is long.
@@ -200,8 +213,8 @@ impl Progress {
 
 fn main() -> ExitCode {
     let args = match parse_args() {
-        Parsed::Run(a) => a,
-        Parsed::Exit(c) => return c,
+        Ok(a) => a,
+        Err(c) => return c,
     };
     // No panic reaches the user as a backtrace: report it as an internal error.
     std::panic::set_hook(Box::new(|info| {
@@ -269,6 +282,80 @@ fn remove_old_outputs(out: &Path) -> Result<(), String> {
 }
 
 fn run(args: &Args) -> ExitCode {
+    match run_passes(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(code) => code,
+    }
+}
+
+/// The run, pass by pass; a pass that fails has printed why and gives the
+/// exit code.
+fn run_passes(args: &Args) -> Result<(), ExitCode> {
+    prepare_output_folder(args)?;
+    let mut input = read_input(args)?;
+    let tiling = tile(args, &input)?;
+    let t_verify = Instant::now();
+    let verdict = vtile::verify(&input.mesh, &tiling);
+    let ms_verify = ms_since(t_verify);
+    let summary = vtile::summarize(&input.mesh).expect("validated by tile()");
+    warn_fewer_tiles(args, &mut input, &summary, &tiling);
+    let remesh = if args.remesh_level > 0 && verdict.is_ok() {
+        Some(remesh_checked(
+            &input.name,
+            &input.mesh,
+            &tiling,
+            args.remesh_level,
+        )?)
+    } else {
+        None
+    };
+    let t_write = Instant::now();
+    write_outputs(args, &input.mesh, &tiling, remesh.as_ref())
+        .map_err(|e| output_failed(args, e))?;
+    let ms_write = ms_since(t_write);
+    let json = report::json(&report::Inputs {
+        name: &input.name,
+        mesh: &input.mesh,
+        summary: &summary,
+        polygons_split: input.polygons_split,
+        format: input.format,
+        options: &args.options,
+        f32: args.f32,
+        warnings: &input.warnings,
+        tiling: &tiling,
+        verdict: &verdict,
+        remesh: remesh.as_ref(),
+        ms_read: input.ms_read,
+        ms_verify,
+        ms_write,
+    });
+    meshio::write_atomic(&args.out.join("report.json"), |w| {
+        w.write_all(json.as_bytes())
+    })
+    .map_err(|e| output_failed(args, e))?;
+    if !verdict.is_ok() {
+        eprintln!("vtile: {}: {verdict}", input.name);
+        return Err(ExitCode::from(1));
+    }
+    if !args.quiet {
+        let ms = Timings {
+            read: input.ms_read,
+            verify: ms_verify,
+            write: ms_write,
+        };
+        print_summary(args, &input, &tiling, remesh.as_ref(), &ms);
+    }
+    Ok(())
+}
+
+/// Milliseconds since `t`.
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Refuses an output folder that would overwrite the input, and removes
+/// the outputs of an earlier run.
+fn prepare_output_folder(args: &Args) -> Result<(), ExitCode> {
     if let Some(input) = &args.input {
         if let Some(p) = output_over_input(input, &args.out) {
             eprintln!(
@@ -277,175 +364,213 @@ fn run(args: &Args) -> ExitCode {
                 input.display(),
                 p.file_name().map_or_else(Default::default, |n| n.to_string_lossy())
             );
-            return ExitCode::from(2);
+            return Err(ExitCode::from(2));
         }
     }
-    if let Err(e) = remove_old_outputs(&args.out) {
+    remove_old_outputs(&args.out).map_err(|e| {
         eprintln!("vtile: {e}");
-        return ExitCode::from(4);
+        ExitCode::from(4)
+    })
+}
+
+/// Prints a failure to write the outputs and removes those written: exit 4.
+fn output_failed(args: &Args, e: meshio::IoError) -> ExitCode {
+    eprintln!("vtile: {e}");
+    let _ = remove_old_outputs(&args.out);
+    ExitCode::from(4)
+}
+
+/// The mesh to tile and what the report says of how it was read.
+struct Input {
+    /// The file, or the demo, as messages name it.
+    name: String,
+    mesh: TriMesh,
+    /// The file as read (its numbering, for messages); `None` for the demo.
+    loaded: Option<meshio::Loaded>,
+    polygons_split: usize,
+    format: &'static str,
+    /// The reader's notes, then what the run adds.
+    warnings: Vec<String>,
+    ms_read: f64,
+}
+
+impl Input {
+    fn demo() -> Input {
+        Input {
+            name: "built-in demo mesh".to_string(),
+            mesh: shapes::demo(),
+            loaded: None,
+            polygons_split: 0,
+            format: "generated",
+            warnings: Vec::new(),
+            ms_read: 0.0,
+        }
     }
+
+    fn read(path: &Path) -> Result<Input, ExitCode> {
+        let mut l = read_mesh(path).map_err(|e| {
+            eprintln!("vtile: {e}");
+            ExitCode::from(4)
+        })?;
+        Ok(Input {
+            name: path.display().to_string(),
+            mesh: std::mem::take(&mut l.mesh),
+            polygons_split: l.polygons_split,
+            format: l.format,
+            warnings: l.notes.clone(),
+            loaded: Some(l),
+            ms_read: 0.0,
+        })
+    }
+
+    /// Prints `msg` as the mesh's fault: exit 3.
+    fn invalid(&self, msg: &str) -> ExitCode {
+        eprintln!("vtile: {}: invalid mesh: {msg}", self.name);
+        ExitCode::from(3)
+    }
+
+    /// `--f32`: every coordinate rounded to `f32`.
+    fn round_to_f32(&mut self) -> Result<(), ExitCode> {
+        let r = match &self.loaded {
+            Some(l) => l.round_to_f32(&mut self.mesh),
+            None => meshio::round_to_f32(&mut self.mesh).map_err(|v| format!("vertex {v}")),
+        };
+        r.map_err(|msg| self.invalid(&msg))
+    }
+}
+
+/// Reads the input (or makes the demo) and checks what only the file's
+/// terms can say.
+fn read_input(args: &Args) -> Result<Input, ExitCode> {
     let t_read = Instant::now();
-    let (name, mut mesh, loaded) = match &args.input {
-        None => ("built-in demo mesh".to_string(), shapes::demo(), None),
-        Some(p) => match read_mesh(p) {
-            Ok(mut l) => {
-                let mesh = std::mem::take(&mut l.mesh);
-                (p.display().to_string(), mesh, Some(l))
-            }
-            Err(e) => {
-                eprintln!("vtile: {e}");
-                return ExitCode::from(4);
-            }
-        },
+    let mut input = match &args.input {
+        None => Input::demo(),
+        Some(p) => Input::read(p)?,
     };
-    let (polygons_split, format) = loaded
-        .as_ref()
-        .map_or((0, "generated"), |l| (l.polygons_split, l.format));
-    let mut warnings: Vec<String> = loaded.as_ref().map_or_else(Vec::new, |l| l.notes.clone());
     if !args.quiet {
-        for n in &warnings {
-            eprintln!("vtile: {name}: {n}");
+        for n in &input.warnings {
+            eprintln!("vtile: {}: {n}", input.name);
         }
     }
     // A face with a repeated corner is the file's fault, in the file's terms
     // (the library would see only the triangles of its fan split).
-    if let Some(l) = &loaded {
-        if let Some(msg) = l.repeated_corner_in(&mesh) {
-            eprintln!("vtile: {name}: invalid mesh: {msg}");
-            return ExitCode::from(3);
+    if let Some(l) = &input.loaded {
+        if let Some(msg) = l.repeated_corner_in(&input.mesh) {
+            return Err(input.invalid(&msg));
         }
     }
     if args.f32 {
-        let r = match &loaded {
-            Some(l) => l.round_to_f32(&mut mesh),
-            None => meshio::round_to_f32(&mut mesh).map_err(|v| format!("vertex {v}")),
-        };
-        if let Err(msg) = r {
-            eprintln!("vtile: {name}: invalid mesh: {msg}");
-            return ExitCode::from(3);
-        }
+        input.round_to_f32()?;
     }
-    let ms_read = t_read.elapsed().as_secs_f64() * 1e3;
-    if polygons_split > 0 && !args.quiet {
-        if polygons_split == 1 {
+    input.ms_read = ms_since(t_read);
+    let (name, n) = (&input.name, input.polygons_split);
+    if n > 0 && !args.quiet {
+        if n == 1 {
             eprintln!("vtile: {name}: 1 polygon with more than 3 corners was split into triangles");
         } else {
-            eprintln!("vtile: {name}: {polygons_split} polygons with more than 3 corners were split into triangles");
+            eprintln!(
+                "vtile: {name}: {n} polygons with more than 3 corners were split into triangles"
+            );
         }
     }
+    Ok(input)
+}
+
+/// Tiles the input, with a progress bar on a terminal.
+fn tile(args: &Args, input: &Input) -> Result<vtile::Tiling, ExitCode> {
     let mut bar = Progress {
         on: !args.quiet && std::io::stderr().is_terminal(),
         start: Instant::now(),
         drawn: false,
     };
-    let result = vtile::tile_with_progress(&mesh, &args.options, &mut |f, s| bar.update(f, s));
+    let result =
+        vtile::tile_with_progress(&input.mesh, &args.options, &mut |f, s| bar.update(f, s));
     bar.clear();
-    let tiling = match result {
-        Ok(t) => t,
-        Err(e) => {
-            match (&e, &loaded) {
-                (Error::InvalidMesh(m), Some(l)) => {
-                    eprintln!("vtile: {name}: invalid mesh: {}", l.explain_in(&mesh, m))
-                }
-                _ => eprintln!("vtile: {name}: {e}"),
+    result.map_err(|e| {
+        let name = &input.name;
+        match (&e, &input.loaded) {
+            (Error::InvalidMesh(m), Some(l)) => {
+                eprintln!(
+                    "vtile: {name}: invalid mesh: {}",
+                    l.explain_in(&input.mesh, m)
+                )
             }
-            return ExitCode::from(match e {
-                Error::InvalidMesh(_) => 3,
-                Error::InvalidOption(_) => 2,
-                Error::MethodFailed(_) => 5,
-                Error::TooLarge(_) => 6,
-                Error::Internal(_) => 1,
-            });
+            _ => eprintln!("vtile: {name}: {e}"),
         }
-    };
-    let t_verify = Instant::now();
-    let verdict = vtile::verify(&mesh, &tiling);
-    let ms_verify = t_verify.elapsed().as_secs_f64() * 1e3;
+        ExitCode::from(match e {
+            Error::InvalidMesh(_) => 3,
+            Error::InvalidOption(_) => 2,
+            Error::MethodFailed(_) => 5,
+            Error::TooLarge(_) => 6,
+            Error::Internal(_) => 1,
+        })
+    })
+}
 
-    let summary = vtile::summarize(&mesh).expect("validated by tile()");
+/// Warns (whatever `--quiet` says) when there are fewer tiles than
+/// `--tiles` asked for, and says why.
+fn warn_fewer_tiles(
+    args: &Args,
+    input: &mut Input,
+    summary: &vtile::Summary,
+    tiling: &vtile::Tiling,
+) {
     let asked = args.options.target_tiles;
-    if tiling.stats.tiles < asked {
-        let (one, n, many) = match args.options.method {
-            Method::VertexBased => ("vertex", summary.vertices, "vertices with faces"),
-            Method::FaceBased => ("triangle", mesh.triangles.len(), "triangles"),
-        };
-        let w = format!(
-            "--tiles {asked}: got {} tiles, fewer than asked: each tile grows from one {one}, and the mesh has {n} {many}",
-            tiling.stats.tiles,
-        );
-        eprintln!("vtile: {name}: {w}");
-        warnings.push(w);
+    if tiling.stats.tiles >= asked {
+        return;
     }
-
-    let remesh = if args.remesh_level > 0 && verdict.is_ok() {
-        match remesh_checked(&name, &mesh, &tiling, args.remesh_level) {
-            Ok(r) => Some(r),
-            Err(code) => return code,
-        }
-    } else {
-        None
+    let (one, n, many) = match args.options.method {
+        Method::VertexBased => ("vertex", summary.vertices, "vertices with faces"),
+        Method::FaceBased => ("triangle", input.mesh.triangles.len(), "triangles"),
     };
+    let w = format!(
+        "--tiles {asked}: got {} tiles, fewer than asked: each tile grows from one {one}, and the mesh has {n} {many}",
+        tiling.stats.tiles,
+    );
+    eprintln!("vtile: {}: {w}", input.name);
+    input.warnings.push(w);
+}
 
-    let t_write = Instant::now();
-    if let Err(e) = write_outputs(args, &mesh, &tiling, remesh.as_ref()) {
-        eprintln!("vtile: {e}");
-        let _ = remove_old_outputs(&args.out);
-        return ExitCode::from(4);
-    }
-    let ms_write = t_write.elapsed().as_secs_f64() * 1e3;
-    let json = report::json(&report::Inputs {
-        name: &name,
-        mesh: &mesh,
-        summary: &summary,
-        polygons_split,
-        format,
-        options: &args.options,
-        f32: args.f32,
-        warnings: &warnings,
-        tiling: &tiling,
-        verdict: &verdict,
-        remesh: remesh.as_ref(),
-        ms_read,
-        ms_verify,
-        ms_write,
+/// How long the command line's own passes took, in milliseconds.
+struct Timings {
+    read: f64,
+    verify: f64,
+    write: f64,
+}
+
+/// The line a successful run prints.
+fn print_summary(
+    args: &Args,
+    input: &Input,
+    tiling: &vtile::Tiling,
+    remesh: Option<&Remesh>,
+    ms: &Timings,
+) {
+    let s = &tiling.stats;
+    let remeshed = remesh.map_or_else(String::new, |r| {
+        format!(
+            "; remesh level {}: {} triangles, RMS distance {:.2e} of the diagonal, checked",
+            r.level,
+            r.mesh.triangles.len(),
+            r.measures.rms
+        )
     });
-    let rpath = args.out.join("report.json");
-    if let Err(e) = meshio::write_atomic(&rpath, |w| w.write_all(json.as_bytes())) {
-        eprintln!("vtile: {e}");
-        let _ = remove_old_outputs(&args.out);
-        return ExitCode::from(4);
-    }
-    if !verdict.is_ok() {
-        eprintln!("vtile: {name}: {verdict}");
-        return ExitCode::from(1);
-    }
-    if !args.quiet {
-        let s = &tiling.stats;
-        let remeshed = remesh.as_ref().map_or_else(String::new, |r| {
-            format!(
-                "; remesh level {}: {} triangles, RMS distance {:.2e} of the diagonal, checked",
-                r.level,
-                r.mesh.triangles.len(),
-                r.measures.rms
-            )
-        });
-        println!(
-            "vtile: {name}: {} vertices, {} triangles -> {} tiles ({} restarts, {} left), verified{remeshed}; wrote {} in {:.0} ms",
-            mesh.positions.len(),
-            mesh.triangles.len(),
-            s.tiles,
-            s.restarts,
-            if s.cut_ratio_violations == 1 {
-                "1 condition (5) failure".to_string()
-            } else {
-                format!("{} condition (5) failures", s.cut_ratio_violations)
-            },
-            args.out.display(),
-            ms_read + s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate + ms_verify + ms_write
-                + remesh.as_ref().map_or(0.0, |r| r.measures.milliseconds)
-        );
-    }
-    ExitCode::SUCCESS
+    println!(
+        "vtile: {}: {} vertices, {} triangles -> {} tiles ({} restarts, {} left), verified{remeshed}; wrote {} in {:.0} ms",
+        input.name,
+        input.mesh.positions.len(),
+        input.mesh.triangles.len(),
+        s.tiles,
+        s.restarts,
+        if s.cut_ratio_violations == 1 {
+            "1 condition (5) failure".to_string()
+        } else {
+            format!("{} condition (5) failures", s.cut_ratio_violations)
+        },
+        args.out.display(),
+        ms.read + s.ms_connectivity + s.ms_tiling + s.ms_base_mesh + s.ms_retriangulate + ms.verify + ms.write
+            + remesh.map_or(0.0, |r| r.measures.milliseconds)
+    );
 }
 
 /// The remesh at `level`, checked from its outputs alone; on failure the
@@ -478,22 +603,69 @@ fn remesh_checked(
 
 /// The place on the base mesh of each point, as the three PLY properties
 /// `base_face` (-1 for none), `base_u`, `base_v`.
-fn base_point_columns(points: &[vtile::param::BasePoint]) -> (Vec<i32>, Vec<f32>, Vec<f32>) {
-    let face = points
-        .iter()
-        .map(|p| {
-            if p.face == u32::MAX {
-                -1
-            } else {
-                p.face as i32
-            }
-        })
-        .collect();
-    let u = points.iter().map(|p| p.u as f32).collect();
-    let v = points.iter().map(|p| p.v as f32).collect();
-    (face, u, v)
+struct BaseColumns {
+    face: Vec<i32>,
+    u: Vec<f32>,
+    v: Vec<f32>,
 }
 
+impl BaseColumns {
+    fn of(points: &[vtile::param::BasePoint]) -> BaseColumns {
+        let face = points
+            .iter()
+            .map(|p| {
+                if p.face == u32::MAX {
+                    -1
+                } else {
+                    p.face as i32
+                }
+            })
+            .collect();
+        let u = points.iter().map(|p| p.u as f32).collect();
+        let v = points.iter().map(|p| p.v as f32).collect();
+        BaseColumns { face, u, v }
+    }
+}
+
+/// What the PLY files of a run share: the folder, the encoding, the header
+/// comment and the tiles' display colours.
+struct PlyFiles<'a> {
+    out: &'a Path,
+    ascii: bool,
+    comment: String,
+    tile_color: Vec<[u8; 3]>,
+}
+
+impl PlyFiles<'_> {
+    fn write(&self, name: &str, data: &PlyOut) -> Result<(), meshio::IoError> {
+        write_ply(&self.out.join(name), data, self.ascii)
+    }
+
+    /// Display colours of `tiles` (grey: no tile).
+    fn colors(&self, tiles: &[vtile::TileId]) -> Vec<[u8; 3]> {
+        tiles
+            .iter()
+            .map(|x| {
+                if x.is_valid() {
+                    self.tile_color[x.idx()]
+                } else {
+                    vtile::NO_TILE_COLOR
+                }
+            })
+            .collect()
+    }
+}
+
+/// Tile ids as PLY ints (-1: no tile).
+fn tile_ids(tiles: &[vtile::TileId]) -> Vec<i32> {
+    tiles
+        .iter()
+        .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
+        .collect()
+}
+
+/// Writes tiles.ply, remesh.ply (with a remesh), retriangulated.ply and
+/// base.ply, in that order.
 fn write_outputs(
     args: &Args,
     mesh: &TriMesh,
@@ -504,111 +676,98 @@ fn write_outputs(
         path: args.out.clone(),
         source,
     })?;
-    let tile_color = vtile::tile_colors(t);
-    // Tile ids as PLY ints (-1: no tile) and their display colours.
-    let ids = |tiles: &[vtile::TileId]| -> Vec<i32> {
-        tiles
-            .iter()
-            .map(|x| if x.is_valid() { x.0 as i32 } else { -1 })
-            .collect()
+    let files = PlyFiles {
+        out: &args.out,
+        ascii: args.ascii,
+        comment: format!(
+            "vtile {} seed {} cut_ratio {}",
+            vtile::VERSION,
+            args.options.seed,
+            args.options.cut_ratio
+        ),
+        tile_color: vtile::tile_colors(t),
     };
-    let colors = |tiles: &[vtile::TileId]| -> Vec<[u8; 3]> {
-        tiles
-            .iter()
-            .map(|x| {
-                if x.is_valid() {
-                    tile_color[x.idx()]
-                } else {
-                    vtile::NO_TILE_COLOR
-                }
-            })
-            .collect()
-    };
-    let comment = format!(
-        "vtile {} seed {} cut_ratio {}",
-        vtile::VERSION,
-        args.options.seed,
-        args.options.cut_ratio
-    );
+    write_tiles(&files, mesh, t, remesh)?;
+    if let Some(r) = remesh {
+        write_remesh(&files, r)?;
+    }
+    write_retriangulated(&files, t)?;
+    write_base(&files, t)
+}
+
+/// tiles.ply: the input with its tiles (and, with a remesh, every vertex's
+/// place on the base mesh).
+fn write_tiles(
+    files: &PlyFiles,
+    mesh: &TriMesh,
+    t: &vtile::Tiling,
+    remesh: Option<&Remesh>,
+) -> Result<(), meshio::IoError> {
     // Vertex-based tiles are sets of vertices, face-based ones sets of faces.
     let face_based = t.method == Method::FaceBased;
-    let (vtile_ids, vcolor) = (ids(&t.vertex_tile), colors(&t.vertex_tile));
-    let (in_ftile, in_fcolor) = (ids(&t.face_tile), colors(&t.face_tile));
-    // With a remesh, every input vertex's place on the base mesh.
-    let (in_face, in_u, in_v) = base_point_columns(remesh.map_or(&[], |r| &r.vertex_base[..]));
-    let mut tiles_int = vec![("tile", &vtile_ids[..])];
-    let mut tiles_float = vec![];
+    let (vertex_tile, vertex_color) = (tile_ids(&t.vertex_tile), files.colors(&t.vertex_tile));
+    let (face_tile, face_color) = (tile_ids(&t.face_tile), files.colors(&t.face_tile));
+    let base = BaseColumns::of(remesh.map_or(&[], |r| &r.vertex_base[..]));
+    let mut vertex_int = vec![("tile", &vertex_tile[..])];
+    let mut vertex_float = vec![];
     if remesh.is_some() {
-        tiles_int.push(("base_face", &in_face[..]));
-        tiles_float = vec![("base_u", &in_u[..]), ("base_v", &in_v[..])];
+        vertex_int.push(("base_face", &base.face[..]));
+        vertex_float = vec![("base_u", &base.u[..]), ("base_v", &base.v[..])];
     }
-    write_ply(
-        &args.out.join("tiles.ply"),
-        &PlyOut {
-            positions: &mesh.positions,
-            vertex_int: tiles_int,
-            vertex_float: tiles_float,
-            vertex_color: if face_based { None } else { Some(&vcolor) },
-            triangles: &mesh.triangles,
-            face_int: if face_based {
-                vec![("tile", &in_ftile)]
-            } else {
-                vec![]
-            },
-            face_color: if face_based { Some(&in_fcolor) } else { None },
-            comments: vec![comment.clone()],
-        },
-        args.ascii,
-    )?;
-    if let Some(r) = remesh {
-        let (face, u, v) = base_point_columns(&r.mesh_vertex_base);
-        write_ply(
-            &args.out.join("remesh.ply"),
-            &PlyOut {
-                positions: &r.mesh.positions,
-                vertex_int: vec![("base_face", &face)],
-                vertex_float: vec![("base_u", &u), ("base_v", &v)],
-                vertex_color: None,
-                triangles: &r.mesh.triangles,
-                face_int: vec![],
-                face_color: None,
-                comments: vec![format!("{comment} remesh_level {}", r.level)],
-            },
-            args.ascii,
-        )?;
+    let mut data = PlyOut {
+        vertex_int,
+        vertex_float,
+        comments: vec![files.comment.clone()],
+        ..PlyOut::new(&mesh.positions, &mesh.triangles)
+    };
+    if face_based {
+        data.face_int = vec![("tile", &face_tile)];
+        data.face_color = Some(&face_color);
+    } else {
+        data.vertex_color = Some(&vertex_color);
     }
-    let (ftile, fcolor) = (
-        ids(&t.retriangulated_face_tile),
-        colors(&t.retriangulated_face_tile),
-    );
-    write_ply(
-        &args.out.join("retriangulated.ply"),
-        &PlyOut {
-            positions: &t.retriangulated.positions,
-            vertex_int: vec![],
-            vertex_float: vec![],
-            vertex_color: None,
-            triangles: &t.retriangulated.triangles,
-            face_int: vec![("tile", &ftile)],
-            face_color: Some(&fcolor),
-            comments: vec![comment.clone()],
-        },
-        args.ascii,
-    )?;
-    let seeds: Vec<i32> = t.seeds.indices().map(|s| s as i32).collect();
+    files.write("tiles.ply", &data)
+}
 
-    write_ply(
-        &args.out.join("base.ply"),
+/// remesh.ply: the remesh, each vertex with its place on the base mesh.
+fn write_remesh(files: &PlyFiles, r: &Remesh) -> Result<(), meshio::IoError> {
+    let base = BaseColumns::of(&r.mesh_vertex_base);
+    files.write(
+        "remesh.ply",
         &PlyOut {
-            positions: &t.base.positions,
-            vertex_int: vec![("seed", &seeds)],
-            vertex_float: vec![],
-            vertex_color: Some(&tile_color),
-            triangles: &t.base.triangles,
-            face_int: vec![],
-            face_color: None,
-            comments: vec![comment],
+            vertex_int: vec![("base_face", &base.face)],
+            vertex_float: vec![("base_u", &base.u), ("base_v", &base.v)],
+            comments: vec![format!("{} remesh_level {}", files.comment, r.level)],
+            ..PlyOut::new(&r.mesh.positions, &r.mesh.triangles)
         },
-        args.ascii,
+    )
+}
+
+/// retriangulated.ply: the input split along the tile borders, each face
+/// with its tile.
+fn write_retriangulated(files: &PlyFiles, t: &vtile::Tiling) -> Result<(), meshio::IoError> {
+    let tiles = &t.retriangulated_face_tile;
+    files.write(
+        "retriangulated.ply",
+        &PlyOut {
+            face_int: vec![("tile", &tile_ids(tiles))],
+            face_color: Some(&files.colors(tiles)),
+            comments: vec![files.comment.clone()],
+            ..PlyOut::new(&t.retriangulated.positions, &t.retriangulated.triangles)
+        },
+    )
+}
+
+/// base.ply: the base mesh, each vertex with its seed.
+fn write_base(files: &PlyFiles, t: &vtile::Tiling) -> Result<(), meshio::IoError> {
+    let seeds: Vec<i32> = t.seeds.indices().map(|s| s as i32).collect();
+    files.write(
+        "base.ply",
+        &PlyOut {
+            vertex_int: vec![("seed", &seeds)],
+            vertex_color: Some(&files.tile_color),
+            comments: vec![files.comment.clone()],
+            ..PlyOut::new(&t.base.positions, &t.base.triangles)
+        },
     )
 }
