@@ -38,7 +38,16 @@ fn corpus(name: &str) -> PathBuf {
 }
 
 /// The tetrahedron every corpus file that reads holds (4 vertices, 4 faces).
-const TETRA: (usize, usize) = (4, 4);
+const TETRA: Size = Size {
+    vertices: 4,
+    triangles: 4,
+};
+
+/// A mesh's size, as report.json gives it.
+struct Size {
+    vertices: usize,
+    triangles: usize,
+}
 
 /// (file, exit code, what stderr must contain). Exit 0 files must give the
 /// tetrahedron.
@@ -179,11 +188,9 @@ fn corpus_files_give_their_exit_code_and_message() {
         }
         if code == 0 {
             let report = std::fs::read_to_string(out.join("report.json")).unwrap();
-            let counts = (
-                format!("\"vertices\": {},", TETRA.0),
-                format!("\"triangles\": {},", TETRA.1),
-            );
-            if !report.contains(&counts.0) || !report.contains(&counts.1) {
+            let vertices = format!("\"vertices\": {},", TETRA.vertices);
+            let triangles = format!("\"triangles\": {},", TETRA.triangles);
+            if !report.contains(&vertices) || !report.contains(&triangles) {
                 wrong.push(format!("{file}: not the tetrahedron: {report}"));
             }
             if !want.is_empty() && !report.contains(want) {
