@@ -140,10 +140,7 @@ fn parse_option(
             a.options.cut_ratio = r;
         }
         "--method" => {
-            // Kept as it was: a missing value is reported twice (the second
-            // message with the usage again).
-            let m =
-                option_value(it, "--method").map_err(|_| usage_error("--method needs a value"))?;
+            let m = option_value(it, "--method")?;
             a.options.method = match m.as_str() {
                 "vertex" => Method::VertexBased,
                 "face" => Method::FaceBased,
