@@ -1,7 +1,7 @@
 //! The face-based method of Eck et al.: its results pass the same verifier,
 //! and it fails where the paper says it does, cleanly.
 mod common;
-use common::{check, random_mesh, Rng};
+use common::{check, families, random_mesh, Rng};
 use vtile::{tile, Error, Method, Options, TileId};
 use vtile_shapes as shapes;
 
@@ -126,5 +126,115 @@ fn the_papers_failure_case_at_an_interior_vertex() {
             &ico,
             &Options::default().with_seed(seed),
         );
+    }
+}
+
+/// FNV-1a over the outputs that define a face-based tiling: the seed faces
+/// in order, every face's and vertex's tile, the base triangles and their
+/// vertices, the tiles' statistics and the run's counters.
+fn face_fingerprint(t: &vtile::Tiling) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for s in t.seeds.faces() {
+        eat(s.0 as u64);
+    }
+    for l in t.face_tile.iter().chain(&t.vertex_tile) {
+        eat(l.0 as u64);
+    }
+    for tri in &t.base.triangles {
+        tri.iter().for_each(|&x| eat(x as u64));
+    }
+    if let vtile::TriplePoints::AtVertices(vs) = &t.triple_points {
+        vs.iter().for_each(|v| eat(v.0 as u64));
+    }
+    for s in &t.tile_stats {
+        for x in [s.vertices, s.triangles, s.cuts, s.neighbours] {
+            eat(x as u64);
+        }
+        eat(s.perimeter.to_bits());
+    }
+    let s = &t.stats;
+    for x in [
+        s.tiles,
+        s.restarts,
+        s.seeds_initial,
+        s.seeds_target,
+        s.seeds_disk,
+        s.seeds_boundary_seed,
+        s.seeds_meeting,
+        s.seeds_cuts,
+        s.seeds_simplicial,
+        s.seeds_cut_ratio,
+        s.cut_ratio_violations,
+    ] {
+        eat(x as u64);
+    }
+    h
+}
+
+/// The cases: every family of `families()` and seeded random meshes, each
+/// with three option sets.
+fn face_fingerprint_cases() -> Vec<(String, vtile::TriMesh, Options)> {
+    let mut meshes: Vec<(String, vtile::TriMesh)> = families()
+        .into_iter()
+        .map(|(n, m)| (n.to_string(), m))
+        .collect();
+    let mut rng = Rng::new(88);
+    for _ in 0..40 {
+        meshes.push(random_mesh(&mut rng));
+    }
+    let mut out = Vec::new();
+    for (i, (name, m)) in meshes.into_iter().enumerate() {
+        for (seed, target_tiles, cut_ratio) in
+            [(0u64, 0u32, 0.1), (i as u64 + 5, 0, 0.0), (3, 25, 0.2)]
+        {
+            out.push((
+                format!("{name} seed {seed} tiles {target_tiles} ratio {cut_ratio}"),
+                m.clone(),
+                face(seed)
+                    .with_target_tiles(target_tiles)
+                    .with_cut_ratio(cut_ratio),
+            ));
+        }
+    }
+    out
+}
+
+/// The face-based tilings (or failure messages) of `face_fingerprint_cases()`
+/// as the implementation before the refactor of issue 11 gave them.
+const FACE_FINGERPRINTS: &str = include_str!("data/face_fingerprints.txt");
+
+#[test]
+fn face_based_tilings_are_unchanged() {
+    let cases = face_fingerprint_cases();
+    let got: Vec<String> = cases
+        .iter()
+        .map(|(name, m, o)| match tile(m, o) {
+            Ok(t) => {
+                let r = vtile::verify(m, &t);
+                assert!(r.is_ok(), "{name}: {r}");
+                format!("FP {:#018x} {name}", face_fingerprint(&t))
+            }
+            Err(e) => format!("ERR {name}: {e}"),
+        })
+        .collect();
+    // VTILE_RECORD=1 writes the list anew (only when the change is meant).
+    if std::env::var_os("VTILE_RECORD").is_some() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/face_fingerprints.txt"
+        );
+        std::fs::write(path, got.join("\n") + "\n").expect("write the fingerprints");
+        return;
+    }
+    let want: Vec<&str> = FACE_FINGERPRINTS.lines().collect();
+    assert_eq!(want.len(), got.len(), "fingerprint list out of date");
+    for (got, want) in got.iter().zip(want) {
+        assert_eq!(got, want, "the face-based tiling changed");
     }
 }
