@@ -17,9 +17,10 @@
 
 use super::checks::{self, ArcView, BorderView, CutView, Seeder};
 use super::growth::relax;
-use super::{Error, Options, Repair, RunStats};
+use super::restart::{self, CutRatioStep, Reason, Restarts};
+use super::{Error, Options, RunStats};
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, EdgeId, FaceId, TileId, VertexId};
 use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::cmp::Reverse;
@@ -49,6 +50,13 @@ struct FaceTiler<'a> {
     is_seed: Vec<bool>,
     tile: Vec<TileId>,
     dist: Vec<f64>,
+    options: &'a Options,
+    /// The borders of the last complete growth.
+    checked: Option<FaceBorders>,
+    /// Condition (5) repairs left (Eck et al. give no bound).
+    budget_5: Option<usize>,
+    /// Growth passes so far, for the progress.
+    tried: u32,
 }
 
 /// Why a face cannot join its nearest tile.
@@ -64,6 +72,8 @@ struct FaceBorders {
     view_cuts: Vec<CutView>,
     /// Per triple point: the vertex, its tiles in ring order, the cuts opposite.
     triples: Vec<(VertexId, [TileId; 3], [usize; 3])>,
+    /// The triple points as the checks see them.
+    view_triples: Vec<([TileId; 3], [usize; 3])>,
     arcs: Vec<Vec<ArcView<FaceId>>>,
     boundary_length: Vec<f64>,
 }
@@ -346,67 +356,72 @@ impl<'a> FaceTiler<'a> {
         FaceBorders {
             cut_edges,
             view_cuts,
+            view_triples: triples.iter().map(|x| (x.1, x.2)).collect(),
             triples,
             arcs,
             boundary_length,
         }
     }
-
-    /// The non-seed face of `tiles` farthest from its seed; failing that, of
-    /// their components.
-    fn seed_in_tiles_impl(&self, tiles: &[TileId]) -> Result<FaceId, Error> {
-        let nf = self.conn.face_count();
-        let best = |pred: &dyn Fn(usize) -> bool| {
-            (0..nf)
-                .filter(|&f| pred(f) && !self.is_seed[f])
-                .max_by(|&a, &b| self.dist[a].total_cmp(&self.dist[b]).then(b.cmp(&a)))
-                .map(FaceId::from)
-        };
-        if let Some(f) = best(&|f| tiles.contains(&self.tile[f])) {
-            return Ok(f);
-        }
-        let comps: Vec<_> = tiles
-            .iter()
-            .map(|t| self.conn.face_component(self.seeds[t.idx()]))
-            .collect();
-        best(&|f| comps.contains(&self.conn.face_component(FaceId::from(f)))).ok_or_else(|| {
-            Error::MethodFailed(format!(
-                "the face-based method cannot repair tiles {tiles:?}: every face of their component is a seed already"
-            ))
-        })
-    }
 }
 
-struct FaceSeeder<'t, 'a> {
-    tiler: &'t FaceTiler<'a>,
-    borders: &'t FaceBorders,
-}
-
-impl Seeder for FaceSeeder<'_, '_> {
+/// Seeds for the face-based method's checks: faces.
+impl Seeder for FaceTiler<'_> {
     type Seed = FaceId;
     fn seed_on_cut(&self, c: usize) -> Result<FaceId, Error> {
-        let edges = &self.borders.cut_edges[c];
+        let borders = self
+            .checked
+            .as_ref()
+            .expect("seeds are asked for checked borders");
+        let edges = &borders.cut_edges[c];
         let n = edges.len();
         for d in 0..n {
             for i in [n / 2 + d, n / 2 + n - d] {
-                let [a, b] = self.tiler.conn.edge_faces(edges[i % n]);
-                let cands = if self.tiler.dist[a.idx()] >= self.tiler.dist[b.idx()] {
+                let [a, b] = self.conn.edge_faces(edges[i % n]);
+                let cands = if self.dist[a.idx()] >= self.dist[b.idx()] {
                     [a, b]
                 } else {
                     [b, a]
                 };
                 if let Some(&f) = cands
                     .iter()
-                    .find(|f| f.is_valid() && !self.tiler.is_seed[f.idx()])
+                    .find(|f| f.is_valid() && !self.is_seed[f.idx()])
                 {
                     return Ok(f);
                 }
             }
         }
-        self.seed_in_tiles(&self.borders.view_cuts[c].tiles)
+        self.seed_in_tiles(&borders.view_cuts[c].tiles)
     }
     fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<FaceId, Error> {
-        self.tiler.seed_in_tiles_impl(tiles)
+        restart::seed_in_tiles(self, tiles)
+            .map(FaceId::from)
+            .ok_or_else(|| {
+                Error::MethodFailed(format!(
+                    "the face-based method cannot repair tiles {tiles:?}: every face of their component is a seed already"
+                ))
+            })
+    }
+}
+
+/// The face-based method seeds faces.
+impl restart::Elements for FaceTiler<'_> {
+    fn count(&self) -> usize {
+        self.conn.face_count()
+    }
+    fn is_seed(&self, f: usize) -> bool {
+        self.is_seed[f]
+    }
+    fn dist(&self, f: usize) -> f64 {
+        self.dist[f]
+    }
+    fn tile(&self, f: usize) -> TileId {
+        self.tile[f]
+    }
+    fn component(&self, f: usize) -> ComponentId {
+        self.conn.face_component(FaceId::from(f))
+    }
+    fn seed_component(&self, t: TileId) -> ComponentId {
+        self.conn.face_component(self.seeds[t.idx()])
     }
 }
 
@@ -418,182 +433,194 @@ pub fn tile_faces(
     stats: &mut RunStats,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<FaceTiling, Error> {
-    let nf = conn.face_count();
-    let centroid = (0..nf)
-        .map(|f| {
-            let [a, b, c] = conn.face(FaceId::from(f));
-            (pos[a.idx()] + pos[b.idx()] + pos[c.idx()]) / 3.0
+    let mut t = FaceTiler::new(conn, pos, options);
+    t.seed_initially(stats);
+    restart::run(&mut t, stats, progress)?;
+    let b = t
+        .checked
+        .take()
+        .expect("the restart loop ends on checked borders");
+    Ok(FaceTiling {
+        face_tile: t.tile,
+        seeds: t.seeds,
+        boundary_length: b.boundary_length,
+        base_triangles: b.triples.iter().map(|(v, tiles, _)| (*tiles, *v)).collect(),
+        cuts: b.view_cuts,
+    })
+}
+
+impl<'a> FaceTiler<'a> {
+    fn new(conn: &'a Connectivity, pos: &'a [DVec3], options: &'a Options) -> Self {
+        let nf = conn.face_count();
+        let centroid = (0..nf)
+            .map(|f| {
+                let [a, b, c] = conn.face(FaceId::from(f));
+                (pos[a.idx()] + pos[b.idx()] + pos[c.idx()]) / 3.0
+            })
+            .collect();
+        // "On the mesh boundary": a face with a corner there (so that no interior
+        // tile reaches a boundary vertex, where at most two tiles may meet).
+        let boundary_face = (0..nf)
+            .map(|f| {
+                conn.face(FaceId::from(f))
+                    .iter()
+                    .any(|&v| conn.is_boundary_vertex(v))
+            })
+            .collect();
+        FaceTiler {
+            conn,
+            pos,
+            centroid,
+            boundary_face,
+            seeds: Vec::new(),
+            is_seed: vec![false; nf],
+            tile: vec![TileId::INVALID; nf],
+            dist: vec![f64::INFINITY; nf],
+            options,
+            checked: None,
+            budget_5: None,
+            tried: 0,
+        }
+    }
+
+    /// Initial seeds, as for the vertex-based method: three faces on every
+    /// boundary loop, one random face per closed component; then
+    /// farthest-point seeds for `target_tiles`.
+    fn seed_initially(&mut self, stats: &mut RunStats) {
+        let conn = self.conn;
+        let nf = conn.face_count();
+        let mut rng = SplitMix64(self.options.seed);
+        let mut has_boundary = vec![false; conn.component_count()];
+        for lp in conn.boundary_loops() {
+            has_boundary[conn.vertex_component(lp[0]).idx()] = true;
+            let n = lp.len();
+            for k in super::loop_thirds(lp, self.pos, &mut rng) {
+                let (a, b) = (lp[k], lp[(k + 1) % n]);
+                let f = conn.edge_faces(conn.find_edge(a, b).expect("loop edge"))[0];
+                if !self.is_seed[f.idx()] {
+                    self.add_seed(f);
+                }
+            }
+        }
+        let mut faces_of: Vec<Vec<FaceId>> = vec![Vec::new(); conn.component_count()];
+        for f in 0..nf {
+            faces_of[conn.face_component(FaceId::from(f)).idx()].push(FaceId::from(f));
+        }
+        for (c, faces) in faces_of.iter().enumerate() {
+            if !has_boundary[c] {
+                let f = faces[rng.below(faces.len())];
+                self.add_seed(f);
+            }
+        }
+        stats.seeds_initial = self.seeds.len() as u32;
+        while (self.seeds.len() as u32) < self.options.target_tiles {
+            self.grow_plain();
+            match restart::farthest((0..nf).filter(|&f| !self.is_seed[f]), |f| self.dist[f]) {
+                Some(f) => {
+                    self.add_seed(FaceId::from(f));
+                    stats.seeds_target += 1;
+                }
+                None => break,
+            }
+        }
+    }
+
+    /// Condition (3) at vertex `v`: the non-seed face there farthest from
+    /// its seed, or the method's failure when every face there is a seed.
+    fn seed_at_meeting(&self, v: VertexId) -> Result<FaceId, Error> {
+        let ring = self.conn.ring_faces(v);
+        let free = restart::farthest(
+            ring.iter()
+                .filter(|f| f.is_valid() && !self.is_seed[f.idx()])
+                .map(|f| f.idx()),
+            |f| self.dist[f],
+        );
+        free.map(FaceId::from).ok_or_else(|| {
+            let mut tiles = Vec::new();
+            self.tiles_at(v, &mut tiles);
+            Error::MethodFailed(format!(
+                "the face-based method fails at vertex {v}: {} tiles meet there (condition (3)) and all its {} faces are seeds already, so no new seed can help; use the vertex-based method",
+                tiles.len(),
+                ring.iter().filter(|f| f.is_valid()).count()
+            ))
         })
-        .collect();
-    // "On the mesh boundary": a face with a corner there (so that no interior
-    // tile reaches a boundary vertex, where at most two tiles may meet).
-    let boundary_face = (0..nf)
-        .map(|f| {
-            conn.face(FaceId::from(f))
-                .iter()
-                .any(|&v| conn.is_boundary_vertex(v))
-        })
-        .collect();
-    let mut t = FaceTiler {
-        conn,
-        pos,
-        centroid,
-        boundary_face,
-        seeds: Vec::new(),
-        is_seed: vec![false; nf],
-        tile: vec![TileId::INVALID; nf],
-        dist: vec![f64::INFINITY; nf],
-    };
-    // Initial seeds, as for the vertex-based method: three faces on every
-    // boundary loop, one random face per closed component.
-    let mut rng = SplitMix64(options.seed);
-    let mut has_boundary = vec![false; conn.component_count()];
-    for lp in conn.boundary_loops() {
-        has_boundary[conn.vertex_component(lp[0]).idx()] = true;
-        let n = lp.len();
-        for k in super::loop_thirds(lp, pos, &mut rng) {
-            let (a, b) = (lp[k], lp[(k + 1) % n]);
-            let f = conn.edge_faces(conn.find_edge(a, b).expect("loop edge"))[0];
-            if !t.is_seed[f.idx()] {
-                t.add_seed(f);
-            }
+    }
+
+    /// The checks' view of the borders `b`.
+    fn view<'b>(&self, b: &'b FaceBorders) -> BorderView<'b, FaceId> {
+        BorderView {
+            cuts: &b.view_cuts,
+            triples: &b.view_triples,
+            arcs: &b.arcs,
+            boundary_length: &b.boundary_length,
+            tiles: self.seeds.len(),
         }
     }
-    let mut faces_of: Vec<Vec<FaceId>> = vec![Vec::new(); conn.component_count()];
-    for f in 0..nf {
-        faces_of[conn.face_component(FaceId::from(f)).idx()].push(FaceId::from(f));
+}
+
+impl Restarts for FaceTiler<'_> {
+    type Seed = FaceId;
+    const STAGE: &'static str = "growing tiles (face-based)";
+
+    fn progress_due(&mut self) -> bool {
+        self.tried += 1;
+        self.tried % 16 == 0
     }
-    for (c, faces) in faces_of.iter().enumerate() {
-        if !has_boundary[c] {
-            let f = faces[rng.below(faces.len())];
-            t.add_seed(f);
-        }
-    }
-    stats.seeds_initial = t.seeds.len() as u32;
-    // Farthest-point seeds for target_tiles.
-    while (t.seeds.len() as u32) < options.target_tiles {
-        let _ = t.grow_plain();
-        match (0..nf)
-            .filter(|&f| !t.is_seed[f])
-            .max_by(|&a, &b| t.dist[a].total_cmp(&t.dist[b]).then(b.cmp(&a)))
-        {
-            Some(f) => {
-                t.add_seed(FaceId::from(f));
-                stats.seeds_target += 1;
-            }
-            None => break,
-        }
-    }
-    let mut budget_5: Option<usize> = None;
-    let mut tried = 0u32;
-    loop {
-        tried += 1;
-        if tried % 16 == 0 {
-            let r = stats.restarts as f32;
-            progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles (face-based)");
-        }
-        match t.grow() {
-            Err(Stop::Disk(f)) => {
-                stats.seeds_disk += 1;
-                stats.restarts += 1;
-                t.add_seed(f);
-                continue;
-            }
-            Err(Stop::BoundarySeed(f)) => {
-                stats.seeds_boundary_seed += 1;
-                stats.restarts += 1;
-                t.add_seed(f);
-                continue;
-            }
+
+    fn violation(&mut self) -> Result<Option<(FaceId, Reason)>, Error> {
+        match self.grow() {
+            Err(Stop::Disk(f)) => return Ok(Some((f, Reason::Disk))),
+            Err(Stop::BoundarySeed(f)) => return Ok(Some((f, Reason::BoundarySeed))),
             Ok(()) => {}
         }
         // (3): at most three tiles at an interior vertex, two on the boundary.
-        if let Some(v) = t.worst_meeting() {
-            let free = conn
-                .ring_faces(v)
-                .iter()
-                .copied()
-                .filter(|f| f.is_valid() && !t.is_seed[f.idx()])
-                .max_by(|a, b| t.dist[a.idx()].total_cmp(&t.dist[b.idx()]).then(b.cmp(a)));
-            match free {
-                Some(f) => {
-                    stats.seeds_meeting += 1;
-                    stats.restarts += 1;
-                    t.add_seed(f);
-                    continue;
-                }
-                None => {
-                    let mut tiles = Vec::new();
-                    t.tiles_at(v, &mut tiles);
-                    return Err(Error::MethodFailed(format!(
-                        "the face-based method fails at vertex {v}: {} tiles meet there (condition (3)) and all its {} faces are seeds already, so no new seed can help; use the vertex-based method",
-                        tiles.len(),
-                        conn.ring_faces(v).iter().filter(|f| f.is_valid()).count()
-                    )));
-                }
-            }
+        if let Some(v) = self.worst_meeting() {
+            return self.seed_at_meeting(v).map(|f| Some((f, Reason::Meeting)));
         }
-        let b = t.borders();
-        let view_triples: Vec<([TileId; 3], [usize; 3])> =
-            b.triples.iter().map(|x| (x.1, x.2)).collect();
-        let view = BorderView {
-            cuts: &b.view_cuts,
-            triples: &view_triples,
-            arcs: &b.arcs,
-            boundary_length: &b.boundary_length,
-            tiles: t.seeds.len(),
-        };
-        if let Some((f, why)) = checks::worst_violation(
-            &view,
-            &FaceSeeder {
-                tiler: &t,
-                borders: &b,
-            },
-        )? {
-            match why {
-                Repair::Cuts => stats.seeds_cuts += 1,
-                Repair::Simplicial => stats.seeds_simplicial += 1,
-            }
-            stats.restarts += 1;
-            t.add_seed(f);
-            continue;
-        }
-        // (5): a seed on a face of the tile at the vertex where its two short
-        // cuts meet, within a budget (Eck et al. give no bound).
-        let failures = if options.cut_ratio > 0.0 {
-            checks::cut_ratio_failures(&view, options.cut_ratio)
+        self.checked = Some(self.borders());
+        let b = self.checked.as_ref().expect("just set");
+        let found = checks::worst_violation(&self.view(b), self)?;
+        Ok(found.map(|(f, why)| (f, why.into())))
+    }
+
+    /// (5): a seed on a face of the tile at the vertex where its two short
+    /// cuts meet, within a budget.
+    fn cut_ratio_repair(&mut self, _: &mut RunStats) -> CutRatioStep<FaceId> {
+        let b = self
+            .checked
+            .as_ref()
+            .expect("violation() checked the borders");
+        let ratio = self.options.cut_ratio;
+        let failures = if ratio > 0.0 {
+            checks::cut_ratio_failures(&self.view(b), ratio)
         } else {
             Vec::new()
         };
-        let budget = budget_5.get_or_insert(t.seeds.len() / 4 + 2);
-        let repair = failures.iter().find_map(|&(_, i, k)| {
-            let (v, tiles, _) = b.triples[i];
-            conn.ring_faces(v)
-                .iter()
-                .copied()
-                .find(|f| f.is_valid() && t.tile[f.idx()] == tiles[k] && !t.is_seed[f.idx()])
-        });
+        let repair =
+            failures.iter().find_map(|&(_, i, k)| {
+                let (v, tiles, _) = b.triples[i];
+                self.conn.ring_faces(v).iter().copied().find(|f| {
+                    f.is_valid() && self.tile[f.idx()] == tiles[k] && !self.is_seed[f.idx()]
+                })
+            });
+        let budget = self.budget_5.get_or_insert(self.seeds.len() / 4 + 2);
         if let (Some(f), true) = (repair, *budget > 0) {
             *budget -= 1;
-            stats.seeds_cut_ratio += 1;
-            stats.restarts += 1;
-            t.add_seed(f);
-            continue;
+            return CutRatioStep::Repair(f);
         }
-        stats.cut_ratio_violations = failures.len() as u32;
-        return Ok(FaceTiling {
-            face_tile: t.tile,
-            seeds: t.seeds,
-            boundary_length: b.boundary_length,
-            base_triangles: b.triples.iter().map(|(v, tiles, _)| (*tiles, *v)).collect(),
-            cuts: b.view_cuts,
-        });
+        CutRatioStep::Done {
+            failures: failures.len(),
+        }
+    }
+
+    fn add_seed(&mut self, f: FaceId) {
+        FaceTiler::add_seed(self, f);
     }
 }
 
 impl FaceTiler<'_> {
     /// Growth without checks, for farthest-point seeding: distances only.
-    fn grow_plain(&mut self) -> Result<(), ()> {
+    fn grow_plain(&mut self) {
         let mut heap = BinaryHeap::new();
         self.dist.iter_mut().for_each(|d| *d = f64::INFINITY);
         for &s in &self.seeds {
@@ -621,6 +648,5 @@ impl FaceTiler<'_> {
                 }
             }
         }
-        Ok(())
     }
 }

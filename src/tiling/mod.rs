@@ -48,17 +48,19 @@ pub mod checks;
 pub mod face_based;
 pub mod growth;
 mod marks;
+mod restart;
 mod types;
 pub use types::*;
 
 use crate::connectivity::Connectivity;
-use crate::ids::{FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
 use borders::{BorderCache, Borders};
 use checks::{ArcView, BorderView, CutView, Seeder};
 use glam::DVec3;
 use growth::{Growth, Violation};
+use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
 
 // Unit tests only: the tiler compares the borders it keeps up to date with
@@ -161,7 +163,8 @@ pub fn tile_with_progress(
     }
     let weights = ring_weights(&conn, &mesh.positions);
     let mut tiler = Tiler::new(&conn, &mesh.positions, &weights, options);
-    tiler.run(&mut stats, progress)?;
+    tiler.seed_initially(&mut stats);
+    restart::run(&mut tiler, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let labels = tiler.growth.labels().to_vec();
     let seeds = tiler.growth.seeds().to_vec();
@@ -353,22 +356,6 @@ impl<S> View<S> {
     }
 }
 
-/// Seeds for the vertex-based method: vertices.
-struct VertexSeeder<'t, 'a> {
-    tiler: &'t Tiler<'a>,
-    borders: &'t Borders,
-}
-
-impl Seeder for VertexSeeder<'_, '_> {
-    type Seed = VertexId;
-    fn seed_on_cut(&self, c: usize) -> Result<VertexId, Error> {
-        self.tiler.seed_on_cut(self.borders, c)
-    }
-    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
-        self.tiler.seed_in_tiles(tiles)
-    }
-}
-
 /// A condition (5) repair on trial: what to go back to (the growth state
 /// and the border face list keep logs of their changes since).
 struct Trial {
@@ -395,6 +382,14 @@ struct Tiler<'a> {
     /// Vertices whose tile changed since the cut cache's last update.
     pending: Vec<VertexId>,
     pending_mark: Vec<bool>,
+    /// The borders of the last complete growth, and their view for the checks.
+    checked: Option<(Borders, View<VertexId>)>,
+    /// Condition (5): the repair on trial, the repairs left, and the vertices
+    /// whose repair did not help.
+    trial: Option<Trial>,
+    budget_5: Option<usize>,
+    hopeless: Vec<VertexId>,
+    last_report: Instant,
     final_borders: Option<Borders>,
 }
 
@@ -418,6 +413,11 @@ impl<'a> Tiler<'a> {
             cache: BorderCache::new(conn),
             pending: Vec::new(),
             pending_mark: vec![false; conn.vertex_count()],
+            checked: None,
+            trial: None,
+            budget_5: None,
+            hopeless: Vec::new(),
+            last_report: Instant::now(),
             final_borders: None,
         }
     }
@@ -569,11 +569,8 @@ impl<'a> Tiler<'a> {
         seeds
     }
 
-    fn run(
-        &mut self,
-        stats: &mut RunStats,
-        progress: &mut dyn FnMut(f32, &str),
-    ) -> Result<(), Error> {
+    /// The initial seeds and the farthest-point seeds for `target_tiles`.
+    fn seed_initially(&mut self, stats: &mut RunStats) {
         let mut initial = self.initial_seeds();
         stats.seeds_initial = initial.len() as u32;
         let target = self.options.target_tiles as usize;
@@ -583,87 +580,6 @@ impl<'a> Tiler<'a> {
             initial.extend(extra);
         }
         self.add_seeds(&initial);
-        let mut budget_5: Option<usize> = None;
-        let mut trial: Option<Trial> = None;
-        let mut hopeless: Vec<VertexId> = Vec::new();
-        let mut last_report = Instant::now();
-        loop {
-            if last_report.elapsed().as_millis() > 100 {
-                last_report = Instant::now();
-                let r = stats.restarts as f32;
-                progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles");
-            }
-            if let Some((v, why)) = self.first_violation() {
-                match why {
-                    Violation::Ring => stats.seeds_disk += 1,
-                    Violation::Boundary => stats.seeds_boundary_seed += 1,
-                }
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            let b = self.borders();
-            let view = self.view(&b);
-            let found = checks::worst_violation(
-                &view.as_view(),
-                &VertexSeeder {
-                    tiler: self,
-                    borders: &b,
-                },
-            )?;
-            if let Some((v, why)) = found {
-                match why {
-                    Repair::Cuts => stats.seeds_cuts += 1,
-                    Repair::Simplicial => stats.seeds_simplicial += 1,
-                }
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            // A valid tiling. Condition (5): try the worst failure a new seed
-            // might help; keep the try only if, once the tiling is valid again,
-            // fewer failures are left; otherwise go back and never try that
-            // vertex again. So (5) never costs tiles for nothing.
-            let ratio = self.options.cut_ratio;
-            let mut violations = if ratio > 0.0 {
-                self.cut_ratio_violations(&b, &view, ratio)
-            } else {
-                Vec::new()
-            };
-            let mut b = b;
-            if let Some(t) = trial.take() {
-                if violations.len() >= t.violations_before {
-                    self.undo();
-                    *stats = t.stats;
-                    hopeless.push(t.vertex);
-                    b = self.borders();
-                    violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
-                } else {
-                    self.commit();
-                }
-            }
-            let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
-            let next = violations
-                .iter()
-                .map(|&(_, v)| v)
-                .find(|v| v.is_valid() && !hopeless.contains(v));
-            if let (Some(v), true) = (next, *budget > 0) {
-                *budget -= 1;
-                self.checkpoint();
-                trial = Some(Trial {
-                    stats: stats.clone(),
-                    violations_before: violations.len(),
-                    vertex: v,
-                });
-                stats.seeds_cut_ratio += 1;
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            stats.cut_ratio_violations = violations.len() as u32;
-            self.final_borders = Some(b);
-            return Ok(());
-        }
     }
 
     fn borders(&mut self) -> Borders {
@@ -866,37 +782,127 @@ impl<'a> Tiler<'a> {
                 }
             }
         }
-        self.seed_in_tiles(&cut.tiles)
+        Seeder::seed_in_tiles(self, &cut.tiles)
+    }
+}
+
+/// The vertex-based method in the restart loop. Condition (5): the worst
+/// failure a new seed might help is tried; the try is kept only if, once the
+/// tiling is valid again, fewer failures are left; otherwise it is undone and
+/// that vertex never tried again. So (5) never costs tiles for nothing.
+impl Restarts for Tiler<'_> {
+    type Seed = VertexId;
+    const STAGE: &'static str = "growing tiles";
+
+    fn progress_due(&mut self) -> bool {
+        let due = self.last_report.elapsed().as_millis() > 100;
+        if due {
+            self.last_report = Instant::now();
+        }
+        due
     }
 
-    /// The non-seed vertex of `tiles` farthest from its seed; failing that,
-    /// of their components.
-    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
-        let labels = self.growth.labels();
-        let n = self.conn.vertex_count();
-        let best = |pred: &dyn Fn(usize) -> bool| {
-            (0..n)
-                .filter(|&v| pred(v) && !self.growth.is_seed(VertexId::from(v)))
-                .max_by(|&a, &b| {
-                    self.growth
-                        .dist(VertexId::from(a))
-                        .total_cmp(&self.growth.dist(VertexId::from(b)))
-                        .then(b.cmp(&a))
-                })
-                .map(VertexId::from)
-        };
-        if let Some(v) = best(&|v| tiles.contains(&labels[v])) {
-            return Ok(v);
+    fn violation(&mut self) -> Result<Option<(VertexId, Reason)>, Error> {
+        if let Some((v, why)) = self.first_violation() {
+            return Ok(Some((v, why.into())));
         }
-        let comps: Vec<_> = tiles
+        let b = self.borders();
+        let view = self.view(&b);
+        self.checked = Some((b, view));
+        let (_, view) = self.checked.as_ref().expect("just set");
+        let found = checks::worst_violation(&view.as_view(), self)?;
+        Ok(found.map(|(v, why)| (v, why.into())))
+    }
+
+    fn cut_ratio_repair(&mut self, stats: &mut RunStats) -> CutRatioStep<VertexId> {
+        let (mut b, view) = self
+            .checked
+            .take()
+            .expect("violation() checked the borders of a valid tiling");
+        let ratio = self.options.cut_ratio;
+        let mut violations = if ratio > 0.0 {
+            self.cut_ratio_violations(&b, &view, ratio)
+        } else {
+            Vec::new()
+        };
+        if let Some(t) = self.trial.take() {
+            if violations.len() >= t.violations_before {
+                self.undo();
+                *stats = t.stats;
+                self.hopeless.push(t.vertex);
+                b = self.borders();
+                violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
+            } else {
+                self.commit();
+            }
+        }
+        let seeds = self.growth.seeds().len();
+        let budget = self.budget_5.get_or_insert(seeds + 4);
+        let next = violations
             .iter()
-            .map(|t| self.conn.vertex_component(self.growth.seeds()[t.idx()]))
-            .collect();
-        best(&|v| comps.contains(&self.conn.vertex_component(VertexId::from(v)))).ok_or_else(|| {
-            Error::Internal(format!(
-                "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
-            ))
-        })
+            .map(|&(_, v)| v)
+            .find(|v| v.is_valid() && !self.hopeless.contains(v));
+        if let (Some(v), true) = (next, *budget > 0) {
+            *budget -= 1;
+            self.checkpoint();
+            self.trial = Some(Trial {
+                stats: stats.clone(),
+                violations_before: violations.len(),
+                vertex: v,
+            });
+            return CutRatioStep::Repair(v);
+        }
+        self.final_borders = Some(b);
+        CutRatioStep::Done {
+            failures: violations.len(),
+        }
+    }
+
+    fn add_seed(&mut self, v: VertexId) {
+        self.add_seeds(&[v]);
+    }
+}
+
+/// Seeds for the vertex-based method's checks: vertices.
+impl Seeder for Tiler<'_> {
+    type Seed = VertexId;
+    fn seed_on_cut(&self, c: usize) -> Result<VertexId, Error> {
+        let (b, _) = self
+            .checked
+            .as_ref()
+            .expect("seeds are asked for checked borders");
+        self.seed_on_cut(b, c)
+    }
+    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
+        restart::seed_in_tiles(self, tiles)
+            .map(VertexId::from)
+            .ok_or_else(|| {
+                Error::Internal(format!(
+                    "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
+                ))
+            })
+    }
+}
+
+/// The vertex-based method seeds vertices.
+impl restart::Elements for Tiler<'_> {
+    fn count(&self) -> usize {
+        self.conn.vertex_count()
+    }
+    fn is_seed(&self, v: usize) -> bool {
+        self.growth.is_seed(VertexId::from(v))
+    }
+    fn dist(&self, v: usize) -> f64 {
+        self.growth.dist(VertexId::from(v))
+    }
+    fn tile(&self, v: usize) -> TileId {
+        self.growth.labels()[v]
+    }
+    fn component(&self, v: usize) -> ComponentId {
+        self.conn.vertex_component(VertexId::from(v))
+    }
+    fn seed_component(&self, t: TileId) -> ComponentId {
+        self.conn.vertex_component(self.growth.seeds()[t.idx()])
     }
 }
 
