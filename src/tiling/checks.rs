@@ -19,6 +19,16 @@ pub struct CutView {
     pub length: f64,
 }
 
+/// A triple point as the checks see it: where three tiles meet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TriplePoint {
+    /// Its three tiles.
+    pub tiles: [TileId; 3],
+    /// The cut opposite each tile (between the other two); `usize::MAX`
+    /// where none ends here.
+    pub cuts: [usize; 3],
+}
+
 /// A run of the mesh boundary inside one tile.
 #[derive(Clone, Copy, Debug)]
 pub struct ArcView<S> {
@@ -38,7 +48,7 @@ pub struct BorderView<'a, S> {
     /// Every cut.
     pub cuts: &'a [CutView],
     /// Every triple point: its three tiles, and the cut opposite each.
-    pub triples: &'a [([TileId; 3], [usize; 3])],
+    pub triples: &'a [TriplePoint],
     /// Per tile, its boundary arcs.
     pub arcs: &'a [Vec<ArcView<S>>],
     /// Per tile, the length of its share of the mesh boundary.
@@ -58,21 +68,49 @@ pub trait Seeder {
 }
 
 /// The worst violation of (4) or of the base mesh being a simplicial surface,
-/// and where to seed for it; `None` when the tiling passes.
+/// and where to seed for it; `None` when the tiling passes. The checks run in
+/// this order; the first that fails decides.
 pub fn worst_violation<S: Seeder>(
     b: &BorderView<S::Seed>,
     seeder: &S,
 ) -> Result<Option<(S::Seed, Repair)>, Error> {
-    let cuts = b.cuts;
-    let longest = |it: &mut dyn Iterator<Item = usize>| -> Option<usize> {
-        it.max_by(|&x, &y| cuts[x].length.total_cmp(&cuts[y].length).then(y.cmp(&x)))
-    };
     let on_cut = |c: usize, why: Repair| seeder.seed_on_cut(c).map(|s| Some((s, why)));
-    // (4) A cut that closes into a loop.
-    if let Some(c) = longest(&mut (0..cuts.len()).filter(|&c| cuts[c].ends_on_boundary.is_none())) {
+    if let Some(c) = closed_cut(b) {
         return on_cut(c, Repair::Cuts);
     }
-    // (4) Two tiles sharing more than one cut: split the longest of them.
+    if let Some(c) = cut_of_a_pair_sharing_several(b) {
+        return on_cut(c, Repair::Cuts);
+    }
+    if let Some(s) = arc_to_split_off(b) {
+        return Ok(Some((s, Repair::Cuts)));
+    }
+    if let Some(c) = cut_from_boundary_to_boundary(b) {
+        return on_cut(c, Repair::Simplicial);
+    }
+    let keyed = triple_points_by_tiles(b);
+    if let Some(c) = cut_of_a_doubled_base_triangle(b, &keyed) {
+        return on_cut(c, Repair::Simplicial);
+    }
+    base_mesh_violation(b, &keyed, seeder)
+}
+
+/// The longest of the cuts `it`; ties go to the smaller index.
+fn longest(cuts: &[CutView], it: impl Iterator<Item = usize>) -> Option<usize> {
+    it.max_by(|&x, &y| cuts[x].length.total_cmp(&cuts[y].length).then(y.cmp(&x)))
+}
+
+/// (4) The longest cut that closes into a loop.
+fn closed_cut<S>(b: &BorderView<S>) -> Option<usize> {
+    let cuts = b.cuts;
+    longest(
+        cuts,
+        (0..cuts.len()).filter(|&c| cuts[c].ends_on_boundary.is_none()),
+    )
+}
+
+/// (4) Two tiles sharing more than one cut: the longest of all such cuts.
+fn cut_of_a_pair_sharing_several<S>(b: &BorderView<S>) -> Option<usize> {
+    let cuts = b.cuts;
     let mut by_pair: Vec<usize> = (0..cuts.len()).collect();
     by_pair.sort_unstable_by_key(|&c| (cuts[c].tiles, c));
     let mut offending = Vec::new();
@@ -81,12 +119,13 @@ pub fn worst_violation<S: Seeder>(
             offending.extend_from_slice(w);
         }
     }
-    if let Some(c) = longest(&mut offending.into_iter()) {
-        return on_cut(c, Repair::Cuts);
-    }
-    // (4) A tile meeting the boundary along several arcs, or a whole loop:
-    // the longest arc without the tile's seed.
-    let mut worst: Option<(usize, S::Seed)> = None;
+    longest(cuts, offending.into_iter())
+}
+
+/// (4) A tile meeting the boundary along several arcs, or a whole loop: the
+/// seed candidate of the longest arc without the tile's seed.
+fn arc_to_split_off<S: Copy>(b: &BorderView<S>) -> Option<S> {
+    let mut worst: Option<(usize, S)> = None;
     for arcs in b.arcs {
         if arcs.len() < 2 && !arcs.iter().any(|a| a.whole) {
             continue;
@@ -99,38 +138,66 @@ pub fn worst_violation<S: Seeder>(
             }
         }
     }
-    if let Some((_, s)) = worst {
-        return Ok(Some((s, Repair::Cuts)));
-    }
-    // A cut from boundary to boundary: an edge of the base mesh in no triangle.
-    let b2b = (0..cuts.len()).filter(|&c| cuts[c].ends_on_boundary == Some([true, true]));
-    if let Some(c) = longest(&mut b2b.into_iter()) {
-        return on_cut(c, Repair::Simplicial);
-    }
-    // Two triple points on the same three tiles: a doubled base triangle.
+    worst.map(|(_, s)| s)
+}
+
+/// The longest cut from boundary to boundary: an edge of the base mesh in
+/// no triangle.
+fn cut_from_boundary_to_boundary<S>(b: &BorderView<S>) -> Option<usize> {
+    let cuts = b.cuts;
+    longest(
+        cuts,
+        (0..cuts.len()).filter(|&c| cuts[c].ends_on_boundary == Some([true, true])),
+    )
+}
+
+/// Every triple point's tiles, sorted, with its index; in that order.
+fn triple_points_by_tiles<S>(b: &BorderView<S>) -> Vec<([TileId; 3], usize)> {
     let mut keyed: Vec<([TileId; 3], usize)> = b
         .triples
         .iter()
         .enumerate()
-        .map(|(i, (t, _))| {
-            let mut k = *t;
+        .map(|(i, t)| {
+            let mut k = t.tiles;
             k.sort_unstable();
             (k, i)
         })
         .collect();
     keyed.sort_unstable();
+    keyed
+}
+
+/// Two triple points on the same three tiles (a doubled base triangle): the
+/// longest of their cuts.
+fn cut_of_a_doubled_base_triangle<S>(
+    b: &BorderView<S>,
+    keyed: &[([TileId; 3], usize)],
+) -> Option<usize> {
     let mut dup_cuts = Vec::new();
     for w in keyed.chunk_by(|x, y| x.0 == y.0) {
         if w.len() > 1 {
             for &(_, i) in w {
-                dup_cuts.extend(b.triples[i].1.iter().copied().filter(|&c| c != usize::MAX));
+                dup_cuts.extend(
+                    b.triples[i]
+                        .cuts
+                        .iter()
+                        .copied()
+                        .filter(|&c| c != usize::MAX),
+                );
             }
         }
     }
-    if let Some(c) = longest(&mut dup_cuts.into_iter()) {
-        return on_cut(c, Repair::Simplicial);
-    }
-    // The base mesh itself: every tile in a triangle, every link one cycle or path.
+    longest(b.cuts, dup_cuts.into_iter())
+}
+
+/// The base mesh itself: every tile in a triangle, every link one cycle or
+/// path; else a seed on the longest cut of an offending tile, or in it.
+fn base_mesh_violation<S: Seeder>(
+    b: &BorderView<S::Seed>,
+    keyed: &[([TileId; 3], usize)],
+    seeder: &S,
+) -> Result<Option<(S::Seed, Repair)>, Error> {
+    let cuts = b.cuts;
     let tris: Vec<[u32; 3]> = keyed
         .iter()
         .map(|(k, _)| [k[0].0, k[1].0, k[2].0])
@@ -155,8 +222,8 @@ pub fn worst_violation<S: Seeder>(
         Err(e) => return Err(Error::Internal(format!("base mesh check: {e}"))),
     };
     let of_bad = (0..cuts.len()).filter(|&c| cuts[c].tiles.iter().any(|t| bad_tiles.contains(t)));
-    match longest(&mut of_bad.into_iter()) {
-        Some(c) => on_cut(c, Repair::Simplicial),
+    match longest(cuts, of_bad) {
+        Some(c) => seeder.seed_on_cut(c).map(|s| Some((s, Repair::Simplicial))),
         None => seeder
             .seed_in_tiles(&bad_tiles)
             .map(|s| Some((s, Repair::Simplicial))),
@@ -174,7 +241,7 @@ pub fn cut_ratio_failures<S>(b: &BorderView<S>, ratio: f64) -> Vec<(f64, usize, 
         perimeter[c.tiles[1].idx()] += c.length;
     }
     let mut out = Vec::new();
-    for (i, (tiles, cuts)) in b.triples.iter().enumerate() {
+    for (i, TriplePoint { tiles, cuts }) in b.triples.iter().enumerate() {
         for k in 0..3 {
             let (c1, c2) = (cuts[(k + 1) % 3], cuts[(k + 2) % 3]);
             if c1 == usize::MAX || c2 == usize::MAX {

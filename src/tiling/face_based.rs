@@ -15,7 +15,7 @@
 //! faces are all seeds already, no new seed can help. Then it stops with
 //! [`Error::MethodFailed`](super::Error::MethodFailed) instead of looping.
 
-use super::checks::{self, ArcView, BorderView, CutView, Seeder};
+use super::checks::{self, ArcView, BorderView, CutView, Seeder, TriplePoint};
 use super::growth::relax;
 use super::restart::{self, CutRatioStep, Reason, Restarts};
 use super::{Error, Options, RunStats};
@@ -59,6 +59,21 @@ struct FaceTiler<'a> {
     tried: u32,
 }
 
+/// A triple point of a face tiling: an interior vertex with three tiles.
+struct FaceTriple {
+    vertex: VertexId,
+    point: TriplePoint,
+}
+
+/// A cut of a face tiling, as walked.
+struct FaceCut {
+    /// Its edges in order.
+    edges: Vec<EdgeId>,
+    view: CutView,
+    /// The vertices it runs between; `None` when it closes into a loop.
+    ends: Option<[VertexId; 2]>,
+}
+
 /// Why a face cannot join its nearest tile.
 enum Stop {
     Disk(FaceId),
@@ -70,10 +85,10 @@ struct FaceBorders {
     /// Per cut: its edges in order.
     cut_edges: Vec<Vec<EdgeId>>,
     view_cuts: Vec<CutView>,
-    /// Per triple point: the vertex, its tiles in ring order, the cuts opposite.
-    triples: Vec<(VertexId, [TileId; 3], [usize; 3])>,
-    /// The triple points as the checks see them.
-    view_triples: Vec<([TileId; 3], [usize; 3])>,
+    /// Per triple point: its tiles in ring order and the cuts opposite.
+    triples: Vec<TriplePoint>,
+    /// Per triple point: the vertex where its three tiles meet.
+    triple_vertices: Vec<VertexId>,
     arcs: Vec<Vec<ArcView<FaceId>>>,
     boundary_length: Vec<f64>,
 }
@@ -198,99 +213,134 @@ impl<'a> FaceTiler<'a> {
         b.is_valid() && self.tile[a.idx()] != self.tile[b.idx()]
     }
 
+    /// The borders: cut ends and triple points, the cuts, the cuts at each
+    /// triple point, the boundary arcs.
     fn borders(&self) -> FaceBorders {
+        let (is_end, mut triples) = self.ends_and_triple_points();
+        let cuts = self.cuts(&is_end);
+        self.cuts_at_triple_points(&mut triples, &cuts);
+        let (arcs, boundary_length) = self.boundary_arcs();
+        FaceBorders {
+            view_cuts: cuts.iter().map(|c| c.view).collect(),
+            cut_edges: cuts.into_iter().map(|c| c.edges).collect(),
+            triple_vertices: triples.iter().map(|t| t.vertex).collect(),
+            triples: triples.into_iter().map(|t| t.point).collect(),
+            arcs,
+            boundary_length,
+        }
+    }
+
+    /// Which vertices end cuts (three tiles meet there, or two on the
+    /// boundary), and the triple points: interior vertices with three tiles,
+    /// their cuts not yet known.
+    fn ends_and_triple_points(&self) -> (Vec<bool>, Vec<FaceTriple>) {
         let conn = self.conn;
-        let nv = conn.vertex_count();
-        let ntiles = self.seeds.len();
         let mut tiles = Vec::new();
-        // Ends of cuts: vertices where three tiles meet, or two on the boundary.
-        let mut is_end = vec![false; nv];
+        let mut is_end = vec![false; conn.vertex_count()];
         let mut triples = Vec::new();
-        for v in 0..nv {
+        for (v, end) in is_end.iter_mut().enumerate() {
             let vid = VertexId::from(v);
             self.tiles_at(vid, &mut tiles);
             let boundary = conn.is_boundary_vertex(vid);
-            is_end[v] = tiles.len() >= 3 || (boundary && tiles.len() >= 2);
+            *end = tiles.len() >= 3 || (boundary && tiles.len() >= 2);
             if tiles.len() == 3 && !boundary {
                 // Orient like the faces: the ring order is counter-clockwise
                 // when the first face runs v -> ring[0] -> ring[1].
                 let f0 = conn.ring_faces(vid)[0];
-                let t = conn.face(f0);
-                let k = t.iter().position(|&x| x == vid).unwrap_or(0);
-                let ccw = t[(k + 1) % 3] == conn.ring(vid)[0];
+                let k = conn
+                    .corner_slot(f0, vid)
+                    .expect("a vertex is a corner of its ring's faces");
+                let ccw = conn.face(f0)[(k + 1) % 3] == conn.ring(vid)[0];
                 let order = if ccw {
                     [tiles[0], tiles[1], tiles[2]]
                 } else {
                     [tiles[0], tiles[2], tiles[1]]
                 };
-                triples.push((vid, order, [usize::MAX; 3]));
+                triples.push(FaceTriple {
+                    vertex: vid,
+                    point: TriplePoint {
+                        tiles: order,
+                        cuts: [usize::MAX; 3],
+                    },
+                });
             }
         }
-        let mut visited = vec![false; conn.edge_count()];
-        let mut cut_edges: Vec<Vec<EdgeId>> = Vec::new();
-        let mut view_cuts = Vec::new();
-        let mut ends_of: Vec<Option<[VertexId; 2]>> = Vec::new();
-        let elen = |e: EdgeId| {
+        (is_end, triples)
+    }
+
+    fn edge_length(&self, e: EdgeId) -> f64 {
+        let [a, b] = self.conn.edge(e);
+        (self.pos[a.idx()] - self.pos[b.idx()]).length()
+    }
+
+    /// The two tiles on either side of border edge `e`, smaller first.
+    fn tile_pair(&self, e: EdgeId) -> [TileId; 2] {
+        let [a, b] = self.conn.edge_faces(e);
+        let (x, y) = (self.tile[a.idx()], self.tile[b.idx()]);
+        [x.min(y), x.max(y)]
+    }
+
+    /// Walks the cut through border edge `e0` from vertex `start`, marking
+    /// its edges visited: its edges in order and the cut end reached (`None`
+    /// at a visited edge or a dead end: a closed cut). The ends on the
+    /// boundary are left for the caller.
+    fn walk(&self, is_end: &[bool], start: VertexId, e0: EdgeId, visited: &mut [bool]) -> FaceCut {
+        let conn = self.conn;
+        let p = self.tile_pair(e0);
+        let mut edges = vec![e0];
+        visited[e0.idx()] = true;
+        let mut v = start;
+        let mut e = e0;
+        let end = loop {
             let [a, b] = conn.edge(e);
-            (self.pos[a.idx()] - self.pos[b.idx()]).length()
-        };
-        let pair = |e: EdgeId| {
-            let [a, b] = conn.edge_faces(e);
-            let (x, y) = (self.tile[a.idx()], self.tile[b.idx()]);
-            [x.min(y), x.max(y)]
-        };
-        // The border edge at `v` after `e` on the same cut (v not an end).
-        let next_at = |v: VertexId, e: EdgeId, p: [TileId; 2]| {
-            conn.ring_edges(v)
+            v = if a == v { b } else { a };
+            if is_end[v.idx()] {
+                break Some(v);
+            }
+            // The border edge at `v` after `e` on the same cut.
+            let next = conn
+                .ring_edges(v)
                 .iter()
                 .copied()
-                .find(|&x| x != e && self.edge_is_border(x) && pair(x) == p)
-        };
-        let walk = |start: VertexId,
-                    e0: EdgeId,
-                    visited: &mut [bool]|
-         -> (Vec<EdgeId>, Option<VertexId>) {
-            let p = pair(e0);
-            let mut edges = vec![e0];
-            visited[e0.idx()] = true;
-            let mut v = start;
-            let mut e = e0;
-            loop {
-                let [a, b] = conn.edge(e);
-                v = if a == v { b } else { a };
-                if is_end[v.idx()] {
-                    return (edges, Some(v));
+                .find(|&x| x != e && self.edge_is_border(x) && self.tile_pair(x) == p);
+            match next {
+                Some(x) if !visited[x.idx()] => {
+                    visited[x.idx()] = true;
+                    edges.push(x);
+                    e = x;
                 }
-                match next_at(v, e, p) {
-                    Some(x) if !visited[x.idx()] => {
-                        visited[x.idx()] = true;
-                        edges.push(x);
-                        e = x;
-                    }
-                    _ => return (edges, None),
-                }
+                _ => break None,
             }
         };
-        for v in 0..nv {
+        FaceCut {
+            view: CutView {
+                tiles: p,
+                ends_on_boundary: None,
+                length: edges.iter().map(|&x| self.edge_length(x)).sum(),
+            },
+            edges,
+            ends: end.map(|end| [start, end]),
+        }
+    }
+
+    /// Every cut: first those from each cut end (in vertex order), then the
+    /// closed ones.
+    fn cuts(&self, is_end: &[bool]) -> Vec<FaceCut> {
+        let conn = self.conn;
+        let mut visited = vec![false; conn.edge_count()];
+        let mut cuts = Vec::new();
+        for (v, _) in is_end.iter().enumerate().filter(|&(_, &end)| end) {
             let vid = VertexId::from(v);
-            if !is_end[v] {
-                continue;
-            }
             for &e in conn.ring_edges(vid) {
                 if visited[e.idx()] || !self.edge_is_border(e) {
                     continue;
                 }
-                let (edges, end) = walk(vid, e, &mut visited);
-                let end = end.unwrap_or(vid);
-                let length = edges.iter().map(|&x| elen(x)).sum();
+                let mut cut = self.walk(is_end, vid, e, &mut visited);
+                // A walk from an end that comes back closes at its start.
+                let [_, end] = *cut.ends.get_or_insert([vid, vid]);
                 let b = |x: VertexId| conn.is_boundary_vertex(x);
-                view_cuts.push(CutView {
-                    tiles: pair(e),
-                    ends_on_boundary: Some([b(vid), b(end)]),
-                    length,
-                });
-                ends_of.push(Some([vid, end]));
-                cut_edges.push(edges);
+                cut.view.ends_on_boundary = Some([b(vid), b(end)]);
+                cuts.push(cut);
             }
         }
         for e in 0..conn.edge_count() {
@@ -299,27 +349,35 @@ impl<'a> FaceTiler<'a> {
                 continue;
             }
             let [a, _] = conn.edge(e);
-            let (edges, _) = walk(a, e, &mut visited);
-            let length = edges.iter().map(|&x| elen(x)).sum();
-            view_cuts.push(CutView {
-                tiles: pair(e),
-                ends_on_boundary: None,
-                length,
-            });
-            ends_of.push(None);
-            cut_edges.push(edges);
+            let mut cut = self.walk(is_end, a, e, &mut visited);
+            cut.ends = None;
+            cuts.push(cut);
         }
-        // The cuts ending at each triple point, opposite each of its tiles.
-        for (v, tiles3, cuts) in triples.iter_mut() {
-            for (c, ends) in ends_of.iter().enumerate() {
-                if ends.is_some_and(|[x, y]| x == *v || y == *v) {
-                    if let Some(k) = tiles3.iter().position(|t| !view_cuts[c].tiles.contains(t)) {
-                        cuts[k] = c;
+        cuts
+    }
+
+    /// The cuts ending at each triple point, opposite each of its tiles.
+    fn cuts_at_triple_points(&self, triples: &mut [FaceTriple], cuts: &[FaceCut]) {
+        for t in triples.iter_mut() {
+            for (c, cut) in cuts.iter().enumerate() {
+                if cut
+                    .ends
+                    .is_some_and(|[x, y]| x == t.vertex || y == t.vertex)
+                {
+                    let tiles = &t.point.tiles;
+                    if let Some(k) = tiles.iter().position(|x| !cut.view.tiles.contains(x)) {
+                        t.point.cuts[k] = c;
                     }
                 }
             }
         }
-        // Boundary arcs: runs of boundary edges in one tile along each loop.
+    }
+
+    /// Per tile: its boundary arcs (runs of boundary edges in one tile along
+    /// each loop) and the length of its share of the boundary.
+    fn boundary_arcs(&self) -> (Vec<Vec<ArcView<FaceId>>>, Vec<f64>) {
+        let conn = self.conn;
+        let ntiles = self.seeds.len();
         let mut arcs: Vec<Vec<ArcView<FaceId>>> = vec![Vec::new(); ntiles];
         let mut boundary_length = vec![0.0; ntiles];
         for lp in conn.boundary_loops() {
@@ -331,10 +389,9 @@ impl<'a> FaceTiler<'a> {
             let tile_of = |k: usize| self.tile[face_of(k).1.idx()];
             for k in 0..n {
                 let (e, f) = face_of(k);
-                boundary_length[self.tile[f.idx()].idx()] += elen(e);
+                boundary_length[self.tile[f.idx()].idx()] += self.edge_length(e);
             }
-            let runs = checks::cyclic_runs(n, tile_of);
-            for (start, len) in runs {
+            for (start, len) in checks::cyclic_runs(n, tile_of) {
                 let t = tile_of(start);
                 let seed = self.seeds[t.idx()];
                 let faces: Vec<FaceId> = (0..len).map(|k| face_of((start + k) % n).1).collect();
@@ -353,14 +410,7 @@ impl<'a> FaceTiler<'a> {
                 });
             }
         }
-        FaceBorders {
-            cut_edges,
-            view_cuts,
-            view_triples: triples.iter().map(|x| (x.1, x.2)).collect(),
-            triples,
-            arcs,
-            boundary_length,
-        }
+        (arcs, boundary_length)
     }
 }
 
@@ -444,7 +494,12 @@ pub fn tile_faces(
         face_tile: t.tile,
         seeds: t.seeds,
         boundary_length: b.boundary_length,
-        base_triangles: b.triples.iter().map(|(v, tiles, _)| (*tiles, *v)).collect(),
+        base_triangles: b
+            .triples
+            .iter()
+            .zip(&b.triple_vertices)
+            .map(|(t, &v)| (t.tiles, v))
+            .collect(),
         cuts: b.view_cuts,
     })
 }
@@ -550,7 +605,7 @@ impl<'a> FaceTiler<'a> {
     fn view<'b>(&self, b: &'b FaceBorders) -> BorderView<'b, FaceId> {
         BorderView {
             cuts: &b.view_cuts,
-            triples: &b.view_triples,
+            triples: &b.triples,
             arcs: &b.arcs,
             boundary_length: &b.boundary_length,
             tiles: self.seeds.len(),
@@ -598,7 +653,8 @@ impl Restarts for FaceTiler<'_> {
         };
         let repair =
             failures.iter().find_map(|&(_, i, k)| {
-                let (v, tiles, _) = b.triples[i];
+                let tiles = b.triples[i].tiles;
+                let v = b.triple_vertices[i];
                 self.conn.ring_faces(v).iter().copied().find(|f| {
                     f.is_valid() && self.tile[f.idx()] == tiles[k] && !self.is_seed[f.idx()]
                 })

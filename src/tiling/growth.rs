@@ -442,19 +442,28 @@ impl<'a> Growth<'a> {
     /// Adds `new_seeds` (each becomes a tile, ids in order) and brings the
     /// settled labelling and the violation set up to date.
     pub fn add_seeds(&mut self, new_seeds: &[VertexId]) {
-        let conn = self.conn;
-        let offs = conn.ring_offsets();
-        let ring = conn.ring_vertices_flat();
-
-        // 1. Distances: Dijkstra from the new seeds over the settled vertices
-        // they improve; improved vertices beyond the frontier wait there.
         self.marks.new_pass();
         self.touched.clear();
+        self.place_seeds(new_seeds);
+        let mut ties = std::mem::take(&mut self.ties);
+        ties.clear();
+        self.relax_from_new_seeds(&mut ties);
+        let changed = self.touched.len();
+        self.relabel_changed(changed);
+        let tie_relabels = self.relabelled.len();
+        self.pass_ties_down(&ties);
+        self.ties = ties;
+        self.recheck_violations(changed, tie_relabels);
+    }
+
+    /// Makes `new_seeds` seeds of new tiles, at distance 0, queued for
+    /// [`Self::relax_from_new_seeds`].
+    fn place_seeds(&mut self, new_seeds: &[VertexId]) {
         for &s in new_seeds {
             debug_assert!(!self.is_seed[s.idx()]);
             let t = TileId::from(self.seeds.len());
             self.seeds.push(s);
-            self.tile_on_boundary.push(conn.is_boundary_vertex(s));
+            self.tile_on_boundary.push(self.conn.is_boundary_vertex(s));
             self.is_seed[s.idx()] = true;
             self.set_dist(s.idx(), 0.0);
             self.set_parent(s.idx(), VertexId::INVALID);
@@ -463,13 +472,20 @@ impl<'a> Growth<'a> {
             self.labelled_early.push(s);
             self.heap.push(Reverse(key(0.0, s.0)));
         }
-        // The parent is tracked while relaxing: a vertex whose distance drops
-        // takes the first popped neighbour giving it (as a full Dijkstra would;
-        // an unchanged neighbour cannot tie, since the old distance was larger).
-        // A settled vertex whose distance stays but whose parent may now be
-        // another (a tie) or has a new tile goes to `ties`.
-        let mut ties = std::mem::take(&mut self.ties);
-        ties.clear();
+    }
+
+    /// Distances: Dijkstra from the new seeds over the settled vertices they
+    /// improve (listed in `touched`, in pop order); improved vertices beyond
+    /// the frontier wait there.
+    ///
+    /// The parent is tracked while relaxing: a vertex whose distance drops
+    /// takes the first popped neighbour giving it (as a full Dijkstra would;
+    /// an unchanged neighbour cannot tie, since the old distance was larger).
+    /// A settled vertex whose distance stays but whose parent may now be
+    /// another (a tie) or has a new tile goes to `ties`.
+    fn relax_from_new_seeds(&mut self, ties: &mut Vec<u32>) {
+        let offs = self.conn.ring_offsets();
+        let ring = self.conn.ring_vertices_flat();
         while let Some(Reverse((db, u))) = self.heap.pop() {
             let d = f64::from_bits(db);
             let ui = u as usize;
@@ -507,9 +523,11 @@ impl<'a> Growth<'a> {
                 }
             }
         }
-        let changed = self.touched.len();
+    }
 
-        // 2. Tiles of the changed vertices, in pop order: parents come first.
+    /// Tiles of the first `changed` touched vertices, in pop order: parents
+    /// come first.
+    fn relabel_changed(&mut self, changed: usize) {
         for i in 0..changed {
             let v = self.touched[i] as usize;
             let newly = !self.settled[v];
@@ -524,10 +542,14 @@ impl<'a> Growth<'a> {
                 self.relabelled.push(VertexId(v as u32));
             }
         }
-        // 3. Ties: the new tile passes down to settled children, in pop order.
-        let tie_relabels = self.relabelled.len();
+    }
+
+    /// Ties: the new tile passes down to settled children, in pop order.
+    fn pass_ties_down(&mut self, ties: &[u32]) {
+        let offs = self.conn.ring_offsets();
+        let ring = self.conn.ring_vertices_flat();
         self.marks.new_pass();
-        for &x in &ties {
+        for &x in ties {
             if self.marks.mark(x as usize) {
                 self.heap.push(Reverse(key(self.dist[x as usize], x)));
             }
@@ -546,31 +568,33 @@ impl<'a> Growth<'a> {
                 }
             }
         }
-        self.ties = ties;
+    }
 
-        // 4. Violations wherever a vertex's or a neighbour's key or tile moved.
+    /// Violations wherever a vertex's or a neighbour's key or tile moved: the
+    /// first `changed` touched vertices, those relabelled from
+    /// `tie_relabels` on, and their neighbours.
+    fn recheck_violations(&mut self, changed: usize, tie_relabels: usize) {
+        let offs = self.conn.ring_offsets();
+        let ring = self.conn.ring_vertices_flat();
         self.marks.new_pass();
         let mut recheck = std::mem::take(&mut self.recheck);
         recheck.clear();
-        let mark = |v: u32, marks: &mut Marks, recheck: &mut Vec<u32>| {
-            if marks.mark(v as usize) {
-                recheck.push(v);
+        let mut mark_around = |u: u32, marks: &mut Marks| {
+            for v in std::iter::once(u).chain(
+                (offs[u as usize] as usize..offs[u as usize + 1] as usize).map(|k| ring[k].0),
+            ) {
+                if marks.mark(v as usize) {
+                    recheck.push(v);
+                }
             }
         };
         for i in 0..changed {
-            let u = self.touched[i];
-            mark(u, &mut self.marks, &mut recheck);
-            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
-                mark(ring[k].0, &mut self.marks, &mut recheck);
-            }
+            mark_around(self.touched[i], &mut self.marks);
         }
-        // (Vertices relabelled in step 2 are changed ones, marked above.)
+        // (Vertices relabelled by `relabel_changed` are changed ones, marked
+        // above.)
         for i in tie_relabels..self.relabelled.len() {
-            let u = self.relabelled[i].0;
-            mark(u, &mut self.marks, &mut recheck);
-            for k in offs[u as usize] as usize..offs[u as usize + 1] as usize {
-                mark(ring[k].0, &mut self.marks, &mut recheck);
-            }
+            mark_around(self.relabelled[i].0, &mut self.marks);
         }
         for &v in &recheck {
             self.update_violation(v as usize);

@@ -57,7 +57,7 @@ use crate::ids::{ComponentId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
 use borders::{BorderCache, Borders};
-use checks::{ArcView, BorderView, CutView, Seeder};
+use checks::{ArcView, BorderView, CutView, Seeder, TriplePoint};
 use glam::DVec3;
 use growth::{Growth, Violation};
 use restart::{CutRatioStep, Reason, Restarts};
@@ -147,7 +147,19 @@ pub fn tile_with_progress(
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::validate::validate(mesh)?;
-    let mut stats = RunStats {
+    let stats = input_stats(&conn, t0);
+    progress(0.05, "growing tiles");
+    let tiling = match options.method {
+        Method::VertexBased => tile_vertex_based(mesh, &conn, options, stats, progress),
+        Method::FaceBased => tile_face_based(mesh, &conn, options, stats, progress),
+    }?;
+    progress(1.0, "done");
+    Ok(tiling)
+}
+
+/// The run's statistics of the input, its connectivity built since `t0`.
+fn input_stats(conn: &Connectivity, t0: Instant) -> RunStats {
+    RunStats {
         components: conn.component_count() as u32,
         boundary_loops: conn.boundary_loops().len() as u32,
         unreferenced_vertices: (0..conn.vertex_count())
@@ -155,29 +167,39 @@ pub fn tile_with_progress(
             .count() as u32,
         ms_connectivity: ms(t0),
         ..Default::default()
-    };
-    progress(0.05, "growing tiles");
-    let t1 = Instant::now();
-    if options.method == Method::FaceBased {
-        return tile_face_based(mesh, &conn, options, stats, t1, progress);
     }
-    let weights = ring_weights(&conn, &mesh.positions);
-    let mut tiler = Tiler::new(&conn, &mesh.positions, &weights, options);
+}
+
+/// The vertex-based method: tiles of vertices, the base mesh a triangle per
+/// triple-point face, the input retriangulated along the borders.
+fn tile_vertex_based(
+    mesh: &TriMesh,
+    conn: &Connectivity,
+    options: &Options,
+    mut stats: RunStats,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<Tiling, Error> {
+    let t1 = Instant::now();
+    let weights = ring_weights(conn, &mesh.positions);
+    let mut tiler = Tiler::new(conn, &mesh.positions, &weights, options);
     tiler.seed_initially(&mut stats);
     restart::run(&mut tiler, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let labels = tiler.growth.labels().to_vec();
     let seeds = tiler.growth.seeds().to_vec();
-    let borders = tiler.final_borders.take().unwrap_or_default();
+    let borders = tiler
+        .final_borders
+        .take()
+        .expect("the restart loop ends with the final borders");
     drop(tiler);
 
     progress(0.9, "building the base mesh");
     let t2 = Instant::now();
-    let (base, base_face_source) = crate::base_mesh::build(&conn, &mesh.positions, &labels, &seeds);
+    let (base, base_face_source) = crate::base_mesh::build(conn, &mesh.positions, &labels, &seeds);
     stats.ms_base_mesh = ms(t2);
     progress(0.95, "retriangulating");
     let t3 = Instant::now();
-    let retri = crate::retriangulate::build(&conn, &mesh.positions, &labels);
+    let retri = crate::retriangulate::build(conn, &mesh.positions, &labels);
     stats.ms_retriangulate = ms(t3);
 
     let cuts: Vec<([TileId; 2], f64)> = borders.cuts.iter().map(|c| (c.tiles, c.length)).collect();
@@ -191,24 +213,11 @@ pub fn tile_with_progress(
         tile_stats[l.idx()].vertices += 1;
     }
     stats.tiles = seeds.len() as u32;
-    let face_tile = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let l = t.map(|v| labels[v as usize]);
-            if l[0] == l[1] && l[1] == l[2] {
-                l[0]
-            } else {
-                TileId::INVALID
-            }
-        })
-        .collect();
-    progress(1.0, "done");
     Ok(Tiling {
         options: options.clone(),
         method: Method::VertexBased,
+        face_tile: whole_face_tiles(mesh, &labels),
         vertex_tile: labels,
-        face_tile,
         seeds: Seeds::Vertices(seeds),
         base,
         triple_points: TriplePoints::InFaces(base_face_source),
@@ -221,6 +230,22 @@ pub fn tile_with_progress(
     })
 }
 
+/// The tile of every input face whose three corners share it; `INVALID`
+/// for the faces the borders cross.
+fn whole_face_tiles(mesh: &TriMesh, labels: &[TileId]) -> Vec<TileId> {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let l = t.map(|v| labels[v as usize]);
+            if l[0] == l[1] && l[1] == l[2] {
+                l[0]
+            } else {
+                TileId::INVALID
+            }
+        })
+        .collect()
+}
+
 /// The face-based method: tiles are sets of faces, the retriangulated mesh is
 /// the input, the base mesh is the dual (a triangle per vertex with three tiles).
 fn tile_face_based(
@@ -228,9 +253,9 @@ fn tile_face_based(
     conn: &Connectivity,
     options: &Options,
     mut stats: RunStats,
-    t1: Instant,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
+    let t1 = Instant::now();
     let ft = face_based::tile_faces(conn, &mesh.positions, options, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let t2 = Instant::now();
@@ -263,7 +288,6 @@ fn tile_face_based(
         tile_stats[t.idx()].vertices += 1;
     }
     stats.tiles = ft.seeds.len() as u32;
-    progress(1.0, "done");
     Ok(Tiling {
         options: options.clone(),
         method: Method::FaceBased,
@@ -338,7 +362,7 @@ pub enum Repair {
 /// Owned data behind a [`BorderView`].
 struct View<S> {
     cuts: Vec<CutView>,
-    triples: Vec<([TileId; 3], [usize; 3])>,
+    triples: Vec<TriplePoint>,
     arcs: Vec<Vec<ArcView<S>>>,
     boundary_length: Vec<f64>,
     tiles: usize,
@@ -675,7 +699,10 @@ impl<'a> Tiler<'a> {
         let triples = b
             .triples
             .iter()
-            .map(|(f, cuts)| (self.conn.face(*f).map(|v| labels[v.idx()]), *cuts))
+            .map(|(f, cuts)| TriplePoint {
+                tiles: self.conn.face(*f).map(|v| labels[v.idx()]),
+                cuts: *cuts,
+            })
             .collect();
         let loops = self.conn.boundary_loops();
         let arcs = b
