@@ -17,7 +17,7 @@
 
 use super::marks::Marks;
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, TileId, VertexId};
+use crate::ids::{EdgeId, FaceId, LoopId, TileId, VertexId};
 use glam::DVec3;
 
 /// Where a cut ends.
@@ -42,6 +42,28 @@ pub struct Cut {
     pub segments: std::ops::Range<usize>,
 }
 
+/// A triple point: a face whose corners are in three tiles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BorderTriple {
+    /// The face.
+    pub face: FaceId,
+    /// The cut ending here opposite each corner's tile (between the other
+    /// two corners' tiles), by index in [`Borders::cuts`]; `usize::MAX`
+    /// where none is known.
+    pub cuts: [usize; 3],
+}
+
+/// A run of consecutive boundary vertices in one tile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoundaryArc {
+    /// The boundary loop it lies on.
+    pub boundary_loop: LoopId,
+    /// Its first vertex, by position in the loop.
+    pub start: usize,
+    /// Its number of vertices.
+    pub len: usize,
+}
+
 /// Border structure of a labelling.
 #[derive(Debug, Default)]
 pub struct Borders {
@@ -50,9 +72,9 @@ pub struct Borders {
     /// Segments of all cuts, (face, edge), each cut's contiguous.
     pub segments: Vec<(FaceId, EdgeId)>,
     /// Faces with three tiles, and the cuts ending at each (one per pair).
-    pub triples: Vec<(FaceId, [usize; 3])>,
-    /// Per tile: runs of boundary vertices in the tile, as (loop, start, len).
-    pub boundary_arcs: Vec<Vec<(usize, usize, usize)>>,
+    pub triples: Vec<BorderTriple>,
+    /// Per tile: runs of boundary vertices in the tile.
+    pub boundary_arcs: Vec<Vec<BoundaryArc>>,
     /// Per tile: length of its part of the mesh boundary.
     pub boundary_length: Vec<f64>,
     /// From [`BorderCache::borders`]: each cut's id in the cache, whose
@@ -60,14 +82,13 @@ pub struct Borders {
     pub ids: Vec<u32>,
 }
 
-/// Midpoint of an edge and centroid of a face.
-fn midpoint(pos: &[DVec3], conn: &Connectivity, e: EdgeId) -> DVec3 {
+/// Length of the border segment from the midpoint of edge `e` to the
+/// centroid of face `f`.
+fn segment_length(conn: &Connectivity, pos: &[DVec3], f: FaceId, e: EdgeId) -> f64 {
     let [a, b] = conn.edge(e);
-    (pos[a.idx()] + pos[b.idx()]) * 0.5
-}
-fn centroid(pos: &[DVec3], conn: &Connectivity, f: FaceId) -> DVec3 {
-    let [a, b, c] = conn.face(f);
-    (pos[a.idx()] + pos[b.idx()] + pos[c.idx()]) / 3.0
+    let [p, q, r] = conn.face(f);
+    let m = crate::mesh::midpoint(pos[a.idx()], pos[b.idx()]);
+    (m - crate::mesh::centroid(pos[p.idx()], pos[q.idx()], pos[r.idx()])).length()
 }
 
 /// Whether the face has corners in more than one tile.
@@ -78,7 +99,58 @@ pub fn is_border_face(conn: &Connectivity, label: &[TileId], f: FaceId) -> bool 
     la != lb || lb != lc
 }
 
+/// Whether the face's three corners are in three tiles: a triple point.
+#[inline]
+fn is_triple(conn: &Connectivity, label: &[TileId], f: FaceId) -> bool {
+    let [x, y, z] = conn.face(f).map(|v| label[v.idx()]);
+    x != y && y != z && x != z
+}
+
+/// Whether the edge's ends are in two tiles.
+#[inline]
+fn edge_is_border(conn: &Connectivity, label: &[TileId], e: EdgeId) -> bool {
+    let [x, y] = conn.edge(e);
+    label[x.idx()] != label[y.idx()]
+}
+
+/// The tiles of the ends of edge `e`, smaller first.
+fn tile_pair(conn: &Connectivity, label: &[TileId], e: EdgeId) -> [TileId; 2] {
+    let [x, y] = conn.edge(e);
+    let (p, q) = (label[x.idx()], label[y.idx()]);
+    if p < q {
+        [p, q]
+    } else {
+        [q, p]
+    }
+}
+
+/// The corner slot of triple point `f` whose tile is not one of `tiles`
+/// (a cut's): where that cut is filed at `f`.
+fn opposite_slot(conn: &Connectivity, label: &[TileId], f: FaceId, tiles: [TileId; 2]) -> usize {
+    conn.face(f)
+        .iter()
+        .position(|v| !tiles.contains(&label[v.idx()]))
+        .expect("a triple point has a tile on neither side of each of its cuts")
+}
+
+/// The other border slot of face `f` than `i` (a face that is no triple
+/// point has two).
+fn other_border_slot(conn: &Connectivity, label: &[TileId], f: FaceId, i: usize) -> Option<usize> {
+    let fe = conn.face_edges(f);
+    (0..3).find(|&k| k != i && edge_is_border(conn, label, fe[k]))
+}
+
 impl Borders {
+    /// No cuts, no triple points; empty arcs and zero boundary lengths for
+    /// `tile_count` tiles.
+    fn empty(tile_count: usize) -> Borders {
+        Borders {
+            boundary_arcs: vec![Vec::new(); tile_count],
+            boundary_length: vec![0.0; tile_count],
+            ..Default::default()
+        }
+    }
+
     /// Computes the borders of `label` from the faces in `border_faces`
     /// (every face with corners in more than one tile, in any order).
     /// `visited` is scratch of one byte per face, all zero, left all zero.
@@ -90,164 +162,116 @@ impl Borders {
         border_faces: &[FaceId],
         visited: &mut [u8],
     ) -> Borders {
-        let mut b = Borders {
-            boundary_arcs: vec![Vec::new(); tile_count],
-            boundary_length: vec![0.0; tile_count],
-            ..Default::default()
-        };
-        let lab = |v: VertexId| label[v.idx()];
-        let edge_is_border = |e: EdgeId| {
-            let [x, y] = conn.edge(e);
-            lab(x) != lab(y)
-        };
-        let slot_of =
-            |f: FaceId, e: EdgeId| conn.face_edges(f).iter().position(|&x| x == e).unwrap_or(0);
-        let is_triple = |f: FaceId| {
-            let [x, y, z] = conn.face(f);
-            lab(x) != lab(y) && lab(y) != lab(z) && lab(x) != lab(z)
-        };
-        // Walks a cut, marking its segments visited (a bit per face slot).
-        // `from_boundary`: the walk enters face `f0` from the boundary edge in
-        // slot `i0`; otherwise it leaves `f0` through slot `i0`. Returns the end
-        // reached (`None` when it comes back to its start: a closed cut).
-        let walk = |b: &mut Borders,
-                    visited: &mut [u8],
-                    f0: FaceId,
-                    i0: usize,
-                    from_boundary: bool|
-         -> (Option<CutEnd>, f64) {
-            let mut len = 0.0;
-            let mut f = f0;
-            let mut i = i0;
-            // Arrives at face g through slot j: ends there or picks the exit.
-            let arrive =
-                |b: &mut Borders, visited: &mut [u8], g: FaceId, j: usize, len: &mut f64| {
-                    let e = conn.face_edges(g)[j];
-                    visited[g.idx()] |= 1 << j;
-                    b.segments.push((g, e));
-                    *len += (midpoint(pos, conn, e) - centroid(pos, conn, g)).length();
-                    if is_triple(g) {
-                        return Err(Some(CutEnd::Triple(g)));
-                    }
-                    let fe = conn.face_edges(g);
-                    match (0..3).find(|&k| k != j && edge_is_border(fe[k])) {
-                        Some(k) if visited[g.idx()] & (1 << k) == 0 => Ok(k),
-                        _ => Err(None),
-                    }
-                };
-            if from_boundary {
-                match arrive(b, visited, f, i, &mut len) {
-                    Ok(k) => i = k,
-                    Err(end) => return (end, len),
-                }
-            }
-            loop {
-                let e = conn.face_edges(f)[i];
-                visited[f.idx()] |= 1 << i;
-                b.segments.push((f, e));
-                len += (midpoint(pos, conn, e) - centroid(pos, conn, f)).length();
-                let [f1, f2] = conn.edge_faces(e);
-                let g = if f1 == f { f2 } else { f1 };
-                if !g.is_valid() {
-                    return (Some(CutEnd::Boundary(e)), len);
-                }
-                let j = slot_of(g, e);
-                match arrive(b, visited, g, j, &mut len) {
-                    Ok(k) => {
-                        f = g;
-                        i = k;
-                    }
-                    Err(end) => return (end, len),
-                }
-            }
-        };
-        let pair = |e: EdgeId| {
-            let [x, y] = conn.edge(e);
-            let (p, q) = (lab(x), lab(y));
-            if p < q {
-                [p, q]
-            } else {
-                [q, p]
-            }
-        };
+        let mut b = Borders::empty(tile_count);
+        let triple_faces = triple_faces(conn, label, border_faces);
+        let mut cut_at_triple = vec![[usize::MAX; 3]; triple_faces.len()];
         // Cuts from triple points, then from the boundary, then closed loops.
-        let mut triple_index = Vec::new();
-        for &f in border_faces {
-            if is_triple(f) {
-                triple_index.push(f);
-            }
-        }
-        triple_index.sort_unstable();
-        let mut cut_at_triple: Vec<[usize; 3]> = vec![[usize::MAX; 3]; triple_index.len()];
-        let find_triple = |t: &[FaceId], f: FaceId| t.binary_search(&f).ok();
-        let mut starts: Vec<(FaceId, usize, CutEnd)> = Vec::new();
-        for &f in &triple_index {
-            for i in 0..3 {
-                starts.push((f, i, CutEnd::Triple(f)));
-            }
-        }
-        let mut boundary_starts: Vec<(FaceId, usize, CutEnd)> = Vec::new();
-        for &f in border_faces {
-            for (i, &e) in conn.face_edges(f).iter().enumerate() {
-                if conn.is_boundary_edge(e) && edge_is_border(e) {
-                    boundary_starts.push((f, i, CutEnd::Boundary(e)));
-                }
-            }
-        }
-        boundary_starts.sort_unstable_by_key(|s| (s.0, s.1));
-        starts.extend(boundary_starts);
-        for (f, i, start_end) in starts {
+        for (f, i, start_end) in cut_starts(conn, label, border_faces, &triple_faces) {
             if visited[f.idx()] & (1 << i) != 0 {
                 continue;
             }
-            let e = conn.face_edges(f)[i];
-            let s0 = b.segments.len();
             let from_boundary = matches!(start_end, CutEnd::Boundary(_));
-            let (end, len) = walk(&mut b, visited, f, i, from_boundary);
-            let ci = b.cuts.len();
+            let (end, cut) = b.walk_marking(conn, pos, label, f, i, from_boundary, visited);
             let end = end.unwrap_or(start_end);
             for ce in [start_end, end] {
                 if let CutEnd::Triple(t) = ce {
-                    if let Some(ti) = find_triple(&triple_index, t) {
-                        let [x, y, z] = conn.face(t);
-                        let labs = [lab(x), lab(y), lab(z)];
-                        // Slot by the tile not on this cut.
-                        let p = pair(e);
-                        let k = labs.iter().position(|l| !p.contains(l)).unwrap_or(0);
-                        cut_at_triple[ti][k] = ci;
-                    }
+                    let ti = triple_faces
+                        .binary_search(&t)
+                        .expect("every triple point is a border face");
+                    cut_at_triple[ti][opposite_slot(conn, label, t, cut.tiles)] = b.cuts.len();
                 }
             }
             b.cuts.push(Cut {
-                tiles: pair(e),
                 ends: Some([start_end, end]),
-                length: len,
-                segments: s0..b.segments.len(),
+                ..cut
             });
         }
         for &f in border_faces {
             for i in 0..3 {
                 let e = conn.face_edges(f)[i];
-                if visited[f.idx()] & (1 << i) == 0 && edge_is_border(e) {
-                    let s0 = b.segments.len();
-                    let (_, len) = walk(&mut b, visited, f, i, false);
-                    b.cuts.push(Cut {
-                        tiles: pair(e),
-                        ends: None,
-                        length: len,
-                        segments: s0..b.segments.len(),
-                    });
+                if visited[f.idx()] & (1 << i) == 0 && edge_is_border(conn, label, e) {
+                    let (_, cut) = b.walk_marking(conn, pos, label, f, i, false, visited);
+                    b.cuts.push(cut);
                 }
             }
         }
         for &f in border_faces {
             visited[f.idx()] = 0;
         }
-        b.triples = triple_index.into_iter().zip(cut_at_triple).collect();
-
+        b.triples = triple_faces
+            .into_iter()
+            .zip(cut_at_triple)
+            .map(|(face, cuts)| BorderTriple { face, cuts })
+            .collect();
         boundary_arcs(conn, pos, label, &mut b);
         b
     }
+
+    /// Walks one cut with [`walk_cut`] into `self.segments`, marking its
+    /// face slots in `visited`: the end reached, and the cut (no ends yet).
+    #[allow(clippy::too_many_arguments)]
+    fn walk_marking(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        f: FaceId,
+        i: usize,
+        from_boundary: bool,
+        visited: &mut [u8],
+    ) -> (Option<CutEnd>, Cut) {
+        let s0 = self.segments.len();
+        let (end, length) = walk_cut(conn, pos, label, f, i, from_boundary, &mut self.segments);
+        for &(g, e) in &self.segments[s0..] {
+            visited[g.idx()] |= 1 << slot_of(conn, g, e);
+        }
+        let cut = Cut {
+            tiles: tile_pair(conn, label, conn.face_edges(f)[i]),
+            ends: None,
+            length,
+            segments: s0..self.segments.len(),
+        };
+        (end, cut)
+    }
+}
+
+/// The triple points among `border_faces`, sorted.
+fn triple_faces(conn: &Connectivity, label: &[TileId], border_faces: &[FaceId]) -> Vec<FaceId> {
+    let mut t: Vec<FaceId> = border_faces
+        .iter()
+        .copied()
+        .filter(|&f| is_triple(conn, label, f))
+        .collect();
+    t.sort_unstable();
+    t
+}
+
+/// Where [`Borders::compute`] starts walking cuts, in order: every slot of
+/// every triple point, then every border slot on the boundary (by face and
+/// slot), each with the end it starts from.
+fn cut_starts(
+    conn: &Connectivity,
+    label: &[TileId],
+    border_faces: &[FaceId],
+    triple_faces: &[FaceId],
+) -> Vec<(FaceId, usize, CutEnd)> {
+    let mut starts: Vec<(FaceId, usize, CutEnd)> = Vec::new();
+    for &f in triple_faces {
+        for i in 0..3 {
+            starts.push((f, i, CutEnd::Triple(f)));
+        }
+    }
+    let mut boundary_starts: Vec<(FaceId, usize, CutEnd)> = Vec::new();
+    for &f in border_faces {
+        for (i, &e) in conn.face_edges(f).iter().enumerate() {
+            if conn.is_boundary_edge(e) && edge_is_border(conn, label, e) {
+                boundary_starts.push((f, i, CutEnd::Boundary(e)));
+            }
+        }
+    }
+    boundary_starts.sort_unstable_by_key(|s| (s.0, s.1));
+    starts.extend(boundary_starts);
+    starts
 }
 
 const NONE: u32 = u32::MAX;
@@ -266,15 +290,6 @@ fn walk_cut(
     from_boundary: bool,
     segs: &mut Vec<(FaceId, EdgeId)>,
 ) -> (Option<CutEnd>, f64) {
-    let lab = |v: VertexId| label[v.idx()];
-    let edge_is_border = |e: EdgeId| {
-        let [x, y] = conn.edge(e);
-        lab(x) != lab(y)
-    };
-    let is_triple = |f: FaceId| {
-        let [x, y, z] = conn.face(f);
-        lab(x) != lab(y) && lab(y) != lab(z) && lab(x) != lab(z)
-    };
     let mut len = 0.0;
     let mut f = f0;
     let mut i = i0;
@@ -282,12 +297,11 @@ fn walk_cut(
     let arrive = |segs: &mut Vec<(FaceId, EdgeId)>, g: FaceId, j: usize, len: &mut f64| {
         let e = conn.face_edges(g)[j];
         segs.push((g, e));
-        *len += (midpoint(pos, conn, e) - centroid(pos, conn, g)).length();
-        if is_triple(g) {
+        *len += segment_length(conn, pos, g, e);
+        if is_triple(conn, label, g) {
             return Err(Some(CutEnd::Triple(g)));
         }
-        let fe = conn.face_edges(g);
-        match (0..3).find(|&k| k != j && edge_is_border(fe[k])) {
+        match other_border_slot(conn, label, g, j) {
             // Back at the start face, about to leave it again: closed (a
             // walk from the boundary is a path and never comes back).
             Some(k) if !(g == f0 && k == i0 && !from_boundary) => Ok(k),
@@ -303,12 +317,10 @@ fn walk_cut(
     loop {
         let e = conn.face_edges(f)[i];
         segs.push((f, e));
-        len += (midpoint(pos, conn, e) - centroid(pos, conn, f)).length();
-        let [f1, f2] = conn.edge_faces(e);
-        let g = if f1 == f { f2 } else { f1 };
-        if !g.is_valid() {
+        len += segment_length(conn, pos, f, e);
+        let Some(g) = conn.face_across(f, e) else {
             return (Some(CutEnd::Boundary(e)), len);
-        }
+        };
         let j = slot_of(conn, g, e);
         match arrive(segs, g, j, &mut len) {
             Ok(k) => {
@@ -320,9 +332,93 @@ fn walk_cut(
     }
 }
 
+/// The slot of edge `e` in face `f`, which it is an edge of.
 #[inline]
 fn slot_of(conn: &Connectivity, f: FaceId, e: EdgeId) -> usize {
-    conn.face_edges(f).iter().position(|&x| x == e).unwrap_or(0)
+    conn.edge_slot(f, e)
+        .expect("a cut's segment edge is an edge of its face")
+}
+
+/// Where [`Borders::compute`] starts the cut through slot `i` of border face
+/// `f` (`triple`: `f` is a triple point), as (kind, face, slot): 0 from a
+/// triple point, 1 from the boundary; `None` for a closed cut (walked again
+/// from its start when listed). Walks the cut both ways in `segs` (scratch).
+fn compute_start(
+    conn: &Connectivity,
+    pos: &[DVec3],
+    label: &[TileId],
+    f: FaceId,
+    i: usize,
+    triple: bool,
+    segs: &mut Vec<(FaceId, EdgeId)>,
+) -> Option<(u8, u32, u32)> {
+    segs.clear();
+    // One direction, then (from a face inside the cut) the other.
+    let (end1, _) = walk_cut(conn, pos, label, f, i, false, segs);
+    let last1 = *segs.last().expect("a walk has a segment");
+    let end1 = end1?;
+    // Ends as (kind, face, slot): a triple end by its arrival slot, a
+    // boundary end by the slot of its boundary edge.
+    let end_of = |end: CutEnd, last: (FaceId, EdgeId)| match end {
+        CutEnd::Triple(g) => (0u8, g.0, slot_of(conn, g, last.1) as u32),
+        CutEnd::Boundary(e) => (1u8, last.0 .0, slot_of(conn, last.0, e) as u32),
+    };
+    let e1 = end_of(end1, last1);
+    let e2 = if triple {
+        (0u8, f.0, i as u32)
+    } else {
+        let other = other_border_slot(conn, label, f, i)
+            .expect("a border face that is no triple point has two border slots");
+        segs.clear();
+        let (end2, _) = walk_cut(conn, pos, label, f, other, false, segs);
+        let last2 = *segs.last().expect("a walk has a segment");
+        end_of(end2.expect("a cut with one end has two"), last2)
+    };
+    Some(e1.min(e2))
+}
+
+/// The cut through slot `i` of face `f`, walked into `segs` from `start`
+/// (see [`compute_start`]; `None`: from `f` itself, closed).
+fn walk_from_start(
+    conn: &Connectivity,
+    pos: &[DVec3],
+    label: &[TileId],
+    f: FaceId,
+    i: usize,
+    start: Option<(u8, u32, u32)>,
+    mut segs: Vec<(FaceId, EdgeId)>,
+) -> CutRec {
+    segs.clear();
+    let (kind, key, (end, length)) = match start {
+        Some((kind, g, j)) => (
+            kind,
+            Some((g, j)),
+            walk_cut(
+                conn,
+                pos,
+                label,
+                FaceId(g),
+                j as usize,
+                kind == 1,
+                &mut segs,
+            ),
+        ),
+        None => (2, None, walk_cut(conn, pos, label, f, i, false, &mut segs)),
+    };
+    let first = segs[0];
+    let start_end = match start {
+        Some((0, g, _)) => CutEnd::Triple(FaceId(g)),
+        Some(_) => CutEnd::Boundary(first.1),
+        None => CutEnd::Triple(f), // unused: closed
+    };
+    CutRec {
+        tiles: tile_pair(conn, label, first.1),
+        ends: end.map(|e| [start_end, e]),
+        length,
+        segs,
+        key,
+        kind,
+    }
 }
 
 /// One cut kept by [`BorderCache`].
@@ -414,15 +510,6 @@ impl BorderCache {
         label: &[TileId],
         changed: &[VertexId],
     ) {
-        let lab = |v: VertexId| label[v.idx()];
-        let is_triple = |f: FaceId| {
-            let [x, y, z] = conn.face(f);
-            lab(x) != lab(y) && lab(y) != lab(z) && lab(x) != lab(z)
-        };
-        let edge_is_border = |e: EdgeId| {
-            let [x, y] = conn.edge(e);
-            lab(x) != lab(y)
-        };
         self.marks.new_pass();
         self.faces.clear();
         for &v in changed {
@@ -450,7 +537,7 @@ impl BorderCache {
         }
         for k in 0..self.faces.len() {
             let f = self.faces[k];
-            if is_triple(f) {
+            if is_triple(conn, label, f) {
                 self.triple_cuts.entry(f.0).or_insert([NONE; 3]);
             }
         }
@@ -459,7 +546,7 @@ impl BorderCache {
             let f = self.faces[k];
             for i in 0..3 {
                 let e = conn.face_edges(f)[i];
-                if !edge_is_border(e) {
+                if !edge_is_border(conn, label, e) {
                     continue;
                 }
                 let assigned = match self.triple_cuts.get(&f.0) {
@@ -504,73 +591,14 @@ impl BorderCache {
         i: usize,
     ) {
         let mut segs = std::mem::take(&mut self.scratch);
-        segs.clear();
         let triple = self.triple_cuts.contains_key(&f.0);
-        // One direction, then (from a face inside the cut) the other.
-        let (end1, _) = walk_cut(conn, pos, label, f, i, false, &mut segs);
-        let last1 = *segs.last().expect("a walk has a segment");
-        let start = match end1 {
-            None => None, // closed: walked again from its start when listed
-            Some(end1) => {
-                // Ends as (kind, face, slot): a triple end by its arrival slot,
-                // a boundary end by the slot of its boundary edge.
-                let end_of = |end: CutEnd, last: (FaceId, EdgeId)| match end {
-                    CutEnd::Triple(g) => (0u8, g.0, slot_of(conn, g, last.1) as u32),
-                    CutEnd::Boundary(e) => (1u8, last.0 .0, slot_of(conn, last.0, e) as u32),
-                };
-                let e1 = end_of(end1, last1);
-                let e2 = if triple {
-                    (0u8, f.0, i as u32)
-                } else {
-                    let fe = conn.face_edges(f);
-                    let lab = |v: VertexId| label[v.idx()];
-                    let other = (0..3)
-                        .find(|&k| {
-                            let [x, y] = conn.edge(fe[k]);
-                            k != i && lab(x) != lab(y)
-                        })
-                        .unwrap_or(i);
-                    segs.clear();
-                    let (end2, _) = walk_cut(conn, pos, label, f, other, false, &mut segs);
-                    let last2 = *segs.last().expect("a walk has a segment");
-                    end_of(end2.unwrap_or(CutEnd::Triple(f)), last2)
-                };
-                Some(e1.min(e2))
-            }
-        };
-        segs.clear();
-        let (kind, key, (end, length)) = match start {
-            Some((kind, g, j)) => (
-                kind,
-                Some((g, j)),
-                walk_cut(
-                    conn,
-                    pos,
-                    label,
-                    FaceId(g),
-                    j as usize,
-                    kind == 1,
-                    &mut segs,
-                ),
-            ),
-            None => (2, None, walk_cut(conn, pos, label, f, i, false, &mut segs)),
-        };
-        let first = segs[0];
-        let start_end = match start {
-            Some((0, g, _)) => CutEnd::Triple(FaceId(g)),
-            Some(_) => CutEnd::Boundary(first.1),
-            None => CutEnd::Triple(f), // unused: closed
-        };
-        let [x, y] = conn.edge(first.1);
-        let (p, q) = (label[x.idx()], label[y.idx()]);
-        let rec = CutRec {
-            tiles: if p < q { [p, q] } else { [q, p] },
-            ends: end.map(|e| [start_end, e]),
-            length,
-            segs,
-            key,
-            kind,
-        };
+        let start = compute_start(conn, pos, label, f, i, triple, &mut segs);
+        let rec = walk_from_start(conn, pos, label, f, i, start, segs);
+        self.record(conn, rec);
+    }
+
+    /// Files `rec` under a free id: at its faces, in the order of cuts.
+    fn record(&mut self, conn: &Connectivity, rec: CutRec) {
         let id = match self.free.pop() {
             Some(id) => id,
             None => {
@@ -584,9 +612,9 @@ impl BorderCache {
                 None => self.face_cut[g.idx()] = id,
             }
         }
-        match key {
+        match rec.key {
             Some((g, j)) => {
-                self.order.insert((kind, g, j), id);
+                self.order.insert((rec.kind, g, j), id);
             }
             None => {
                 self.closed.insert(id);
@@ -612,25 +640,47 @@ impl BorderCache {
         tile_count: usize,
         border_slot: &[u32],
     ) -> Borders {
-        let mut b = Borders {
-            boundary_arcs: vec![Vec::new(); tile_count],
-            boundary_length: vec![0.0; tile_count],
-            ..Default::default()
-        };
+        let mut b = Borders::empty(tile_count);
+        // Per cache id: its index in `b.cuts`.
         let mut index = vec![NONE; self.cuts.len()];
         for &id in self.order.values() {
-            index[id as usize] = b.cuts.len() as u32;
-            let c = self.cuts[id as usize].as_ref().expect("listed cut");
-            b.cuts.push(Cut {
-                tiles: c.tiles,
-                ends: c.ends,
-                length: c.length,
-                segments: 0..0,
-            });
-            b.ids.push(id);
+            self.list_cut(&mut b, &mut index, id);
         }
-        // Closed cuts: from the first face (in the border face list) of each.
-        let lab = |v: VertexId| label[v.idx()];
+        for (i, f, id) in self.closed_cuts_in_order(conn, label, border_slot) {
+            let c = self.cuts[id as usize].as_mut().expect("listed cut");
+            c.segs.clear();
+            let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
+            c.length = len;
+            self.list_cut(&mut b, &mut index, id);
+        }
+        b.triples = self.triple_points(conn, label, &index);
+        boundary_arcs(conn, pos, label, &mut b);
+        b
+    }
+
+    /// Appends the kept cut `id` to `b.cuts` (without segments).
+    fn list_cut(&self, b: &mut Borders, index: &mut [u32], id: u32) {
+        let c = self.cuts[id as usize].as_ref().expect("listed cut");
+        index[id as usize] = b.cuts.len() as u32;
+        b.cuts.push(Cut {
+            tiles: c.tiles,
+            ends: c.ends,
+            length: c.length,
+            segments: 0..0,
+        });
+        b.ids.push(id);
+    }
+
+    /// The closed cuts in the order [`Borders::compute`] finds them, each as
+    /// where it walks it from: (slot, face, cache id); the face is the cut's
+    /// first in the border face list (`border_slot`), the slot its first
+    /// border slot.
+    fn closed_cuts_in_order(
+        &self,
+        conn: &Connectivity,
+        label: &[TileId],
+        border_slot: &[u32],
+    ) -> Vec<(usize, FaceId, u32)> {
         let mut closed: Vec<(u32, u32, usize, FaceId)> = self
             .closed
             .iter()
@@ -644,45 +694,35 @@ impl BorderCache {
                     .expect("a cut has segments");
                 let fe = conn.face_edges(f);
                 let i = (0..3)
-                    .find(|&k| {
-                        let [x, y] = conn.edge(fe[k]);
-                        lab(x) != lab(y)
-                    })
-                    .unwrap_or(0);
+                    .find(|&k| edge_is_border(conn, label, fe[k]))
+                    .expect("a face of a cut has a border slot");
                 (slot, id, i, f)
             })
             .collect();
         closed.sort_unstable_by_key(|c| c.0);
-        for (_, id, i, f) in closed {
-            let c = self.cuts[id as usize].as_mut().expect("listed cut");
-            c.segs.clear();
-            let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
-            c.length = len;
-            index[id as usize] = b.cuts.len() as u32;
-            b.cuts.push(Cut {
-                tiles: c.tiles,
-                ends: None,
-                length: len,
-                segments: 0..0,
-            });
-            b.ids.push(id);
-        }
-        for (&f, slots) in &self.triple_cuts {
-            let mut at = [usize::MAX; 3];
-            let [x, y, z] = conn.face(FaceId(f));
-            let labs = [lab(x), lab(y), lab(z)];
-            for &c in slots {
-                if c == NONE {
-                    continue;
+        closed.into_iter().map(|(_, id, i, f)| (i, f, id)).collect()
+    }
+
+    /// The triple points, by face, with their cuts' indices in the list
+    /// (`index`, per cache id).
+    fn triple_points(
+        &self,
+        conn: &Connectivity,
+        label: &[TileId],
+        index: &[u32],
+    ) -> Vec<BorderTriple> {
+        self.triple_cuts
+            .iter()
+            .map(|(&f, slots)| {
+                let face = FaceId(f);
+                let mut cuts = [usize::MAX; 3];
+                for &c in slots.iter().filter(|&&c| c != NONE) {
+                    let t = self.cuts[c as usize].as_ref().expect("listed cut").tiles;
+                    cuts[opposite_slot(conn, label, face, t)] = index[c as usize] as usize;
                 }
-                let t = self.cuts[c as usize].as_ref().expect("listed cut").tiles;
-                let k = labs.iter().position(|l| !t.contains(l)).unwrap_or(0);
-                at[k] = index[c as usize] as usize;
-            }
-            b.triples.push((FaceId(f), at));
-        }
-        boundary_arcs(conn, pos, label, &mut b);
-        b
+                BorderTriple { face, cuts }
+            })
+            .collect()
     }
 }
 
@@ -702,7 +742,11 @@ fn boundary_arcs(conn: &Connectivity, pos: &[DVec3], label: &[TileId], b: &mut B
             }
         }
         for (start, len) in super::checks::cyclic_runs(n, |k| lab(lp[k])) {
-            b.boundary_arcs[lab(lp[start]).idx()].push((li, start, len));
+            b.boundary_arcs[lab(lp[start]).idx()].push(BoundaryArc {
+                boundary_loop: LoopId::from(li),
+                start,
+                len,
+            });
         }
     }
 }

@@ -56,7 +56,7 @@ use crate::connectivity::Connectivity;
 use crate::ids::{ComponentId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{BorderCache, Borders};
+use borders::{BorderCache, Borders, BoundaryArc};
 use checks::{ArcView, BorderView, CutView, Seeder, TriplePoint};
 use glam::DVec3;
 use growth::{Growth, Violation};
@@ -324,7 +324,7 @@ fn tile_statistics(
         }
     }
     for (t, s) in st.iter_mut().enumerate() {
-        s.perimeter += boundary_length.get(t).copied().unwrap_or(0.0);
+        s.perimeter += boundary_length[t];
         let n = &mut nbrs[t];
         n.sort_unstable();
         n.dedup();
@@ -528,7 +528,11 @@ impl<'a> Tiler<'a> {
     fn undo(&mut self) {
         let mut relabelled = std::mem::take(&mut self.relabelled);
         self.growth.undo(&mut relabelled);
-        for (f, op) in self.border_log.take().unwrap_or_default().into_iter().rev() {
+        let log = self
+            .border_log
+            .take()
+            .expect("a trial is undone after its checkpoint");
+        for (f, op) in log.into_iter().rev() {
             match op {
                 None => {
                     self.border_faces.pop();
@@ -699,9 +703,9 @@ impl<'a> Tiler<'a> {
         let triples = b
             .triples
             .iter()
-            .map(|(f, cuts)| TriplePoint {
-                tiles: self.conn.face(*f).map(|v| labels[v.idx()]),
-                cuts: *cuts,
+            .map(|t| TriplePoint {
+                tiles: self.conn.face(t.face).map(|v| labels[v.idx()]),
+                cuts: t.cuts,
             })
             .collect();
         let loops = self.conn.boundary_loops();
@@ -713,33 +717,40 @@ impl<'a> Tiler<'a> {
                 let seed = self.growth.seeds()[t];
                 // The checks look at a tile's arcs only when it has several
                 // or a whole loop: a single arc needs no seed candidate.
-                let single = arcs.len() == 1 && arcs[0].2 < loops[arcs[0].0].len();
+                let single =
+                    arcs.len() == 1 && arcs[0].len < loops[arcs[0].boundary_loop.idx()].len();
                 arcs.iter()
-                    .map(|&(li, start, len)| {
-                        let lp = &loops[li];
-                        let at = |k: usize| lp[(start + k) % lp.len()];
-                        let whole = len == lp.len();
-                        if single {
-                            return ArcView {
+                    .map(
+                        |&BoundaryArc {
+                             boundary_loop,
+                             start,
+                             len,
+                         }| {
+                            let lp = &loops[boundary_loop.idx()];
+                            let at = |k: usize| lp[(start + k) % lp.len()];
+                            let whole = len == lp.len();
+                            if single {
+                                return ArcView {
+                                    len,
+                                    whole,
+                                    candidate: None,
+                                };
+                            }
+                            let has_seed = (0..len).any(|k| at(k) == seed);
+                            let candidate = if has_seed && !whole {
+                                None
+                            } else {
+                                (0..len)
+                                    .map(|k| at((len / 2 + k) % len))
+                                    .find(|&v| !self.growth.is_seed(v))
+                            };
+                            ArcView {
                                 len,
                                 whole,
-                                candidate: None,
-                            };
-                        }
-                        let has_seed = (0..len).any(|k| at(k) == seed);
-                        let candidate = if has_seed && !whole {
-                            None
-                        } else {
-                            (0..len)
-                                .map(|k| at((len / 2 + k) % len))
-                                .find(|&v| !self.growth.is_seed(v))
-                        };
-                        ArcView {
-                            len,
-                            whole,
-                            candidate,
-                        }
-                    })
+                                candidate,
+                            }
+                        },
+                    )
                     .collect()
             })
             .collect();
@@ -763,7 +774,7 @@ impl<'a> Tiler<'a> {
         checks::cut_ratio_failures(&view.as_view(), ratio)
             .into_iter()
             .map(|(r, i, k)| {
-                let v = self.conn.face(b.triples[i].0)[k];
+                let v = self.conn.face(b.triples[i].face)[k];
                 (
                     r,
                     if self.growth.is_seed(v) {
