@@ -82,13 +82,18 @@ pub struct Borders {
     pub ids: Vec<u32>,
 }
 
+/// Centroid of face `f`.
+pub fn face_centroid(conn: &Connectivity, pos: &[DVec3], f: FaceId) -> DVec3 {
+    let [p, q, r] = conn.face(f);
+    crate::mesh::centroid(pos[p.idx()], pos[q.idx()], pos[r.idx()])
+}
+
 /// Length of the border segment from the midpoint of edge `e` to the
 /// centroid of face `f`.
-fn segment_length(conn: &Connectivity, pos: &[DVec3], f: FaceId, e: EdgeId) -> f64 {
+pub fn segment_length(conn: &Connectivity, pos: &[DVec3], f: FaceId, e: EdgeId) -> f64 {
     let [a, b] = conn.edge(e);
-    let [p, q, r] = conn.face(f);
     let m = crate::mesh::midpoint(pos[a.idx()], pos[b.idx()]);
-    (m - crate::mesh::centroid(pos[p.idx()], pos[q.idx()], pos[r.idx()])).length()
+    (m - face_centroid(conn, pos, f)).length()
 }
 
 /// Whether the face has corners in more than one tile.

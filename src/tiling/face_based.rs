@@ -94,15 +94,6 @@ struct FaceBorders {
 }
 
 impl<'a> FaceTiler<'a> {
-    fn other_face(&self, f: FaceId, e: EdgeId) -> FaceId {
-        let [a, b] = self.conn.edge_faces(e);
-        if a == f {
-            b
-        } else {
-            a
-        }
-    }
-
     fn add_seed(&mut self, f: FaceId) {
         debug_assert!(!self.is_seed[f.idx()]);
         self.is_seed[f.idx()] = true;
@@ -138,8 +129,10 @@ impl<'a> FaceTiler<'a> {
             self.tile[f.idx()] = t;
             let d = f64::from_bits(db);
             for e in self.conn.face_edges(f) {
-                let g = self.other_face(f, e);
-                if !g.is_valid() || self.tile[g.idx()].is_valid() {
+                let Some(g) = self.conn.face_across(f, e) else {
+                    continue;
+                };
+                if self.tile[g.idx()].is_valid() {
                     continue;
                 }
                 let nd = relax(
@@ -161,9 +154,9 @@ impl<'a> FaceTiler<'a> {
     /// opposite corner not in the tile).
     fn keeps_disk(&self, f: FaceId, t: TileId) -> bool {
         let fe = self.conn.face_edges(f);
-        let in_tile = |g: FaceId| g.is_valid() && self.tile[g.idx()] == t;
+        let in_tile = |g: FaceId| self.tile[g.idx()] == t;
         let shared: Vec<usize> = (0..3)
-            .filter(|&i| in_tile(self.other_face(f, fe[i])))
+            .filter(|&i| self.conn.face_across(f, fe[i]).is_some_and(in_tile))
             .collect();
         match shared.len() {
             2 => true,
@@ -508,10 +501,7 @@ impl<'a> FaceTiler<'a> {
     fn new(conn: &'a Connectivity, pos: &'a [DVec3], options: &'a Options) -> Self {
         let nf = conn.face_count();
         let centroid = (0..nf)
-            .map(|f| {
-                let [a, b, c] = conn.face(FaceId::from(f));
-                (pos[a.idx()] + pos[b.idx()] + pos[c.idx()]) / 3.0
-            })
+            .map(|f| super::borders::face_centroid(conn, pos, FaceId::from(f)))
             .collect();
         // "On the mesh boundary": a face with a corner there (so that no interior
         // tile reaches a boundary vertex, where at most two tiles may meet).
@@ -690,10 +680,9 @@ impl FaceTiler<'_> {
             }
             let d = f64::from_bits(db);
             for e in self.conn.face_edges(f) {
-                let g = self.other_face(f, e);
-                if !g.is_valid() {
+                let Some(g) = self.conn.face_across(f, e) else {
                     continue;
-                }
+                };
                 let nd = relax(
                     d,
                     (self.centroid[f.idx()] - self.centroid[g.idx()]).length(),

@@ -259,12 +259,8 @@ fn tile_face_based(
     let ft = face_based::tile_faces(conn, &mesh.positions, options, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let t2 = Instant::now();
-    let centroid = |f: FaceId| {
-        let [a, b, c] = conn.face(f);
-        (mesh.positions[a.idx()] + mesh.positions[b.idx()] + mesh.positions[c.idx()]) / 3.0
-    };
     let base = TriMesh {
-        positions: ft.seeds.iter().map(|&f| centroid(f)).collect(),
+        positions: ft.seeds.iter().map(|&f| mesh.face_centroid(f)).collect(),
         triangles: ft
             .base_triangles
             .iter()
@@ -796,11 +792,7 @@ impl<'a> Tiler<'a> {
         let mut acc = 0.0;
         let mut mid = 0;
         for (i, &(f, e)) in segs.iter().enumerate() {
-            let [x, y] = self.conn.edge(e);
-            let m = (self.pos[x.idx()] + self.pos[y.idx()]) * 0.5;
-            let [p, q, r] = self.conn.face(f);
-            let cen = (self.pos[p.idx()] + self.pos[q.idx()] + self.pos[r.idx()]) / 3.0;
-            acc += (m - cen).length();
+            acc += borders::segment_length(self.conn, self.pos, f, e);
             if acc >= 0.5 * cut.length {
                 mid = i;
                 break;
