@@ -17,7 +17,7 @@
 
 use super::marks::Marks;
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, LoopId, TileId, VertexId};
+use crate::ids::{CutId, EdgeId, FaceId, LoopId, TileId, VertexId};
 use glam::DVec3;
 
 /// Where a cut ends.
@@ -48,9 +48,9 @@ pub struct BorderTriple {
     /// The face.
     pub face: FaceId,
     /// The cut ending here opposite each corner's tile (between the other
-    /// two corners' tiles), by index in [`Borders::cuts`]; `usize::MAX`
+    /// two corners' tiles), by index in [`Borders::cuts`]; `CutId::INVALID`
     /// where none is known.
-    pub cuts: [usize; 3],
+    pub cuts: [CutId; 3],
 }
 
 /// A run of consecutive boundary vertices in one tile.
@@ -169,7 +169,7 @@ impl Borders {
     ) -> Borders {
         let mut b = Borders::empty(tile_count);
         let triple_faces = triple_faces(conn, label, border_faces);
-        let mut cut_at_triple = vec![[usize::MAX; 3]; triple_faces.len()];
+        let mut cut_at_triple = vec![[CutId::INVALID; 3]; triple_faces.len()];
         // Cuts from triple points, then from the boundary, then closed loops.
         for (f, i, start_end) in cut_starts(conn, label, border_faces, &triple_faces) {
             if visited[f.idx()] & (1 << i) != 0 {
@@ -183,7 +183,8 @@ impl Borders {
                     let ti = triple_faces
                         .binary_search(&t)
                         .expect("every triple point is a border face");
-                    cut_at_triple[ti][opposite_slot(conn, label, t, cut.tiles)] = b.cuts.len();
+                    cut_at_triple[ti][opposite_slot(conn, label, t, cut.tiles)] =
+                        CutId::from(b.cuts.len());
                 }
             }
             b.cuts.push(Cut {
@@ -720,10 +721,10 @@ impl BorderCache {
             .iter()
             .map(|(&f, slots)| {
                 let face = FaceId(f);
-                let mut cuts = [usize::MAX; 3];
+                let mut cuts = [CutId::INVALID; 3];
                 for &c in slots.iter().filter(|&&c| c != NONE) {
                     let t = self.cuts[c as usize].as_ref().expect("listed cut").tiles;
-                    cuts[opposite_slot(conn, label, face, t)] = index[c as usize] as usize;
+                    cuts[opposite_slot(conn, label, face, t)] = CutId(index[c as usize]);
                 }
                 BorderTriple { face, cuts }
             })

@@ -5,7 +5,7 @@
 
 use super::{Error, Repair};
 use crate::connectivity::Connectivity;
-use crate::ids::TileId;
+use crate::ids::{CutId, TileId};
 
 /// A cut as the checks see it.
 #[derive(Clone, Copy, Debug)]
@@ -24,9 +24,9 @@ pub struct CutView {
 pub struct TriplePoint {
     /// Its three tiles.
     pub tiles: [TileId; 3],
-    /// The cut opposite each tile (between the other two); `usize::MAX`
+    /// The cut opposite each tile (between the other two); `CutId::INVALID`
     /// where none ends here.
-    pub cuts: [usize; 3],
+    pub cuts: [CutId; 3],
 }
 
 /// A run of the mesh boundary inside one tile.
@@ -62,7 +62,7 @@ pub trait Seeder {
     /// The kind of seed: a vertex or a face.
     type Seed: Copy;
     /// A non-seed element near the middle of cut `c`.
-    fn seed_on_cut(&self, c: usize) -> Result<Self::Seed, Error>;
+    fn seed_on_cut(&self, c: CutId) -> Result<Self::Seed, Error>;
     /// A non-seed element of these tiles (or of their components).
     fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<Self::Seed, Error>;
 }
@@ -74,7 +74,7 @@ pub fn worst_violation<S: Seeder>(
     b: &BorderView<S::Seed>,
     seeder: &S,
 ) -> Result<Option<(S::Seed, Repair)>, Error> {
-    let on_cut = |c: usize, why: Repair| seeder.seed_on_cut(c).map(|s| Some((s, why)));
+    let on_cut = |c: CutId, why: Repair| seeder.seed_on_cut(c).map(|s| Some((s, why)));
     if let Some(c) = closed_cut(b) {
         return on_cut(c, Repair::Cuts);
     }
@@ -95,12 +95,13 @@ pub fn worst_violation<S: Seeder>(
 }
 
 /// The longest of the cuts `it`; ties go to the smaller index.
-fn longest(cuts: &[CutView], it: impl Iterator<Item = usize>) -> Option<usize> {
+fn longest(cuts: &[CutView], it: impl Iterator<Item = usize>) -> Option<CutId> {
     it.max_by(|&x, &y| cuts[x].length.total_cmp(&cuts[y].length).then(y.cmp(&x)))
+        .map(CutId::from)
 }
 
 /// (4) The longest cut that closes into a loop.
-fn closed_cut<S>(b: &BorderView<S>) -> Option<usize> {
+fn closed_cut<S>(b: &BorderView<S>) -> Option<CutId> {
     let cuts = b.cuts;
     longest(
         cuts,
@@ -109,7 +110,7 @@ fn closed_cut<S>(b: &BorderView<S>) -> Option<usize> {
 }
 
 /// (4) Two tiles sharing more than one cut: the longest of all such cuts.
-fn cut_of_a_pair_sharing_several<S>(b: &BorderView<S>) -> Option<usize> {
+fn cut_of_a_pair_sharing_several<S>(b: &BorderView<S>) -> Option<CutId> {
     let cuts = b.cuts;
     let mut by_pair: Vec<usize> = (0..cuts.len()).collect();
     by_pair.sort_unstable_by_key(|&c| (cuts[c].tiles, c));
@@ -143,7 +144,7 @@ fn arc_to_split_off<S: Copy>(b: &BorderView<S>) -> Option<S> {
 
 /// The longest cut from boundary to boundary: an edge of the base mesh in
 /// no triangle.
-fn cut_from_boundary_to_boundary<S>(b: &BorderView<S>) -> Option<usize> {
+fn cut_from_boundary_to_boundary<S>(b: &BorderView<S>) -> Option<CutId> {
     let cuts = b.cuts;
     longest(
         cuts,
@@ -172,7 +173,7 @@ fn triple_points_by_tiles<S>(b: &BorderView<S>) -> Vec<([TileId; 3], usize)> {
 fn cut_of_a_doubled_base_triangle<S>(
     b: &BorderView<S>,
     keyed: &[([TileId; 3], usize)],
-) -> Option<usize> {
+) -> Option<CutId> {
     let mut dup_cuts = Vec::new();
     for w in keyed.chunk_by(|x, y| x.0 == y.0) {
         if w.len() > 1 {
@@ -182,7 +183,8 @@ fn cut_of_a_doubled_base_triangle<S>(
                         .cuts
                         .iter()
                         .copied()
-                        .filter(|&c| c != usize::MAX),
+                        .filter(|c| c.is_valid())
+                        .map(|c| c.idx()),
                 );
             }
         }
@@ -244,10 +246,10 @@ pub fn cut_ratio_failures<S>(b: &BorderView<S>, ratio: f64) -> Vec<(f64, usize, 
     for (i, TriplePoint { tiles, cuts }) in b.triples.iter().enumerate() {
         for k in 0..3 {
             let (c1, c2) = (cuts[(k + 1) % 3], cuts[(k + 2) % 3]);
-            if c1 == usize::MAX || c2 == usize::MAX {
+            if !c1.is_valid() || !c2.is_valid() {
                 continue;
             }
-            let sum = b.cuts[c1].length + b.cuts[c2].length;
+            let sum = b.cuts[c1.idx()].length + b.cuts[c2.idx()].length;
             let p = perimeter[tiles[k].idx()];
             // Zero-length borders (all vertices at one point) cannot be judged.
             if p > 0.0 && sum <= ratio * p {

@@ -20,7 +20,7 @@ use super::growth::relax;
 use super::restart::{self, CutRatioStep, Reason, Restarts};
 use super::{Error, Options, RunStats};
 use crate::connectivity::Connectivity;
-use crate::ids::{ComponentId, EdgeId, FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, CutId, EdgeId, FaceId, TileId, VertexId};
 use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::cmp::Reverse;
@@ -253,7 +253,7 @@ impl<'a> FaceTiler<'a> {
                     vertex: vid,
                     point: TriplePoint {
                         tiles: order,
-                        cuts: [usize::MAX; 3],
+                        cuts: [CutId::INVALID; 3],
                     },
                 });
             }
@@ -359,7 +359,7 @@ impl<'a> FaceTiler<'a> {
                 {
                     let tiles = &t.point.tiles;
                     if let Some(k) = tiles.iter().position(|x| !cut.view.tiles.contains(x)) {
-                        t.point.cuts[k] = c;
+                        t.point.cuts[k] = CutId::from(c);
                     }
                 }
             }
@@ -410,12 +410,12 @@ impl<'a> FaceTiler<'a> {
 /// Seeds for the face-based method's checks: faces.
 impl Seeder for FaceTiler<'_> {
     type Seed = FaceId;
-    fn seed_on_cut(&self, c: usize) -> Result<FaceId, Error> {
+    fn seed_on_cut(&self, c: CutId) -> Result<FaceId, Error> {
         let borders = self
             .checked
             .as_ref()
             .expect("seeds are asked for checked borders");
-        let edges = &borders.cut_edges[c];
+        let edges = &borders.cut_edges[c.idx()];
         let n = edges.len();
         for d in 0..n {
             for i in [n / 2 + d, n / 2 + n - d] {
@@ -433,7 +433,7 @@ impl Seeder for FaceTiler<'_> {
                 }
             }
         }
-        self.seed_in_tiles(&borders.view_cuts[c].tiles)
+        self.seed_in_tiles(&borders.view_cuts[c.idx()].tiles)
     }
     fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<FaceId, Error> {
         restart::seed_in_tiles(self, tiles)

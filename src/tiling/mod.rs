@@ -53,7 +53,7 @@ mod types;
 pub use types::*;
 
 use crate::connectivity::Connectivity;
-use crate::ids::{ComponentId, FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
 use borders::{BorderCache, Borders, BoundaryArc};
@@ -784,9 +784,9 @@ impl<'a> Tiler<'a> {
     }
 
     /// A non-seed vertex near the middle of cut `c`.
-    fn seed_on_cut(&self, b: &Borders, c: usize) -> Result<VertexId, Error> {
-        let cut = &b.cuts[c];
-        let segs = self.cache.segments(b.ids[c]);
+    fn seed_on_cut(&self, b: &Borders, c: CutId) -> Result<VertexId, Error> {
+        let cut = &b.cuts[c.idx()];
+        let segs = self.cache.segments(b.ids[c.idx()]);
         let n = segs.len();
         // The segment where half the length is reached.
         let mut acc = 0.0;
@@ -896,7 +896,7 @@ impl Restarts for Tiler<'_> {
 /// Seeds for the vertex-based method's checks: vertices.
 impl Seeder for Tiler<'_> {
     type Seed = VertexId;
-    fn seed_on_cut(&self, c: usize) -> Result<VertexId, Error> {
+    fn seed_on_cut(&self, c: CutId) -> Result<VertexId, Error> {
         let (b, _) = self
             .checked
             .as_ref()
