@@ -704,51 +704,11 @@ impl<'a> Tiler<'a> {
                 cuts: t.cuts,
             })
             .collect();
-        let loops = self.conn.boundary_loops();
         let arcs = b
             .boundary_arcs
             .iter()
             .enumerate()
-            .map(|(t, arcs)| {
-                let seed = self.growth.seeds()[t];
-                // The checks look at a tile's arcs only when it has several
-                // or a whole loop: a single arc needs no seed candidate.
-                let single =
-                    arcs.len() == 1 && arcs[0].len < loops[arcs[0].boundary_loop.idx()].len();
-                arcs.iter()
-                    .map(
-                        |&BoundaryArc {
-                             boundary_loop,
-                             start,
-                             len,
-                         }| {
-                            let lp = &loops[boundary_loop.idx()];
-                            let at = |k: usize| lp[(start + k) % lp.len()];
-                            let whole = len == lp.len();
-                            if single {
-                                return ArcView {
-                                    len,
-                                    whole,
-                                    candidate: None,
-                                };
-                            }
-                            let has_seed = (0..len).any(|k| at(k) == seed);
-                            let candidate = if has_seed && !whole {
-                                None
-                            } else {
-                                (0..len)
-                                    .map(|k| at((len / 2 + k) % len))
-                                    .find(|&v| !self.growth.is_seed(v))
-                            };
-                            ArcView {
-                                len,
-                                whole,
-                                candidate,
-                            }
-                        },
-                    )
-                    .collect()
-            })
+            .map(|(t, arcs)| self.arc_views(self.growth.seeds()[t], arcs))
             .collect();
         View {
             cuts,
@@ -757,6 +717,34 @@ impl<'a> Tiler<'a> {
             boundary_length: b.boundary_length.clone(),
             tiles: self.growth.seeds().len(),
         }
+    }
+
+    /// The checks' view of the boundary arcs of the tile seeded at `seed`.
+    fn arc_views(&self, seed: VertexId, arcs: &[BoundaryArc]) -> Vec<ArcView<VertexId>> {
+        let loops = self.conn.boundary_loops();
+        // The checks look at a tile's arcs only when it has several or a
+        // whole loop: a single arc needs no seed candidate.
+        let single = arcs.len() == 1 && arcs[0].len < loops[arcs[0].boundary_loop.idx()].len();
+        arcs.iter()
+            .map(|arc| {
+                let lp = &loops[arc.boundary_loop.idx()];
+                let len = arc.len;
+                let at = |k: usize| lp[(arc.start + k) % lp.len()];
+                let whole = len == lp.len();
+                let candidate = if single || ((0..len).any(|k| at(k) == seed) && !whole) {
+                    None
+                } else {
+                    (0..len)
+                        .map(|k| at((len / 2 + k) % len))
+                        .find(|&v| !self.growth.is_seed(v))
+                };
+                ArcView {
+                    len,
+                    whole,
+                    candidate,
+                }
+            })
+            .collect()
     }
 
     /// Condition (5) failures, worst first, each with the vertex to seed for
