@@ -275,7 +275,7 @@ fn cut_starts(
             }
         }
     }
-    boundary_starts.sort_unstable_by_key(|s| (s.0, s.1));
+    boundary_starts.sort_unstable_by_key(|&(f, i, _)| (f, i));
     starts.extend(boundary_starts);
     starts
 }
@@ -357,21 +357,33 @@ fn compute_start(
     i: usize,
     triple: bool,
     segs: &mut Vec<(FaceId, EdgeId)>,
-) -> Option<(u8, u32, u32)> {
+) -> Option<CutStart> {
     segs.clear();
     // One direction, then (from a face inside the cut) the other.
     let (end1, _) = walk_cut(conn, pos, label, f, i, false, segs);
     let last1 = *segs.last().expect("a walk has a segment");
     let end1 = end1?;
-    // Ends as (kind, face, slot): a triple end by its arrival slot, a
-    // boundary end by the slot of its boundary edge.
-    let end_of = |end: CutEnd, last: (FaceId, EdgeId)| match end {
-        CutEnd::Triple(g) => (0u8, g.0, slot_of(conn, g, last.1) as u32),
-        CutEnd::Boundary(e) => (1u8, last.0 .0, slot_of(conn, last.0, e) as u32),
+    // A triple end by its arrival slot, a boundary end by the slot of its
+    // boundary edge.
+    let end_of = |end: CutEnd, (last_face, last_edge): (FaceId, EdgeId)| match end {
+        CutEnd::Triple(g) => CutStart {
+            from: StartAt::Triple,
+            face: g.0,
+            slot: slot_of(conn, g, last_edge) as u32,
+        },
+        CutEnd::Boundary(e) => CutStart {
+            from: StartAt::Boundary,
+            face: last_face.0,
+            slot: slot_of(conn, last_face, e) as u32,
+        },
     };
     let e1 = end_of(end1, last1);
     let e2 = if triple {
-        (0u8, f.0, i as u32)
+        CutStart {
+            from: StartAt::Triple,
+            face: f.0,
+            slot: i as u32,
+        }
     } else {
         let other = other_border_slot(conn, label, f, i)
             .expect("a border face that is no triple point has two border slots");
@@ -391,40 +403,57 @@ fn walk_from_start(
     label: &[TileId],
     f: FaceId,
     i: usize,
-    start: Option<(u8, u32, u32)>,
+    start: Option<CutStart>,
     mut segs: Vec<(FaceId, EdgeId)>,
 ) -> CutRec {
     segs.clear();
-    let (kind, key, (end, length)) = match start {
-        Some((kind, g, j)) => (
-            kind,
-            Some((g, j)),
-            walk_cut(
-                conn,
-                pos,
-                label,
-                FaceId(g),
-                j as usize,
-                kind == 1,
-                &mut segs,
-            ),
+    let (end, length) = match start {
+        Some(s) => walk_cut(
+            conn,
+            pos,
+            label,
+            FaceId(s.face),
+            s.slot as usize,
+            s.from == StartAt::Boundary,
+            &mut segs,
         ),
-        None => (2, None, walk_cut(conn, pos, label, f, i, false, &mut segs)),
+        None => walk_cut(conn, pos, label, f, i, false, &mut segs),
     };
-    let first = segs[0];
+    let (_, first_edge) = segs[0];
     let start_end = match start {
-        Some((0, g, _)) => CutEnd::Triple(FaceId(g)),
-        Some(_) => CutEnd::Boundary(first.1),
+        Some(CutStart {
+            from: StartAt::Triple,
+            face,
+            ..
+        }) => CutEnd::Triple(FaceId(face)),
+        Some(_) => CutEnd::Boundary(first_edge),
         None => CutEnd::Triple(f), // unused: closed
     };
     CutRec {
-        tiles: tile_pair(conn, label, first.1),
+        tiles: tile_pair(conn, label, first_edge),
         ends: end.map(|e| [start_end, e]),
         length,
         segs,
-        key,
-        kind,
+        start,
     }
+}
+
+/// What a cut is walked from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum StartAt {
+    /// A triple point (these cuts come first).
+    Triple,
+    /// The boundary.
+    Boundary,
+}
+
+/// Where [`Borders::compute`] starts a cut that is no loop; ordered as it
+/// lists them: by kind, face, then slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct CutStart {
+    from: StartAt,
+    face: u32,
+    slot: u32,
 }
 
 /// One cut kept by [`BorderCache`].
@@ -434,11 +463,9 @@ struct CutRec {
     ends: Option<[CutEnd; 2]>,
     length: f64,
     segs: Vec<(FaceId, EdgeId)>,
-    /// Where [`Borders::compute`] starts it, which orders the cuts: (0, face,
-    /// slot) from a triple point, (1, face, slot) from the boundary; closed
+    /// Where [`Borders::compute`] starts it, which orders the cuts; closed
     /// cuts (`None`) come last, ordered by the border face list.
-    key: Option<(u32, u32)>,
-    kind: u8,
+    start: Option<CutStart>,
 }
 
 /// The borders of a labelling, kept up to date as labels change: after a
@@ -455,7 +482,7 @@ pub struct BorderCache {
     triple_cuts: std::collections::BTreeMap<u32, [u32; 3]>,
     cuts: Vec<Option<CutRec>>,
     free: Vec<u32>,
-    order: std::collections::BTreeMap<(u8, u32, u32), u32>,
+    order: std::collections::BTreeMap<CutStart, u32>,
     closed: std::collections::BTreeSet<u32>,
     marks: Marks,
     faces: Vec<FaceId>,
@@ -495,9 +522,9 @@ impl BorderCache {
                 self.faces.push(g);
             }
         }
-        match rec.key {
-            Some((f, i)) => {
-                self.order.remove(&(rec.kind, f, i));
+        match rec.start {
+            Some(start) => {
+                self.order.remove(&start);
             }
             None => {
                 self.closed.remove(&c);
@@ -618,9 +645,9 @@ impl BorderCache {
                 None => self.face_cut[g.idx()] = id,
             }
         }
-        match rec.key {
-            Some((g, j)) => {
-                self.order.insert((rec.kind, g, j), id);
+        match rec.start {
+            Some(start) => {
+                self.order.insert(start, id);
             }
             None => {
                 self.closed.insert(id);

@@ -613,6 +613,8 @@ impl Restarts for FaceTiler<'_> {
     }
 
     fn violation(&mut self) -> Result<Option<(FaceId, Reason)>, Error> {
+        // The last check's borders are stale: free them before new ones.
+        self.checked = None;
         match self.grow() {
             Err(Stop::Disk(f)) => return Ok(Some((f, Reason::Disk))),
             Err(Stop::BoundarySeed(f)) => return Ok(Some((f, Reason::BoundarySeed))),

@@ -821,6 +821,8 @@ impl Restarts for Tiler<'_> {
     }
 
     fn violation(&mut self) -> Result<Option<(VertexId, Reason)>, Error> {
+        // The last check's borders are stale: free them before new ones.
+        self.checked = None;
         if let Some((v, why)) = self.first_violation() {
             return Ok(Some((v, why.into())));
         }
