@@ -19,6 +19,10 @@
 //!    valid again, has fewer (5) failures; otherwise it is undone. So it never
 //!    costs tiles for nothing; the failures left are reported.
 //!
+//! The loop itself, and the count of restarts by reason, is [`restart::run`],
+//! shared with the face-based method ([`face_based`]); each method says what
+//! a violation is and how it repairs (5) ([`restart::Restarts`]).
+//!
 //! One seed is added per restart, as in the paper: batching seeds costs many
 //! more tiles. Restarts are cheap instead: [`growth::Growth`] updates only the
 //! region a new seed changes, and [`borders::BorderCache`] walks again only
