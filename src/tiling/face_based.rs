@@ -15,11 +15,12 @@
 //! faces are all seeds already, no new seed can help. Then it stops with
 //! [`Error::MethodFailed`](super::Error::MethodFailed) instead of looping.
 
-use super::checks::{self, ArcView, BorderView, CutView, Seeder};
+use super::checks::{self, ArcView, BorderView, CutView, Seeder, TriplePoint};
 use super::growth::relax;
-use super::{Error, Options, Repair, RunStats};
+use super::restart::{self, CutRatioStep, Reason, Restarts};
+use super::{Error, Options, RunStats};
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, CutId, EdgeId, FaceId, TileId, VertexId};
 use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::cmp::Reverse;
@@ -49,6 +50,28 @@ struct FaceTiler<'a> {
     is_seed: Vec<bool>,
     tile: Vec<TileId>,
     dist: Vec<f64>,
+    options: &'a Options,
+    /// The borders of the last complete growth.
+    checked: Option<FaceBorders>,
+    /// Condition (5) repairs left (Eck et al. give no bound).
+    budget_5: Option<usize>,
+    /// Growth passes so far, for the progress.
+    tried: u32,
+}
+
+/// A triple point of a face tiling: an interior vertex with three tiles.
+struct FaceTriple {
+    vertex: VertexId,
+    point: TriplePoint,
+}
+
+/// A cut of a face tiling, as walked.
+struct FaceCut {
+    /// Its edges in order.
+    edges: Vec<EdgeId>,
+    view: CutView,
+    /// The vertices it runs between; `None` when it closes into a loop.
+    ends: Option<[VertexId; 2]>,
 }
 
 /// Why a face cannot join its nearest tile.
@@ -62,22 +85,15 @@ struct FaceBorders {
     /// Per cut: its edges in order.
     cut_edges: Vec<Vec<EdgeId>>,
     view_cuts: Vec<CutView>,
-    /// Per triple point: the vertex, its tiles in ring order, the cuts opposite.
-    triples: Vec<(VertexId, [TileId; 3], [usize; 3])>,
+    /// Per triple point: its tiles in ring order and the cuts opposite.
+    triples: Vec<TriplePoint>,
+    /// Per triple point: the vertex where its three tiles meet.
+    triple_vertices: Vec<VertexId>,
     arcs: Vec<Vec<ArcView<FaceId>>>,
     boundary_length: Vec<f64>,
 }
 
 impl<'a> FaceTiler<'a> {
-    fn other_face(&self, f: FaceId, e: EdgeId) -> FaceId {
-        let [a, b] = self.conn.edge_faces(e);
-        if a == f {
-            b
-        } else {
-            a
-        }
-    }
-
     fn add_seed(&mut self, f: FaceId) {
         debug_assert!(!self.is_seed[f.idx()]);
         self.is_seed[f.idx()] = true;
@@ -113,8 +129,10 @@ impl<'a> FaceTiler<'a> {
             self.tile[f.idx()] = t;
             let d = f64::from_bits(db);
             for e in self.conn.face_edges(f) {
-                let g = self.other_face(f, e);
-                if !g.is_valid() || self.tile[g.idx()].is_valid() {
+                let Some(g) = self.conn.face_across(f, e) else {
+                    continue;
+                };
+                if self.tile[g.idx()].is_valid() {
                     continue;
                 }
                 let nd = relax(
@@ -136,9 +154,9 @@ impl<'a> FaceTiler<'a> {
     /// opposite corner not in the tile).
     fn keeps_disk(&self, f: FaceId, t: TileId) -> bool {
         let fe = self.conn.face_edges(f);
-        let in_tile = |g: FaceId| g.is_valid() && self.tile[g.idx()] == t;
+        let in_tile = |g: FaceId| self.tile[g.idx()] == t;
         let shared: Vec<usize> = (0..3)
-            .filter(|&i| in_tile(self.other_face(f, fe[i])))
+            .filter(|&i| self.conn.face_across(f, fe[i]).is_some_and(in_tile))
             .collect();
         match shared.len() {
             2 => true,
@@ -188,99 +206,134 @@ impl<'a> FaceTiler<'a> {
         b.is_valid() && self.tile[a.idx()] != self.tile[b.idx()]
     }
 
+    /// The borders: cut ends and triple points, the cuts, the cuts at each
+    /// triple point, the boundary arcs.
     fn borders(&self) -> FaceBorders {
+        let (is_end, mut triples) = self.ends_and_triple_points();
+        let cuts = self.cuts(&is_end);
+        self.cuts_at_triple_points(&mut triples, &cuts);
+        let (arcs, boundary_length) = self.boundary_arcs();
+        FaceBorders {
+            view_cuts: cuts.iter().map(|c| c.view).collect(),
+            cut_edges: cuts.into_iter().map(|c| c.edges).collect(),
+            triple_vertices: triples.iter().map(|t| t.vertex).collect(),
+            triples: triples.into_iter().map(|t| t.point).collect(),
+            arcs,
+            boundary_length,
+        }
+    }
+
+    /// Which vertices end cuts (three tiles meet there, or two on the
+    /// boundary), and the triple points: interior vertices with three tiles,
+    /// their cuts not yet known.
+    fn ends_and_triple_points(&self) -> (Vec<bool>, Vec<FaceTriple>) {
         let conn = self.conn;
-        let nv = conn.vertex_count();
-        let ntiles = self.seeds.len();
         let mut tiles = Vec::new();
-        // Ends of cuts: vertices where three tiles meet, or two on the boundary.
-        let mut is_end = vec![false; nv];
+        let mut is_end = vec![false; conn.vertex_count()];
         let mut triples = Vec::new();
-        for v in 0..nv {
+        for (v, end) in is_end.iter_mut().enumerate() {
             let vid = VertexId::from(v);
             self.tiles_at(vid, &mut tiles);
             let boundary = conn.is_boundary_vertex(vid);
-            is_end[v] = tiles.len() >= 3 || (boundary && tiles.len() >= 2);
+            *end = tiles.len() >= 3 || (boundary && tiles.len() >= 2);
             if tiles.len() == 3 && !boundary {
                 // Orient like the faces: the ring order is counter-clockwise
                 // when the first face runs v -> ring[0] -> ring[1].
                 let f0 = conn.ring_faces(vid)[0];
-                let t = conn.face(f0);
-                let k = t.iter().position(|&x| x == vid).unwrap_or(0);
-                let ccw = t[(k + 1) % 3] == conn.ring(vid)[0];
+                let k = conn
+                    .corner_slot(f0, vid)
+                    .expect("a vertex is a corner of its ring's faces");
+                let ccw = conn.face(f0)[(k + 1) % 3] == conn.ring(vid)[0];
                 let order = if ccw {
                     [tiles[0], tiles[1], tiles[2]]
                 } else {
                     [tiles[0], tiles[2], tiles[1]]
                 };
-                triples.push((vid, order, [usize::MAX; 3]));
+                triples.push(FaceTriple {
+                    vertex: vid,
+                    point: TriplePoint {
+                        tiles: order,
+                        cuts: [CutId::INVALID; 3],
+                    },
+                });
             }
         }
-        let mut visited = vec![false; conn.edge_count()];
-        let mut cut_edges: Vec<Vec<EdgeId>> = Vec::new();
-        let mut view_cuts = Vec::new();
-        let mut ends_of: Vec<Option<[VertexId; 2]>> = Vec::new();
-        let elen = |e: EdgeId| {
+        (is_end, triples)
+    }
+
+    fn edge_length(&self, e: EdgeId) -> f64 {
+        let [a, b] = self.conn.edge(e);
+        (self.pos[a.idx()] - self.pos[b.idx()]).length()
+    }
+
+    /// The two tiles on either side of border edge `e`, smaller first.
+    fn tile_pair(&self, e: EdgeId) -> [TileId; 2] {
+        let [a, b] = self.conn.edge_faces(e);
+        let (x, y) = (self.tile[a.idx()], self.tile[b.idx()]);
+        [x.min(y), x.max(y)]
+    }
+
+    /// Walks the cut through border edge `e0` from vertex `start`, marking
+    /// its edges visited: its edges in order and the cut end reached (`None`
+    /// at a visited edge or a dead end: a closed cut). The ends on the
+    /// boundary are left for the caller.
+    fn walk(&self, is_end: &[bool], start: VertexId, e0: EdgeId, visited: &mut [bool]) -> FaceCut {
+        let conn = self.conn;
+        let p = self.tile_pair(e0);
+        let mut edges = vec![e0];
+        visited[e0.idx()] = true;
+        let mut v = start;
+        let mut e = e0;
+        let end = loop {
             let [a, b] = conn.edge(e);
-            (self.pos[a.idx()] - self.pos[b.idx()]).length()
-        };
-        let pair = |e: EdgeId| {
-            let [a, b] = conn.edge_faces(e);
-            let (x, y) = (self.tile[a.idx()], self.tile[b.idx()]);
-            [x.min(y), x.max(y)]
-        };
-        // The border edge at `v` after `e` on the same cut (v not an end).
-        let next_at = |v: VertexId, e: EdgeId, p: [TileId; 2]| {
-            conn.ring_edges(v)
+            v = if a == v { b } else { a };
+            if is_end[v.idx()] {
+                break Some(v);
+            }
+            // The border edge at `v` after `e` on the same cut.
+            let next = conn
+                .ring_edges(v)
                 .iter()
                 .copied()
-                .find(|&x| x != e && self.edge_is_border(x) && pair(x) == p)
-        };
-        let walk = |start: VertexId,
-                    e0: EdgeId,
-                    visited: &mut [bool]|
-         -> (Vec<EdgeId>, Option<VertexId>) {
-            let p = pair(e0);
-            let mut edges = vec![e0];
-            visited[e0.idx()] = true;
-            let mut v = start;
-            let mut e = e0;
-            loop {
-                let [a, b] = conn.edge(e);
-                v = if a == v { b } else { a };
-                if is_end[v.idx()] {
-                    return (edges, Some(v));
+                .find(|&x| x != e && self.edge_is_border(x) && self.tile_pair(x) == p);
+            match next {
+                Some(x) if !visited[x.idx()] => {
+                    visited[x.idx()] = true;
+                    edges.push(x);
+                    e = x;
                 }
-                match next_at(v, e, p) {
-                    Some(x) if !visited[x.idx()] => {
-                        visited[x.idx()] = true;
-                        edges.push(x);
-                        e = x;
-                    }
-                    _ => return (edges, None),
-                }
+                _ => break None,
             }
         };
-        for v in 0..nv {
+        FaceCut {
+            view: CutView {
+                tiles: p,
+                ends_on_boundary: None,
+                length: edges.iter().map(|&x| self.edge_length(x)).sum(),
+            },
+            edges,
+            ends: end.map(|end| [start, end]),
+        }
+    }
+
+    /// Every cut: first those from each cut end (in vertex order), then the
+    /// closed ones.
+    fn cuts(&self, is_end: &[bool]) -> Vec<FaceCut> {
+        let conn = self.conn;
+        let mut visited = vec![false; conn.edge_count()];
+        let mut cuts = Vec::new();
+        for (v, _) in is_end.iter().enumerate().filter(|&(_, &end)| end) {
             let vid = VertexId::from(v);
-            if !is_end[v] {
-                continue;
-            }
             for &e in conn.ring_edges(vid) {
                 if visited[e.idx()] || !self.edge_is_border(e) {
                     continue;
                 }
-                let (edges, end) = walk(vid, e, &mut visited);
-                let end = end.unwrap_or(vid);
-                let length = edges.iter().map(|&x| elen(x)).sum();
+                let mut cut = self.walk(is_end, vid, e, &mut visited);
+                // A walk from an end that comes back closes at its start.
+                let [_, end] = *cut.ends.get_or_insert([vid, vid]);
                 let b = |x: VertexId| conn.is_boundary_vertex(x);
-                view_cuts.push(CutView {
-                    tiles: pair(e),
-                    ends_on_boundary: Some([b(vid), b(end)]),
-                    length,
-                });
-                ends_of.push(Some([vid, end]));
-                cut_edges.push(edges);
+                cut.view.ends_on_boundary = Some([b(vid), b(end)]);
+                cuts.push(cut);
             }
         }
         for e in 0..conn.edge_count() {
@@ -289,27 +342,35 @@ impl<'a> FaceTiler<'a> {
                 continue;
             }
             let [a, _] = conn.edge(e);
-            let (edges, _) = walk(a, e, &mut visited);
-            let length = edges.iter().map(|&x| elen(x)).sum();
-            view_cuts.push(CutView {
-                tiles: pair(e),
-                ends_on_boundary: None,
-                length,
-            });
-            ends_of.push(None);
-            cut_edges.push(edges);
+            let mut cut = self.walk(is_end, a, e, &mut visited);
+            cut.ends = None;
+            cuts.push(cut);
         }
-        // The cuts ending at each triple point, opposite each of its tiles.
-        for (v, tiles3, cuts) in triples.iter_mut() {
-            for (c, ends) in ends_of.iter().enumerate() {
-                if ends.is_some_and(|[x, y]| x == *v || y == *v) {
-                    if let Some(k) = tiles3.iter().position(|t| !view_cuts[c].tiles.contains(t)) {
-                        cuts[k] = c;
+        cuts
+    }
+
+    /// The cuts ending at each triple point, opposite each of its tiles.
+    fn cuts_at_triple_points(&self, triples: &mut [FaceTriple], cuts: &[FaceCut]) {
+        for t in triples.iter_mut() {
+            for (c, cut) in cuts.iter().enumerate() {
+                if cut
+                    .ends
+                    .is_some_and(|[x, y]| x == t.vertex || y == t.vertex)
+                {
+                    let tiles = &t.point.tiles;
+                    if let Some(k) = tiles.iter().position(|x| !cut.view.tiles.contains(x)) {
+                        t.point.cuts[k] = CutId::from(c);
                     }
                 }
             }
         }
-        // Boundary arcs: runs of boundary edges in one tile along each loop.
+    }
+
+    /// Per tile: its boundary arcs (runs of boundary edges in one tile along
+    /// each loop) and the length of its share of the boundary.
+    fn boundary_arcs(&self) -> (Vec<Vec<ArcView<FaceId>>>, Vec<f64>) {
+        let conn = self.conn;
+        let ntiles = self.seeds.len();
         let mut arcs: Vec<Vec<ArcView<FaceId>>> = vec![Vec::new(); ntiles];
         let mut boundary_length = vec![0.0; ntiles];
         for lp in conn.boundary_loops() {
@@ -321,10 +382,9 @@ impl<'a> FaceTiler<'a> {
             let tile_of = |k: usize| self.tile[face_of(k).1.idx()];
             for k in 0..n {
                 let (e, f) = face_of(k);
-                boundary_length[self.tile[f.idx()].idx()] += elen(e);
+                boundary_length[self.tile[f.idx()].idx()] += self.edge_length(e);
             }
-            let runs = checks::cyclic_runs(n, tile_of);
-            for (start, len) in runs {
+            for (start, len) in checks::cyclic_runs(n, tile_of) {
                 let t = tile_of(start);
                 let seed = self.seeds[t.idx()];
                 let faces: Vec<FaceId> = (0..len).map(|k| face_of((start + k) % n).1).collect();
@@ -343,70 +403,68 @@ impl<'a> FaceTiler<'a> {
                 });
             }
         }
-        FaceBorders {
-            cut_edges,
-            view_cuts,
-            triples,
-            arcs,
-            boundary_length,
-        }
-    }
-
-    /// The non-seed face of `tiles` farthest from its seed; failing that, of
-    /// their components.
-    fn seed_in_tiles_impl(&self, tiles: &[TileId]) -> Result<FaceId, Error> {
-        let nf = self.conn.face_count();
-        let best = |pred: &dyn Fn(usize) -> bool| {
-            (0..nf)
-                .filter(|&f| pred(f) && !self.is_seed[f])
-                .max_by(|&a, &b| self.dist[a].total_cmp(&self.dist[b]).then(b.cmp(&a)))
-                .map(FaceId::from)
-        };
-        if let Some(f) = best(&|f| tiles.contains(&self.tile[f])) {
-            return Ok(f);
-        }
-        let comps: Vec<_> = tiles
-            .iter()
-            .map(|t| self.conn.face_component(self.seeds[t.idx()]))
-            .collect();
-        best(&|f| comps.contains(&self.conn.face_component(FaceId::from(f)))).ok_or_else(|| {
-            Error::MethodFailed(format!(
-                "the face-based method cannot repair tiles {tiles:?}: every face of their component is a seed already"
-            ))
-        })
+        (arcs, boundary_length)
     }
 }
 
-struct FaceSeeder<'t, 'a> {
-    tiler: &'t FaceTiler<'a>,
-    borders: &'t FaceBorders,
-}
-
-impl Seeder for FaceSeeder<'_, '_> {
+/// Seeds for the face-based method's checks: faces.
+impl Seeder for FaceTiler<'_> {
     type Seed = FaceId;
-    fn seed_on_cut(&self, c: usize) -> Result<FaceId, Error> {
-        let edges = &self.borders.cut_edges[c];
+    fn seed_on_cut(&self, c: CutId) -> Result<FaceId, Error> {
+        let borders = self
+            .checked
+            .as_ref()
+            .expect("seeds are asked for checked borders");
+        let edges = &borders.cut_edges[c.idx()];
         let n = edges.len();
         for d in 0..n {
             for i in [n / 2 + d, n / 2 + n - d] {
-                let [a, b] = self.tiler.conn.edge_faces(edges[i % n]);
-                let cands = if self.tiler.dist[a.idx()] >= self.tiler.dist[b.idx()] {
+                let [a, b] = self.conn.edge_faces(edges[i % n]);
+                let cands = if self.dist[a.idx()] >= self.dist[b.idx()] {
                     [a, b]
                 } else {
                     [b, a]
                 };
                 if let Some(&f) = cands
                     .iter()
-                    .find(|f| f.is_valid() && !self.tiler.is_seed[f.idx()])
+                    .find(|f| f.is_valid() && !self.is_seed[f.idx()])
                 {
                     return Ok(f);
                 }
             }
         }
-        self.seed_in_tiles(&self.borders.view_cuts[c].tiles)
+        self.seed_in_tiles(&borders.view_cuts[c.idx()].tiles)
     }
     fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<FaceId, Error> {
-        self.tiler.seed_in_tiles_impl(tiles)
+        restart::seed_in_tiles(self, tiles)
+            .map(FaceId::from)
+            .ok_or_else(|| {
+                Error::MethodFailed(format!(
+                    "the face-based method cannot repair tiles {tiles:?}: every face of their component is a seed already"
+                ))
+            })
+    }
+}
+
+/// The face-based method seeds faces.
+impl restart::Elements for FaceTiler<'_> {
+    fn count(&self) -> usize {
+        self.conn.face_count()
+    }
+    fn is_seed(&self, f: usize) -> bool {
+        self.is_seed[f]
+    }
+    fn dist(&self, f: usize) -> f64 {
+        self.dist[f]
+    }
+    fn tile(&self, f: usize) -> TileId {
+        self.tile[f]
+    }
+    fn component(&self, f: usize) -> ComponentId {
+        self.conn.face_component(FaceId::from(f))
+    }
+    fn seed_component(&self, t: TileId) -> ComponentId {
+        self.conn.face_component(self.seeds[t.idx()])
     }
 }
 
@@ -418,182 +476,199 @@ pub fn tile_faces(
     stats: &mut RunStats,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<FaceTiling, Error> {
-    let nf = conn.face_count();
-    let centroid = (0..nf)
-        .map(|f| {
-            let [a, b, c] = conn.face(FaceId::from(f));
-            (pos[a.idx()] + pos[b.idx()] + pos[c.idx()]) / 3.0
+    let mut t = FaceTiler::new(conn, pos, options);
+    t.seed_initially(stats);
+    restart::run(&mut t, stats, progress)?;
+    let b = t
+        .checked
+        .take()
+        .expect("the restart loop ends on checked borders");
+    Ok(FaceTiling {
+        face_tile: t.tile,
+        seeds: t.seeds,
+        boundary_length: b.boundary_length,
+        base_triangles: b
+            .triples
+            .iter()
+            .zip(&b.triple_vertices)
+            .map(|(t, &v)| (t.tiles, v))
+            .collect(),
+        cuts: b.view_cuts,
+    })
+}
+
+impl<'a> FaceTiler<'a> {
+    fn new(conn: &'a Connectivity, pos: &'a [DVec3], options: &'a Options) -> Self {
+        let nf = conn.face_count();
+        let centroid = (0..nf)
+            .map(|f| super::borders::face_centroid(conn, pos, FaceId::from(f)))
+            .collect();
+        // "On the mesh boundary": a face with a corner there (so that no interior
+        // tile reaches a boundary vertex, where at most two tiles may meet).
+        let boundary_face = (0..nf)
+            .map(|f| {
+                conn.face(FaceId::from(f))
+                    .iter()
+                    .any(|&v| conn.is_boundary_vertex(v))
+            })
+            .collect();
+        FaceTiler {
+            conn,
+            pos,
+            centroid,
+            boundary_face,
+            seeds: Vec::new(),
+            is_seed: vec![false; nf],
+            tile: vec![TileId::INVALID; nf],
+            dist: vec![f64::INFINITY; nf],
+            options,
+            checked: None,
+            budget_5: None,
+            tried: 0,
+        }
+    }
+
+    /// Initial seeds, as for the vertex-based method: three faces on every
+    /// boundary loop, one random face per closed component; then
+    /// farthest-point seeds for `target_tiles`.
+    fn seed_initially(&mut self, stats: &mut RunStats) {
+        let conn = self.conn;
+        let nf = conn.face_count();
+        let mut rng = SplitMix64(self.options.seed);
+        let mut has_boundary = vec![false; conn.component_count()];
+        for lp in conn.boundary_loops() {
+            has_boundary[conn.vertex_component(lp[0]).idx()] = true;
+            let n = lp.len();
+            for k in super::loop_thirds(lp, self.pos, &mut rng) {
+                let (a, b) = (lp[k], lp[(k + 1) % n]);
+                let f = conn.edge_faces(conn.find_edge(a, b).expect("loop edge"))[0];
+                if !self.is_seed[f.idx()] {
+                    self.add_seed(f);
+                }
+            }
+        }
+        let mut faces_of: Vec<Vec<FaceId>> = vec![Vec::new(); conn.component_count()];
+        for f in 0..nf {
+            faces_of[conn.face_component(FaceId::from(f)).idx()].push(FaceId::from(f));
+        }
+        for (c, faces) in faces_of.iter().enumerate() {
+            if !has_boundary[c] {
+                let f = faces[rng.below(faces.len())];
+                self.add_seed(f);
+            }
+        }
+        stats.seeds_initial = self.seeds.len() as u32;
+        while (self.seeds.len() as u32) < self.options.target_tiles {
+            self.grow_plain();
+            match restart::farthest((0..nf).filter(|&f| !self.is_seed[f]), |f| self.dist[f]) {
+                Some(f) => {
+                    self.add_seed(FaceId::from(f));
+                    stats.seeds_target += 1;
+                }
+                None => break,
+            }
+        }
+    }
+
+    /// Condition (3) at vertex `v`: the non-seed face there farthest from
+    /// its seed, or the method's failure when every face there is a seed.
+    fn seed_at_meeting(&self, v: VertexId) -> Result<FaceId, Error> {
+        let ring = self.conn.ring_faces(v);
+        let free = restart::farthest(
+            ring.iter()
+                .filter(|f| f.is_valid() && !self.is_seed[f.idx()])
+                .map(|f| f.idx()),
+            |f| self.dist[f],
+        );
+        free.map(FaceId::from).ok_or_else(|| {
+            let mut tiles = Vec::new();
+            self.tiles_at(v, &mut tiles);
+            Error::MethodFailed(format!(
+                "the face-based method fails at vertex {v}: {} tiles meet there (condition (3)) and all its {} faces are seeds already, so no new seed can help; use the vertex-based method",
+                tiles.len(),
+                ring.iter().filter(|f| f.is_valid()).count()
+            ))
         })
-        .collect();
-    // "On the mesh boundary": a face with a corner there (so that no interior
-    // tile reaches a boundary vertex, where at most two tiles may meet).
-    let boundary_face = (0..nf)
-        .map(|f| {
-            conn.face(FaceId::from(f))
-                .iter()
-                .any(|&v| conn.is_boundary_vertex(v))
-        })
-        .collect();
-    let mut t = FaceTiler {
-        conn,
-        pos,
-        centroid,
-        boundary_face,
-        seeds: Vec::new(),
-        is_seed: vec![false; nf],
-        tile: vec![TileId::INVALID; nf],
-        dist: vec![f64::INFINITY; nf],
-    };
-    // Initial seeds, as for the vertex-based method: three faces on every
-    // boundary loop, one random face per closed component.
-    let mut rng = SplitMix64(options.seed);
-    let mut has_boundary = vec![false; conn.component_count()];
-    for lp in conn.boundary_loops() {
-        has_boundary[conn.vertex_component(lp[0]).idx()] = true;
-        let n = lp.len();
-        for k in super::loop_thirds(lp, pos, &mut rng) {
-            let (a, b) = (lp[k], lp[(k + 1) % n]);
-            let f = conn.edge_faces(conn.find_edge(a, b).expect("loop edge"))[0];
-            if !t.is_seed[f.idx()] {
-                t.add_seed(f);
-            }
+    }
+
+    /// The checks' view of the borders `b`.
+    fn view<'b>(&self, b: &'b FaceBorders) -> BorderView<'b, FaceId> {
+        BorderView {
+            cuts: &b.view_cuts,
+            triples: &b.triples,
+            arcs: &b.arcs,
+            boundary_length: &b.boundary_length,
+            tiles: self.seeds.len(),
         }
     }
-    let mut faces_of: Vec<Vec<FaceId>> = vec![Vec::new(); conn.component_count()];
-    for f in 0..nf {
-        faces_of[conn.face_component(FaceId::from(f)).idx()].push(FaceId::from(f));
+}
+
+impl Restarts for FaceTiler<'_> {
+    type Seed = FaceId;
+    const STAGE: &'static str = "growing tiles (face-based)";
+
+    fn progress_due(&mut self) -> bool {
+        self.tried += 1;
+        self.tried % 16 == 0
     }
-    for (c, faces) in faces_of.iter().enumerate() {
-        if !has_boundary[c] {
-            let f = faces[rng.below(faces.len())];
-            t.add_seed(f);
-        }
-    }
-    stats.seeds_initial = t.seeds.len() as u32;
-    // Farthest-point seeds for target_tiles.
-    while (t.seeds.len() as u32) < options.target_tiles {
-        let _ = t.grow_plain();
-        match (0..nf)
-            .filter(|&f| !t.is_seed[f])
-            .max_by(|&a, &b| t.dist[a].total_cmp(&t.dist[b]).then(b.cmp(&a)))
-        {
-            Some(f) => {
-                t.add_seed(FaceId::from(f));
-                stats.seeds_target += 1;
-            }
-            None => break,
-        }
-    }
-    let mut budget_5: Option<usize> = None;
-    let mut tried = 0u32;
-    loop {
-        tried += 1;
-        if tried % 16 == 0 {
-            let r = stats.restarts as f32;
-            progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles (face-based)");
-        }
-        match t.grow() {
-            Err(Stop::Disk(f)) => {
-                stats.seeds_disk += 1;
-                stats.restarts += 1;
-                t.add_seed(f);
-                continue;
-            }
-            Err(Stop::BoundarySeed(f)) => {
-                stats.seeds_boundary_seed += 1;
-                stats.restarts += 1;
-                t.add_seed(f);
-                continue;
-            }
+
+    fn violation(&mut self) -> Result<Option<(FaceId, Reason)>, Error> {
+        // The last check's borders are stale: free them before new ones.
+        self.checked = None;
+        match self.grow() {
+            Err(Stop::Disk(f)) => return Ok(Some((f, Reason::Disk))),
+            Err(Stop::BoundarySeed(f)) => return Ok(Some((f, Reason::BoundarySeed))),
             Ok(()) => {}
         }
         // (3): at most three tiles at an interior vertex, two on the boundary.
-        if let Some(v) = t.worst_meeting() {
-            let free = conn
-                .ring_faces(v)
-                .iter()
-                .copied()
-                .filter(|f| f.is_valid() && !t.is_seed[f.idx()])
-                .max_by(|a, b| t.dist[a.idx()].total_cmp(&t.dist[b.idx()]).then(b.cmp(a)));
-            match free {
-                Some(f) => {
-                    stats.seeds_meeting += 1;
-                    stats.restarts += 1;
-                    t.add_seed(f);
-                    continue;
-                }
-                None => {
-                    let mut tiles = Vec::new();
-                    t.tiles_at(v, &mut tiles);
-                    return Err(Error::MethodFailed(format!(
-                        "the face-based method fails at vertex {v}: {} tiles meet there (condition (3)) and all its {} faces are seeds already, so no new seed can help; use the vertex-based method",
-                        tiles.len(),
-                        conn.ring_faces(v).iter().filter(|f| f.is_valid()).count()
-                    )));
-                }
-            }
+        if let Some(v) = self.worst_meeting() {
+            return self.seed_at_meeting(v).map(|f| Some((f, Reason::Meeting)));
         }
-        let b = t.borders();
-        let view_triples: Vec<([TileId; 3], [usize; 3])> =
-            b.triples.iter().map(|x| (x.1, x.2)).collect();
-        let view = BorderView {
-            cuts: &b.view_cuts,
-            triples: &view_triples,
-            arcs: &b.arcs,
-            boundary_length: &b.boundary_length,
-            tiles: t.seeds.len(),
-        };
-        if let Some((f, why)) = checks::worst_violation(
-            &view,
-            &FaceSeeder {
-                tiler: &t,
-                borders: &b,
-            },
-        )? {
-            match why {
-                Repair::Cuts => stats.seeds_cuts += 1,
-                Repair::Simplicial => stats.seeds_simplicial += 1,
-            }
-            stats.restarts += 1;
-            t.add_seed(f);
-            continue;
-        }
-        // (5): a seed on a face of the tile at the vertex where its two short
-        // cuts meet, within a budget (Eck et al. give no bound).
-        let failures = if options.cut_ratio > 0.0 {
-            checks::cut_ratio_failures(&view, options.cut_ratio)
+        self.checked = Some(self.borders());
+        let b = self.checked.as_ref().expect("just set");
+        let found = checks::worst_violation(&self.view(b), self)?;
+        Ok(found.map(|(f, why)| (f, why.into())))
+    }
+
+    /// (5): a seed on a face of the tile at the vertex where its two short
+    /// cuts meet, within a budget.
+    fn cut_ratio_repair(&mut self, _: &mut RunStats) -> CutRatioStep<FaceId> {
+        let b = self
+            .checked
+            .as_ref()
+            .expect("violation() checked the borders");
+        let ratio = self.options.cut_ratio;
+        let failures = if ratio > 0.0 {
+            checks::cut_ratio_failures(&self.view(b), ratio)
         } else {
             Vec::new()
         };
-        let budget = budget_5.get_or_insert(t.seeds.len() / 4 + 2);
-        let repair = failures.iter().find_map(|&(_, i, k)| {
-            let (v, tiles, _) = b.triples[i];
-            conn.ring_faces(v)
-                .iter()
-                .copied()
-                .find(|f| f.is_valid() && t.tile[f.idx()] == tiles[k] && !t.is_seed[f.idx()])
-        });
+        let repair =
+            failures.iter().find_map(|&(_, i, k)| {
+                let tiles = b.triples[i].tiles;
+                let v = b.triple_vertices[i];
+                self.conn.ring_faces(v).iter().copied().find(|f| {
+                    f.is_valid() && self.tile[f.idx()] == tiles[k] && !self.is_seed[f.idx()]
+                })
+            });
+        let budget = self.budget_5.get_or_insert(self.seeds.len() / 4 + 2);
         if let (Some(f), true) = (repair, *budget > 0) {
             *budget -= 1;
-            stats.seeds_cut_ratio += 1;
-            stats.restarts += 1;
-            t.add_seed(f);
-            continue;
+            return CutRatioStep::Repair(f);
         }
-        stats.cut_ratio_violations = failures.len() as u32;
-        return Ok(FaceTiling {
-            face_tile: t.tile,
-            seeds: t.seeds,
-            boundary_length: b.boundary_length,
-            base_triangles: b.triples.iter().map(|(v, tiles, _)| (*tiles, *v)).collect(),
-            cuts: b.view_cuts,
-        });
+        CutRatioStep::Done {
+            failures: failures.len(),
+        }
+    }
+
+    fn add_seed(&mut self, f: FaceId) {
+        FaceTiler::add_seed(self, f);
     }
 }
 
 impl FaceTiler<'_> {
     /// Growth without checks, for farthest-point seeding: distances only.
-    fn grow_plain(&mut self) -> Result<(), ()> {
+    fn grow_plain(&mut self) {
         let mut heap = BinaryHeap::new();
         self.dist.iter_mut().for_each(|d| *d = f64::INFINITY);
         for &s in &self.seeds {
@@ -607,10 +682,9 @@ impl FaceTiler<'_> {
             }
             let d = f64::from_bits(db);
             for e in self.conn.face_edges(f) {
-                let g = self.other_face(f, e);
-                if !g.is_valid() {
+                let Some(g) = self.conn.face_across(f, e) else {
                     continue;
-                }
+                };
                 let nd = relax(
                     d,
                     (self.centroid[f.idx()] - self.centroid[g.idx()]).length(),
@@ -621,6 +695,5 @@ impl FaceTiler<'_> {
                 }
             }
         }
-        Ok(())
     }
 }

@@ -19,6 +19,10 @@
 //!    valid again, has fewer (5) failures; otherwise it is undone. So it never
 //!    costs tiles for nothing; the failures left are reported.
 //!
+//! The loop itself, and the count of restarts by reason, is [`restart::run`],
+//! shared with the face-based method ([`face_based`]); each method says what
+//! a violation is and how it repairs (5) ([`restart::Restarts`]).
+//!
 //! One seed is added per restart, as in the paper: batching seeds costs many
 //! more tiles. Restarts are cheap instead: [`growth::Growth`] updates only the
 //! region a new seed changes, and [`borders::BorderCache`] walks again only
@@ -48,17 +52,19 @@ pub mod checks;
 pub mod face_based;
 pub mod growth;
 mod marks;
+mod restart;
 mod types;
 pub use types::*;
 
 use crate::connectivity::Connectivity;
-use crate::ids::{FaceId, TileId, VertexId};
+use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{BorderCache, Borders};
-use checks::{ArcView, BorderView, CutView, Seeder};
+use borders::{BorderCache, Borders, BoundaryArc};
+use checks::{ArcView, BorderView, CutView, Seeder, TriplePoint};
 use glam::DVec3;
 use growth::{Growth, Violation};
+use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
 
 // Unit tests only: the tiler compares the borders it keeps up to date with
@@ -145,7 +151,19 @@ pub fn tile_with_progress(
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::validate::validate(mesh)?;
-    let mut stats = RunStats {
+    let stats = input_stats(&conn, t0);
+    progress(0.05, "growing tiles");
+    let tiling = match options.method {
+        Method::VertexBased => tile_vertex_based(mesh, &conn, options, stats, progress),
+        Method::FaceBased => tile_face_based(mesh, &conn, options, stats, progress),
+    }?;
+    progress(1.0, "done");
+    Ok(tiling)
+}
+
+/// The run's statistics of the input, its connectivity built since `t0`.
+fn input_stats(conn: &Connectivity, t0: Instant) -> RunStats {
+    RunStats {
         components: conn.component_count() as u32,
         boundary_loops: conn.boundary_loops().len() as u32,
         unreferenced_vertices: (0..conn.vertex_count())
@@ -153,28 +171,39 @@ pub fn tile_with_progress(
             .count() as u32,
         ms_connectivity: ms(t0),
         ..Default::default()
-    };
-    progress(0.05, "growing tiles");
-    let t1 = Instant::now();
-    if options.method == Method::FaceBased {
-        return tile_face_based(mesh, &conn, options, stats, t1, progress);
     }
-    let weights = ring_weights(&conn, &mesh.positions);
-    let mut tiler = Tiler::new(&conn, &mesh.positions, &weights, options);
-    tiler.run(&mut stats, progress)?;
+}
+
+/// The vertex-based method: tiles of vertices, the base mesh a triangle per
+/// triple-point face, the input retriangulated along the borders.
+fn tile_vertex_based(
+    mesh: &TriMesh,
+    conn: &Connectivity,
+    options: &Options,
+    mut stats: RunStats,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<Tiling, Error> {
+    let t1 = Instant::now();
+    let weights = ring_weights(conn, &mesh.positions);
+    let mut tiler = Tiler::new(conn, &mesh.positions, &weights, options);
+    tiler.seed_initially(&mut stats);
+    restart::run(&mut tiler, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let labels = tiler.growth.labels().to_vec();
     let seeds = tiler.growth.seeds().to_vec();
-    let borders = tiler.final_borders.take().unwrap_or_default();
+    let borders = tiler
+        .final_borders
+        .take()
+        .expect("the restart loop ends with the final borders");
     drop(tiler);
 
     progress(0.9, "building the base mesh");
     let t2 = Instant::now();
-    let (base, base_face_source) = crate::base_mesh::build(&conn, &mesh.positions, &labels, &seeds);
+    let (base, base_face_source) = crate::base_mesh::build(conn, &mesh.positions, &labels, &seeds);
     stats.ms_base_mesh = ms(t2);
     progress(0.95, "retriangulating");
     let t3 = Instant::now();
-    let retri = crate::retriangulate::build(&conn, &mesh.positions, &labels);
+    let retri = crate::retriangulate::build(conn, &mesh.positions, &labels);
     stats.ms_retriangulate = ms(t3);
 
     let cuts: Vec<([TileId; 2], f64)> = borders.cuts.iter().map(|c| (c.tiles, c.length)).collect();
@@ -188,24 +217,11 @@ pub fn tile_with_progress(
         tile_stats[l.idx()].vertices += 1;
     }
     stats.tiles = seeds.len() as u32;
-    let face_tile = mesh
-        .triangles
-        .iter()
-        .map(|t| {
-            let l = t.map(|v| labels[v as usize]);
-            if l[0] == l[1] && l[1] == l[2] {
-                l[0]
-            } else {
-                TileId::INVALID
-            }
-        })
-        .collect();
-    progress(1.0, "done");
     Ok(Tiling {
         options: options.clone(),
         method: Method::VertexBased,
+        face_tile: whole_face_tiles(mesh, &labels),
         vertex_tile: labels,
-        face_tile,
         seeds: Seeds::Vertices(seeds),
         base,
         triple_points: TriplePoints::InFaces(base_face_source),
@@ -218,6 +234,22 @@ pub fn tile_with_progress(
     })
 }
 
+/// The tile of every input face whose three corners share it; `INVALID`
+/// for the faces the borders cross.
+fn whole_face_tiles(mesh: &TriMesh, labels: &[TileId]) -> Vec<TileId> {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let l = t.map(|v| labels[v as usize]);
+            if l[0] == l[1] && l[1] == l[2] {
+                l[0]
+            } else {
+                TileId::INVALID
+            }
+        })
+        .collect()
+}
+
 /// The face-based method: tiles are sets of faces, the retriangulated mesh is
 /// the input, the base mesh is the dual (a triangle per vertex with three tiles).
 fn tile_face_based(
@@ -225,18 +257,14 @@ fn tile_face_based(
     conn: &Connectivity,
     options: &Options,
     mut stats: RunStats,
-    t1: Instant,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
+    let t1 = Instant::now();
     let ft = face_based::tile_faces(conn, &mesh.positions, options, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
     let t2 = Instant::now();
-    let centroid = |f: FaceId| {
-        let [a, b, c] = conn.face(f);
-        (mesh.positions[a.idx()] + mesh.positions[b.idx()] + mesh.positions[c.idx()]) / 3.0
-    };
     let base = TriMesh {
-        positions: ft.seeds.iter().map(|&f| centroid(f)).collect(),
+        positions: ft.seeds.iter().map(|&f| mesh.face_centroid(f)).collect(),
         triangles: ft
             .base_triangles
             .iter()
@@ -260,7 +288,6 @@ fn tile_face_based(
         tile_stats[t.idx()].vertices += 1;
     }
     stats.tiles = ft.seeds.len() as u32;
-    progress(1.0, "done");
     Ok(Tiling {
         options: options.clone(),
         method: Method::FaceBased,
@@ -297,7 +324,7 @@ fn tile_statistics(
         }
     }
     for (t, s) in st.iter_mut().enumerate() {
-        s.perimeter += boundary_length.get(t).copied().unwrap_or(0.0);
+        s.perimeter += boundary_length[t];
         let n = &mut nbrs[t];
         n.sort_unstable();
         n.dedup();
@@ -335,7 +362,7 @@ pub enum Repair {
 /// Owned data behind a [`BorderView`].
 struct View<S> {
     cuts: Vec<CutView>,
-    triples: Vec<([TileId; 3], [usize; 3])>,
+    triples: Vec<TriplePoint>,
     arcs: Vec<Vec<ArcView<S>>>,
     boundary_length: Vec<f64>,
     tiles: usize,
@@ -350,22 +377,6 @@ impl<S> View<S> {
             boundary_length: &self.boundary_length,
             tiles: self.tiles,
         }
-    }
-}
-
-/// Seeds for the vertex-based method: vertices.
-struct VertexSeeder<'t, 'a> {
-    tiler: &'t Tiler<'a>,
-    borders: &'t Borders,
-}
-
-impl Seeder for VertexSeeder<'_, '_> {
-    type Seed = VertexId;
-    fn seed_on_cut(&self, c: usize) -> Result<VertexId, Error> {
-        self.tiler.seed_on_cut(self.borders, c)
-    }
-    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
-        self.tiler.seed_in_tiles(tiles)
     }
 }
 
@@ -395,6 +406,14 @@ struct Tiler<'a> {
     /// Vertices whose tile changed since the cut cache's last update.
     pending: Vec<VertexId>,
     pending_mark: Vec<bool>,
+    /// The borders of the last complete growth, and their view for the checks.
+    checked: Option<(Borders, View<VertexId>)>,
+    /// Condition (5): the repair on trial, the repairs left, and the vertices
+    /// whose repair did not help.
+    trial: Option<Trial>,
+    budget_5: Option<usize>,
+    hopeless: Vec<VertexId>,
+    last_report: Instant,
     final_borders: Option<Borders>,
 }
 
@@ -418,6 +437,11 @@ impl<'a> Tiler<'a> {
             cache: BorderCache::new(conn),
             pending: Vec::new(),
             pending_mark: vec![false; conn.vertex_count()],
+            checked: None,
+            trial: None,
+            budget_5: None,
+            hopeless: Vec::new(),
+            last_report: Instant::now(),
             final_borders: None,
         }
     }
@@ -504,7 +528,11 @@ impl<'a> Tiler<'a> {
     fn undo(&mut self) {
         let mut relabelled = std::mem::take(&mut self.relabelled);
         self.growth.undo(&mut relabelled);
-        for (f, op) in self.border_log.take().unwrap_or_default().into_iter().rev() {
+        let log = self
+            .border_log
+            .take()
+            .expect("a trial is undone after its checkpoint");
+        for (f, op) in log.into_iter().rev() {
             match op {
                 None => {
                     self.border_faces.pop();
@@ -569,11 +597,8 @@ impl<'a> Tiler<'a> {
         seeds
     }
 
-    fn run(
-        &mut self,
-        stats: &mut RunStats,
-        progress: &mut dyn FnMut(f32, &str),
-    ) -> Result<(), Error> {
+    /// The initial seeds and the farthest-point seeds for `target_tiles`.
+    fn seed_initially(&mut self, stats: &mut RunStats) {
         let mut initial = self.initial_seeds();
         stats.seeds_initial = initial.len() as u32;
         let target = self.options.target_tiles as usize;
@@ -583,87 +608,6 @@ impl<'a> Tiler<'a> {
             initial.extend(extra);
         }
         self.add_seeds(&initial);
-        let mut budget_5: Option<usize> = None;
-        let mut trial: Option<Trial> = None;
-        let mut hopeless: Vec<VertexId> = Vec::new();
-        let mut last_report = Instant::now();
-        loop {
-            if last_report.elapsed().as_millis() > 100 {
-                last_report = Instant::now();
-                let r = stats.restarts as f32;
-                progress(0.05 + 0.85 * r / (r + 100.0), "growing tiles");
-            }
-            if let Some((v, why)) = self.first_violation() {
-                match why {
-                    Violation::Ring => stats.seeds_disk += 1,
-                    Violation::Boundary => stats.seeds_boundary_seed += 1,
-                }
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            let b = self.borders();
-            let view = self.view(&b);
-            let found = checks::worst_violation(
-                &view.as_view(),
-                &VertexSeeder {
-                    tiler: self,
-                    borders: &b,
-                },
-            )?;
-            if let Some((v, why)) = found {
-                match why {
-                    Repair::Cuts => stats.seeds_cuts += 1,
-                    Repair::Simplicial => stats.seeds_simplicial += 1,
-                }
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            // A valid tiling. Condition (5): try the worst failure a new seed
-            // might help; keep the try only if, once the tiling is valid again,
-            // fewer failures are left; otherwise go back and never try that
-            // vertex again. So (5) never costs tiles for nothing.
-            let ratio = self.options.cut_ratio;
-            let mut violations = if ratio > 0.0 {
-                self.cut_ratio_violations(&b, &view, ratio)
-            } else {
-                Vec::new()
-            };
-            let mut b = b;
-            if let Some(t) = trial.take() {
-                if violations.len() >= t.violations_before {
-                    self.undo();
-                    *stats = t.stats;
-                    hopeless.push(t.vertex);
-                    b = self.borders();
-                    violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
-                } else {
-                    self.commit();
-                }
-            }
-            let budget = budget_5.get_or_insert(self.growth.seeds().len() + 4);
-            let next = violations
-                .iter()
-                .map(|&(_, v)| v)
-                .find(|v| v.is_valid() && !hopeless.contains(v));
-            if let (Some(v), true) = (next, *budget > 0) {
-                *budget -= 1;
-                self.checkpoint();
-                trial = Some(Trial {
-                    stats: stats.clone(),
-                    violations_before: violations.len(),
-                    vertex: v,
-                });
-                stats.seeds_cut_ratio += 1;
-                stats.restarts += 1;
-                self.add_seeds(&[v]);
-                continue;
-            }
-            stats.cut_ratio_violations = violations.len() as u32;
-            self.final_borders = Some(b);
-            return Ok(());
-        }
     }
 
     fn borders(&mut self) -> Borders {
@@ -759,46 +703,16 @@ impl<'a> Tiler<'a> {
         let triples = b
             .triples
             .iter()
-            .map(|(f, cuts)| (self.conn.face(*f).map(|v| labels[v.idx()]), *cuts))
+            .map(|t| TriplePoint {
+                tiles: self.conn.face(t.face).map(|v| labels[v.idx()]),
+                cuts: t.cuts,
+            })
             .collect();
-        let loops = self.conn.boundary_loops();
         let arcs = b
             .boundary_arcs
             .iter()
             .enumerate()
-            .map(|(t, arcs)| {
-                let seed = self.growth.seeds()[t];
-                // The checks look at a tile's arcs only when it has several
-                // or a whole loop: a single arc needs no seed candidate.
-                let single = arcs.len() == 1 && arcs[0].2 < loops[arcs[0].0].len();
-                arcs.iter()
-                    .map(|&(li, start, len)| {
-                        let lp = &loops[li];
-                        let at = |k: usize| lp[(start + k) % lp.len()];
-                        let whole = len == lp.len();
-                        if single {
-                            return ArcView {
-                                len,
-                                whole,
-                                candidate: None,
-                            };
-                        }
-                        let has_seed = (0..len).any(|k| at(k) == seed);
-                        let candidate = if has_seed && !whole {
-                            None
-                        } else {
-                            (0..len)
-                                .map(|k| at((len / 2 + k) % len))
-                                .find(|&v| !self.growth.is_seed(v))
-                        };
-                        ArcView {
-                            len,
-                            whole,
-                            candidate,
-                        }
-                    })
-                    .collect()
-            })
+            .map(|(t, arcs)| self.arc_views(self.growth.seeds()[t], arcs))
             .collect();
         View {
             cuts,
@@ -807,6 +721,34 @@ impl<'a> Tiler<'a> {
             boundary_length: b.boundary_length.clone(),
             tiles: self.growth.seeds().len(),
         }
+    }
+
+    /// The checks' view of the boundary arcs of the tile seeded at `seed`.
+    fn arc_views(&self, seed: VertexId, arcs: &[BoundaryArc]) -> Vec<ArcView<VertexId>> {
+        let loops = self.conn.boundary_loops();
+        // The checks look at a tile's arcs only when it has several or a
+        // whole loop: a single arc needs no seed candidate.
+        let single = arcs.len() == 1 && arcs[0].len < loops[arcs[0].boundary_loop.idx()].len();
+        arcs.iter()
+            .map(|arc| {
+                let lp = &loops[arc.boundary_loop.idx()];
+                let len = arc.len;
+                let at = |k: usize| lp[(arc.start + k) % lp.len()];
+                let whole = len == lp.len();
+                let candidate = if single || ((0..len).any(|k| at(k) == seed) && !whole) {
+                    None
+                } else {
+                    (0..len)
+                        .map(|k| at((len / 2 + k) % len))
+                        .find(|&v| !self.growth.is_seed(v))
+                };
+                ArcView {
+                    len,
+                    whole,
+                    candidate,
+                }
+            })
+            .collect()
     }
 
     /// Condition (5) failures, worst first, each with the vertex to seed for
@@ -820,7 +762,7 @@ impl<'a> Tiler<'a> {
         checks::cut_ratio_failures(&view.as_view(), ratio)
             .into_iter()
             .map(|(r, i, k)| {
-                let v = self.conn.face(b.triples[i].0)[k];
+                let v = self.conn.face(b.triples[i].face)[k];
                 (
                     r,
                     if self.growth.is_seed(v) {
@@ -834,19 +776,15 @@ impl<'a> Tiler<'a> {
     }
 
     /// A non-seed vertex near the middle of cut `c`.
-    fn seed_on_cut(&self, b: &Borders, c: usize) -> Result<VertexId, Error> {
-        let cut = &b.cuts[c];
-        let segs = self.cache.segments(b.ids[c]);
+    fn seed_on_cut(&self, b: &Borders, c: CutId) -> Result<VertexId, Error> {
+        let cut = &b.cuts[c.idx()];
+        let segs = self.cache.segments(b.ids[c.idx()]);
         let n = segs.len();
         // The segment where half the length is reached.
         let mut acc = 0.0;
         let mut mid = 0;
         for (i, &(f, e)) in segs.iter().enumerate() {
-            let [x, y] = self.conn.edge(e);
-            let m = (self.pos[x.idx()] + self.pos[y.idx()]) * 0.5;
-            let [p, q, r] = self.conn.face(f);
-            let cen = (self.pos[p.idx()] + self.pos[q.idx()] + self.pos[r.idx()]) / 3.0;
-            acc += (m - cen).length();
+            acc += borders::segment_length(self.conn, self.pos, f, e);
             if acc >= 0.5 * cut.length {
                 mid = i;
                 break;
@@ -866,37 +804,129 @@ impl<'a> Tiler<'a> {
                 }
             }
         }
-        self.seed_in_tiles(&cut.tiles)
+        Seeder::seed_in_tiles(self, &cut.tiles)
+    }
+}
+
+/// The vertex-based method in the restart loop. Condition (5): the worst
+/// failure a new seed might help is tried; the try is kept only if, once the
+/// tiling is valid again, fewer failures are left; otherwise it is undone and
+/// that vertex never tried again. So (5) never costs tiles for nothing.
+impl Restarts for Tiler<'_> {
+    type Seed = VertexId;
+    const STAGE: &'static str = "growing tiles";
+
+    fn progress_due(&mut self) -> bool {
+        let due = self.last_report.elapsed().as_millis() > 100;
+        if due {
+            self.last_report = Instant::now();
+        }
+        due
     }
 
-    /// The non-seed vertex of `tiles` farthest from its seed; failing that,
-    /// of their components.
-    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
-        let labels = self.growth.labels();
-        let n = self.conn.vertex_count();
-        let best = |pred: &dyn Fn(usize) -> bool| {
-            (0..n)
-                .filter(|&v| pred(v) && !self.growth.is_seed(VertexId::from(v)))
-                .max_by(|&a, &b| {
-                    self.growth
-                        .dist(VertexId::from(a))
-                        .total_cmp(&self.growth.dist(VertexId::from(b)))
-                        .then(b.cmp(&a))
-                })
-                .map(VertexId::from)
-        };
-        if let Some(v) = best(&|v| tiles.contains(&labels[v])) {
-            return Ok(v);
+    fn violation(&mut self) -> Result<Option<(VertexId, Reason)>, Error> {
+        // The last check's borders are stale: free them before new ones.
+        self.checked = None;
+        if let Some((v, why)) = self.first_violation() {
+            return Ok(Some((v, why.into())));
         }
-        let comps: Vec<_> = tiles
+        let b = self.borders();
+        let view = self.view(&b);
+        self.checked = Some((b, view));
+        let (_, view) = self.checked.as_ref().expect("just set");
+        let found = checks::worst_violation(&view.as_view(), self)?;
+        Ok(found.map(|(v, why)| (v, why.into())))
+    }
+
+    fn cut_ratio_repair(&mut self, stats: &mut RunStats) -> CutRatioStep<VertexId> {
+        let (mut b, view) = self
+            .checked
+            .take()
+            .expect("violation() checked the borders of a valid tiling");
+        let ratio = self.options.cut_ratio;
+        let mut violations = if ratio > 0.0 {
+            self.cut_ratio_violations(&b, &view, ratio)
+        } else {
+            Vec::new()
+        };
+        if let Some(t) = self.trial.take() {
+            if violations.len() >= t.violations_before {
+                self.undo();
+                *stats = t.stats;
+                self.hopeless.push(t.vertex);
+                b = self.borders();
+                violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
+            } else {
+                self.commit();
+            }
+        }
+        let seeds = self.growth.seeds().len();
+        let budget = self.budget_5.get_or_insert(seeds + 4);
+        let next = violations
             .iter()
-            .map(|t| self.conn.vertex_component(self.growth.seeds()[t.idx()]))
-            .collect();
-        best(&|v| comps.contains(&self.conn.vertex_component(VertexId::from(v)))).ok_or_else(|| {
-            Error::Internal(format!(
-                "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
-            ))
-        })
+            .map(|&(_, v)| v)
+            .find(|v| v.is_valid() && !self.hopeless.contains(v));
+        if let (Some(v), true) = (next, *budget > 0) {
+            *budget -= 1;
+            self.checkpoint();
+            self.trial = Some(Trial {
+                stats: stats.clone(),
+                violations_before: violations.len(),
+                vertex: v,
+            });
+            return CutRatioStep::Repair(v);
+        }
+        self.final_borders = Some(b);
+        CutRatioStep::Done {
+            failures: violations.len(),
+        }
+    }
+
+    fn add_seed(&mut self, v: VertexId) {
+        self.add_seeds(&[v]);
+    }
+}
+
+/// Seeds for the vertex-based method's checks: vertices.
+impl Seeder for Tiler<'_> {
+    type Seed = VertexId;
+    fn seed_on_cut(&self, c: CutId) -> Result<VertexId, Error> {
+        let (b, _) = self
+            .checked
+            .as_ref()
+            .expect("seeds are asked for checked borders");
+        self.seed_on_cut(b, c)
+    }
+    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
+        restart::seed_in_tiles(self, tiles)
+            .map(VertexId::from)
+            .ok_or_else(|| {
+                Error::Internal(format!(
+                    "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
+                ))
+            })
+    }
+}
+
+/// The vertex-based method seeds vertices.
+impl restart::Elements for Tiler<'_> {
+    fn count(&self) -> usize {
+        self.conn.vertex_count()
+    }
+    fn is_seed(&self, v: usize) -> bool {
+        self.growth.is_seed(VertexId::from(v))
+    }
+    fn dist(&self, v: usize) -> f64 {
+        self.growth.dist(VertexId::from(v))
+    }
+    fn tile(&self, v: usize) -> TileId {
+        self.growth.labels()[v]
+    }
+    fn component(&self, v: usize) -> ComponentId {
+        self.conn.vertex_component(VertexId::from(v))
+    }
+    fn seed_component(&self, t: TileId) -> ComponentId {
+        self.conn.vertex_component(self.growth.seeds()[t.idx()])
     }
 }
 
