@@ -7,6 +7,8 @@ macro_rules! id_type {
         #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
         pub struct $name(pub u32);
 
+        // Not every id type needs every item (LoopId has no "none" yet).
+        #[allow(dead_code)]
         impl $name {
             /// The invalid value (`u32::MAX`): "no such element".
             pub const INVALID: $name = $name(u32::MAX);
