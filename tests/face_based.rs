@@ -133,13 +133,8 @@ fn the_papers_failure_case_at_an_interior_vertex() {
 /// in order, every face's and vertex's tile, the base triangles and their
 /// vertices, the tiles' statistics and the run's counters.
 fn face_fingerprint(t: &vtile::Tiling) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |x: u64| {
-        for b in x.to_le_bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
+    let mut h = common::Fnv::new();
+    let mut eat = |x: u64| h.eat(x);
     for s in t.seeds.faces() {
         eat(s.0 as u64);
     }
@@ -174,7 +169,7 @@ fn face_fingerprint(t: &vtile::Tiling) -> u64 {
     ] {
         eat(x as u64);
     }
-    h
+    h.0
 }
 
 /// The cases: every family of `families()` and seeded random meshes, each

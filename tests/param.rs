@@ -204,21 +204,12 @@ fn off_the_surface(r: &param::Remesh) -> param::Remesh {
 // `tests/data/remesh_fingerprints.txt` holds the fingerprints (a hash of
 // every output but the timings) the implementation gave before them.
 
-/// FNV-1a over 64-bit words.
-struct Fnv(u64);
-impl Fnv {
-    fn new() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-    fn eat(&mut self, x: u64) {
-        for b in x.to_le_bytes() {
-            self.0 ^= b as u64;
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    fn f(&mut self, x: f64) {
-        self.eat(x.to_bits());
-    }
+/// The remesh's parts as FNV words.
+trait EatRemesh {
+    fn base_points(&mut self, ps: &[param::BasePoint]);
+    fn mesh(&mut self, m: &TriMesh);
+}
+impl EatRemesh for common::Fnv {
     fn base_points(&mut self, ps: &[param::BasePoint]) {
         self.eat(ps.len() as u64);
         for p in ps {
@@ -245,7 +236,7 @@ impl Fnv {
 
 /// FNV-1a over every output of a remesh but the timings.
 fn remesh_fingerprint(r: &param::Remesh) -> u64 {
-    let mut h = Fnv::new();
+    let mut h = common::Fnv::new();
     h.eat(r.level as u64);
     h.base_points(&r.vertex_base);
     h.mesh(&r.refined);
@@ -346,7 +337,7 @@ fn remesh_fingerprint_lines() -> Vec<String> {
         let rep = param::check(&m, &t, &bad);
         assert!(!rep.is_ok(), "{what}: passed");
         let rep = rep.to_string();
-        let mut h = Fnv::new();
+        let mut h = common::Fnv::new();
         for b in rep.bytes() {
             h.eat(b as u64);
         }

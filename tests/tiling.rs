@@ -295,13 +295,8 @@ fn huge_coordinates_are_refused_and_extreme_scales_work() {
 
 /// FNV-1a over the outputs that define a tiling.
 fn fingerprint(t: &vtile::Tiling) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut eat = |x: u64| {
-        for b in x.to_le_bytes() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-    };
+    let mut h = common::Fnv::new();
+    let mut eat = |x: u64| h.eat(x);
     for s in t.seeds.vertices() {
         eat(s.0 as u64);
     }
@@ -321,7 +316,7 @@ fn fingerprint(t: &vtile::Tiling) -> u64 {
     ] {
         eat(x as u64);
     }
-    h
+    h.0
 }
 
 /// The cases: every family of `families()`, the benchmark's generators made

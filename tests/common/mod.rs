@@ -45,9 +45,11 @@ impl Rng {
 
 /// Runs the `vtile` command line: (exit code, stdout, stderr).
 pub fn vtile_cli(args: &[&str]) -> (i32, String, String) {
-    // Set for the tests of the crate that builds the executable (vtile-cli).
-    let exe =
-        option_env!("CARGO_BIN_EXE_vtile").expect("only vtile-cli's tests run the command line");
+    // Set only for the tests of the crate that builds the executable
+    // (vtile-cli); the other test crates, which compile this too, never call it.
+    let Some(exe) = option_env!("CARGO_BIN_EXE_vtile") else {
+        panic!("only vtile-cli's tests run the command line")
+    };
     let out = std::process::Command::new(exe)
         .args(args)
         .output()
@@ -241,4 +243,23 @@ pub fn random_options(rng: &mut Rng) -> Options {
             rng.range(1, 40)
         })
         .with_cut_ratio([0.0, 0.1, 0.2][rng.below(3) as usize])
+}
+
+/// FNV-1a over 64-bit words: the fingerprints of tests/tiling.rs,
+/// tests/face_based.rs and tests/param.rs (outputs that must stay
+/// bit-identical through refactors).
+pub struct Fnv(pub u64);
+impl Fnv {
+    pub fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    pub fn eat(&mut self, x: u64) {
+        for b in x.to_le_bytes() {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    pub fn f(&mut self, x: f64) {
+        self.eat(x.to_bits());
+    }
 }
