@@ -346,7 +346,9 @@ fn remesh_fingerprint_lines() -> Vec<String> {
     out
 }
 
-/// The fingerprints the start of the refactor gave (VTILE_RECORD=1 prints
+/// The fingerprints recorded at the start of the refactor, the smoothing lines
+/// and the checker's (default options) again when smoothing became
+/// stretch-minimising and the default (VTILE_RECORD=1 prints
 /// the current ones instead of comparing).
 const REMESH_FINGERPRINTS: &str = include_str!("data/remesh_fingerprints.txt");
 

@@ -1322,7 +1322,7 @@ fn solve_tutte(
     ni: usize,
     uniform: bool,
 ) -> Result<Vec<DVec2>, String> {
-    weighted_system(&l.tris, &l.p3, p2, unknown, ni, uniform).solve()
+    weighted_system(&l.tris, &l.p3, p2, unknown, ni, uniform, None).solve()
 }
 
 /// A sparse symmetric system for the unknown positions.
@@ -1334,7 +1334,8 @@ struct ConvexSystem {
 
 /// The convex-combination system over triangles `tris` with 3D positions
 /// `p3`: the vertices with an `unknown` index are placed, the others stay
-/// at `p2`.
+/// at `p2`. With `vertex_scale`, each edge's weight is divided by its two ends'
+/// factors (positive), which keeps the weights positive and symmetric.
 fn weighted_system(
     tris: &[[u32; 3]],
     p3: &[DVec3],
@@ -1342,6 +1343,7 @@ fn weighted_system(
     unknown: &[u32],
     ni: usize,
     uniform: bool,
+    vertex_scale: Option<&[f64]>,
 ) -> ConvexSystem {
     let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
     let mut rhs = vec![DVec2::ZERO; ni];
@@ -1369,6 +1371,10 @@ fn weighted_system(
                 0.5
             } else {
                 0.25 * (th[k] + th[(k + 1) % 3]) / (p[k] - p[(k + 1) % 3]).length().max(floor)
+            };
+            let w = match vertex_scale {
+                Some(s) => w / (s[i] * s[j]),
+                None => w,
             };
             // Each interior edge appears in two triangles: contributions add up.
             for (x, y) in [(i, j), (j, i)] {
@@ -1601,8 +1607,18 @@ fn region_images(
         .collect()
 }
 
-/// The mean-value re-solve of the region's interior, or `None` if it failed
-/// or changed the orientation of a triangle (the sector maps are kept).
+/// How many stretch-minimising re-weightings a region gets at most.
+const STRETCH_ITERATIONS: usize = 5;
+
+/// The region's least stretched parametrization among its sector maps `uv`,
+/// the mean-value re-solve of its interior and up to [`STRETCH_ITERATIONS`]
+/// stretch-minimising re-solves (Yoshizawa, Belyaev, Seidel 2004: each
+/// vertex's weights divided by its L2 stretch; here by the square root of
+/// both ends' stretch, so the weights stay positive and symmetric and every
+/// solve is a convex combination, fold-free, by Cholesky). `None` if the
+/// first re-solve failed or changed a triangle's orientation (the sector
+/// maps are kept, and counted as a fallback); a later one that does stops
+/// the iteration.
 fn solve_region(
     r: &Refined,
     region: &Region,
@@ -1615,7 +1631,42 @@ fn solve_region(
         .iter()
         .map(|&v| r.positions[v as usize])
         .collect();
-    let x = weighted_system(&region.tris, &p3, uv, unknown, ni, false)
+    let mut best = (
+        region_stretch(region, &p3, uv).map_or(f64::INFINITY, |s| s.total),
+        uv.to_vec(),
+    );
+    let mut scale = vec![1.0; p3.len()];
+    for round in 0..=STRETCH_ITERATIONS {
+        let solved = solve_scaled(region, &p3, uv, unknown, ni, &scale);
+        let stretch = solved.as_ref().and_then(|q| region_stretch(region, &p3, q));
+        let (Some(q), Some(stretch)) = (solved, stretch) else {
+            if round == 0 {
+                return None;
+            }
+            break;
+        };
+        if stretch.total < best.0 {
+            best = (stretch.total, q);
+        }
+        for (s, v) in scale.iter_mut().zip(&stretch.per_vertex) {
+            *s *= v.sqrt();
+        }
+    }
+    Some(best.1)
+}
+
+/// One convex-combination re-solve of the region's interior with weights
+/// scaled per vertex, or `None` if it failed or changed the orientation of a
+/// triangle against the sector maps `uv`.
+fn solve_scaled(
+    region: &Region,
+    p3: &[DVec3],
+    uv: &[DVec2],
+    unknown: &[u32],
+    ni: usize,
+    scale: &[f64],
+) -> Option<Vec<DVec2>> {
+    let x = weighted_system(&region.tris, p3, uv, unknown, ni, false, Some(scale))
         .solve()
         .ok()?;
     let mut q = uv.to_vec();
@@ -1631,6 +1682,41 @@ fn solve_region(
         a0 * a1 > 0.0
     });
     ok.then_some(q)
+}
+
+/// A region's L2 stretch: over all of it and per vertex (over its
+/// triangles), weighted by surface area.
+struct RegionStretch {
+    total: f64,
+    per_vertex: Vec<f64>,
+}
+
+/// The L2 stretch of the region's map from parameters `q` onto the surface;
+/// `None` if a parameter triangle is flat or a value is not finite.
+fn region_stretch(region: &Region, p3: &[DVec3], q: &[DVec2]) -> Option<RegionStretch> {
+    let mut num = vec![0.0f64; p3.len()];
+    let mut den = vec![0.0f64; p3.len()];
+    let (mut total, mut area) = (0.0, 0.0);
+    for t in &region.tris {
+        let p = t.map(|v| p3[v as usize]);
+        let (s2, _) = super::measure::stretch_squared(p, t.map(|v| q[v as usize]))?;
+        let a3 = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
+        for &v in t {
+            num[v as usize] += a3 * s2;
+            den[v as usize] += a3;
+        }
+        total += a3 * s2;
+        area += a3;
+    }
+    let per_vertex = num
+        .iter()
+        .zip(&den)
+        // A vertex with only flat surface triangles around it keeps its weights.
+        .map(|(&n, &d)| if d > 0.0 { (n / d).sqrt() } else { 1.0 })
+        .collect::<Vec<f64>>();
+    let total = if area > 0.0 { (total / area).sqrt() } else { 0.0 };
+    (total.is_finite() && per_vertex.iter().all(|s| s.is_finite() && *s > 0.0))
+        .then_some(RegionStretch { total, per_vertex })
 }
 
 /// Re-solves the interior of every base triangle's region (the refined

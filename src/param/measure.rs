@@ -269,6 +269,21 @@ impl<'a> Bvh<'a> {
     }
 }
 
+/// The squared L2 stretch (Sander et al. 2001) of the affine map from
+/// parameter triangle `q` onto surface triangle `p`, and the parameter
+/// triangle's signed area; `None` for a flat or non-finite parameter triangle.
+pub(crate) fn stretch_squared(p: [DVec3; 3], q: [DVec2; 3]) -> Option<(f64, f64)> {
+    let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]);
+    if area.abs() <= 0.0 || !area.is_finite() {
+        return None;
+    }
+    let ss = (p[0] * (q[1].y - q[2].y) + p[1] * (q[2].y - q[0].y) + p[2] * (q[0].y - q[1].y))
+        / (2.0 * area);
+    let st = (p[0] * (q[2].x - q[1].x) + p[1] * (q[0].x - q[2].x) + p[2] * (q[1].x - q[0].x))
+        / (2.0 * area);
+    Some((0.5 * (ss.length_squared() + st.length_squared()), area))
+}
+
 /// Distances (maximum, area-weighted RMS) from `from` to `to` and back,
 /// sampled on faces as [`Measures`] does, relative to the bounding-box
 /// diagonal of `to`: ((max, rms) from → to, (max, rms) to → from). For
@@ -368,16 +383,11 @@ pub(crate) fn measure(mesh: &TriMesh, _base: &TriMesh, r: &mut Remesh) {
         let Some(w) = w else { continue };
         let q: Vec<DVec2> = w.iter().map(|w| to2(w[1], w[2])).collect();
         let p = tri.map(|v| r.refined.positions[v as usize]);
-        let area = 0.5 * (q[1] - q[0]).perp_dot(q[2] - q[0]);
-        let ar3 = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
-        if area.abs() <= 0.0 || !area.is_finite() {
+        let q = [q[0], q[1], q[2]];
+        let Some((l2sq, area)) = stretch_squared(p, q) else {
             continue;
-        }
-        let ss = (p[0] * (q[1].y - q[2].y) + p[1] * (q[2].y - q[0].y) + p[2] * (q[0].y - q[1].y))
-            / (2.0 * area);
-        let st = (p[0] * (q[2].x - q[1].x) + p[1] * (q[0].x - q[2].x) + p[2] * (q[1].x - q[0].x))
-            / (2.0 * area);
-        let l2sq = 0.5 * (ss.length_squared() + st.length_squared());
+        };
+        let ar3 = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
         num += l2sq * ar3;
         a3 += ar3;
         a2 += area.abs();

@@ -52,7 +52,21 @@
 //!    (continuity across base edges); boundary arcs map onto boundary base
 //!    edges. An affine map of a non-degenerate triangle keeps every
 //!    sub-triangle's orientation, so the map is fold-free by construction.
-//! 4. **Remesh.** A point of base triangle ABC at level j is located among the
+//! 4. **Smoothing** ([`RemeshOptions::smooth`], on by default). The sector
+//!    maps are piecewise affine, so their stretch jumps at the spokes. Each
+//!    base triangle's region (the refined triangles charted in it, a disk
+//!    whose border lies on the three base edges) is solved again onto the
+//!    base triangle, realised equilateral, its border kept: first with the
+//!    symmetrised mean-value weights of step 1, then up to five times with
+//!    each edge's weight divided by the square root of its two ends' L2
+//!    stretch (Yoshizawa, Belyaev and Seidel 2004, symmetrised so that the
+//!    weights stay positive and the system SPD). Every solve is again a
+//!    convex combination onto a convex polygon, no interior edge joining two
+//!    points of one side, so fold-free; each is checked against the sector
+//!    maps' orientations, and the least stretched of the sector maps and the
+//!    re-solves is kept. The border is untouched, so continuity across base
+//!    edges is too.
+//! 5. **Remesh.** A point of base triangle ABC at level j is located among the
 //!    refined triangles charted in ABC (a uniform grid) and placed by
 //!    interpolating that triangle's corners: exactly on an input triangle.
 //!    Base vertices are the seeds; points on base edges and at base vertices
@@ -99,11 +113,14 @@ pub struct RemeshOptions {
     /// the count of flipped parameter triangles is always computed.
     /// Default: true.
     pub measure: bool,
-    /// Re-solve each base triangle's region with mean-value weights onto the
-    /// (equilateral) base triangle, keeping its border; false keeps the
-    /// piecewise-affine sector maps. Both are fold-free and checked; the
-    /// re-solve gives fewer small remesh angles but a larger L2 stretch on
-    /// some meshes (docs/remesh.md). Default: false.
+    /// Re-solve each base triangle's region onto the (equilateral) base
+    /// triangle, keeping its border: mean-value weights, then a few
+    /// stretch-minimising re-weightings, keeping the least stretched of
+    /// these and the sector maps; false keeps the piecewise-affine sector
+    /// maps. Both are fold-free and checked; the re-solve lowers the L2
+    /// stretch, the RMS distance and the small-angle share on every shared
+    /// mesh at level 4, for 1.5–3.5× the time (docs/remesh.md).
+    /// Default: true.
     pub smooth: bool,
 }
 
@@ -113,7 +130,7 @@ impl Default for RemeshOptions {
             level: 3,
             max_bytes: 4 << 30,
             measure: true,
-            smooth: false,
+            smooth: true,
         }
     }
 }
