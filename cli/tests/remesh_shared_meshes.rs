@@ -85,10 +85,41 @@ fn remesh_table() {
     }
 }
 
+/// The generated families as files for another tool:
+/// `$VT_ISO_DIR/inputs/NAME.ply` (NAME the family's name with every
+/// character but letters and digits as `_`), read by [`iso_side_by_side`].
+/// `VT_ISO_DIR=... cargo test --release -p vtile-cli --test remesh_shared_meshes write_families -- --ignored`.
+#[test]
+#[ignore]
+fn write_families() {
+    let Ok(iso_dir) = std::env::var("VT_ISO_DIR") else {
+        eprintln!("skipped: VT_ISO_DIR not set");
+        return;
+    };
+    let inputs = Path::new(&iso_dir).join("inputs");
+    std::fs::create_dir_all(&inputs).unwrap_or_else(|e| panic!("{}: {e}", inputs.display()));
+    for (name, mesh) in common::families() {
+        let path = inputs.join(family_file(name));
+        let out = vtile_cli::meshio::PlyOut::new(&mesh.positions, &mesh.triangles);
+        vtile_cli::meshio::write_ply(&path, &out, true)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    }
+}
+
+/// The file name [`write_families`] gives a generated family.
+fn family_file(name: &str) -> String {
+    let stem: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    format!("{stem}.ply")
+}
+
 /// Measures another tool's remeshes with vtile's measure, beside vtile's
-/// remesh at the nearest triangle count: for each `NAME` of the shared
-/// meshes with a file `$VT_ISO_DIR/NAME.iso.ply` (made by
-/// `scripts/iso_compare.sh`).
+/// remeshes at the two levels whose triangle counts bracket it: for each
+/// `NAME` of the shared meshes or of `$VT_ISO_DIR/inputs` with files
+/// `$VT_ISO_DIR/NAME.iso*.ply` (made by
+/// `scripts/iso_compare.sh` or `scripts/iso_compare_pymeshlab.py`).
 /// `VT_ISO_DIR=... cargo test --release -p vtile-cli --test remesh_shared_meshes iso -- --ignored --nocapture`.
 #[test]
 #[ignore]
@@ -100,13 +131,29 @@ fn iso_side_by_side() {
     };
     println!("| mesh | tool | triangles | RMS % | Hausdorff % | min angle < 10° | manifold, topology as input |");
     println!("|---|---|---|---|---|---|---|");
-    for name in VALID {
-        let iso_path = Path::new(&iso_dir).join(format!("{name}.iso.ply"));
-        if !iso_path.is_file() {
+    let mut iso_files: Vec<(String, std::path::PathBuf)> = std::fs::read_dir(&iso_dir)
+        .unwrap_or_else(|e| panic!("{iso_dir}: {e}"))
+        .filter_map(|e| {
+            let path = e.ok()?.path();
+            let file = path.file_name()?.to_str()?.to_string();
+            let (name, rest) = file.split_once(".iso")?;
+            rest.ends_with(".ply").then(|| (name.to_string(), path))
+        })
+        .collect();
+    iso_files.sort();
+    for (name, iso_path) in &iso_files {
+        let name = name.as_str();
+        // A shared mesh, or a generated family written by `write_families`.
+        let input = if VALID.contains(&name) {
+            dir.join(name)
+        } else {
+            Path::new(&iso_dir).join("inputs").join(name)
+        };
+        if !input.is_file() {
             continue;
         }
-        let mesh = read(&dir.join(name));
-        let iso = read(&iso_path);
+        let mesh = read(&input);
+        let iso = read(iso_path);
         let ((m1, r1), (m2, r2)) = param::measure::mesh_distances(&iso, &mesh);
         let small = iso
             .triangles
@@ -144,23 +191,23 @@ fn iso_side_by_side() {
             100.0 * small
         );
         let t = vtile::tile(&mesh, &Options::default()).unwrap();
-        let nb = t.base.triangles.len() as f64;
-        let level = (0..=6u32)
-            .min_by(|&a, &b| {
-                let d = |l: u32| {
-                    ((nb * 4f64.powi(l as i32)).ln() - (iso.triangles.len() as f64).ln()).abs()
-                };
-                d(a).total_cmp(&d(b))
-            })
-            .unwrap_or(3);
-        let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level)).unwrap();
-        let m = &r.measures;
-        println!(
-            "| {name} | vtile level {level} | {} | {:.3} | {:.2} | {:.1} % | yes |",
-            r.mesh.triangles.len(),
-            100.0 * m.rms,
-            100.0 * m.hausdorff,
-            100.0 * m.min_angle_below_10
-        );
+        // The two levels whose triangle counts bracket the other tool's.
+        let nb = t.base.triangles.len();
+        let above = (0..=6u32)
+            .find(|&l| nb << (2 * l) >= iso.triangles.len())
+            .unwrap_or(6);
+        for level in above.saturating_sub(1)..=above {
+            let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
+                .unwrap_or_else(|e| panic!("{name} level {level}: {e}"));
+            let m = &r.measures;
+            println!(
+                "| {name} | vtile level {level} | {} | {:.3} | {:.2} | {:.1} % | {} |",
+                r.mesh.triangles.len(),
+                100.0 * m.rms,
+                100.0 * m.hausdorff,
+                100.0 * m.min_angle_below_10,
+                if topo(&r.mesh) == topo(&mesh) { "yes" } else { "NO" }
+            );
+        }
     }
 }
