@@ -77,7 +77,6 @@ pub struct Loaded {
     /// Input faces with more than three corners, fan-split into triangles.
     pub polygons_split: usize,
     /// Triangles produced by those splits (a quad gives 2, a pentagon 3).
-    #[allow(dead_code)] // for tests and the fuzzers
     pub polygon_triangles_added: usize,
     /// Things the user should know about how the file was read (a binary
     /// STL whose count was 0, padding after the last triangle).

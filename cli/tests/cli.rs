@@ -155,3 +155,20 @@ fn face_method_writes_face_tiles_and_fails_cleanly() {
     assert_eq!(code, 0, "{err}");
     let _ = std::fs::remove_dir_all(d);
 }
+
+#[test]
+fn polygons_split_are_counted_with_the_triangles_they_gave() {
+    // A cube of five quads and two triangles in place of the sixth quad.
+    let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+               f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5\nf 5 8 4\n";
+    let d = tmp("polygons");
+    std::fs::create_dir_all(&d).unwrap();
+    let input = d.join("cube.obj");
+    std::fs::write(&input, obj).unwrap();
+    let (_, _, err) = vtile(&[input.to_str().unwrap(), "-o", d.join("out").to_str().unwrap()]);
+    assert!(
+        err.contains("5 polygons with more than 3 corners were split into 10 triangles"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(d);
+}

@@ -209,5 +209,30 @@ fn iso_side_by_side() {
                 if topo(&r.mesh) == topo(&mesh) { "yes" } else { "NO" }
             );
         }
+        // The count matched more closely: as many tiles as make F_base · 4^L
+        // about Iso's count (F_base = 2 (tiles − χ) on a closed surface),
+        // where that is no fewer than the default tiling has.
+        let euler = vtile::summarize(&mesh).map_or(2, |s| s.euler);
+        for level in 3..=4u32 {
+            let tiles = (iso.triangles.len() as f64 / (2u64 << (2 * level)) as f64).round() as i64
+                + euler;
+            if tiles < t.tile_count() as i64 {
+                continue;
+            }
+            let options = Options::default().with_target_tiles(tiles as u32);
+            let t = vtile::tile(&mesh, &options).unwrap();
+            let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
+                .unwrap_or_else(|e| panic!("{name} {tiles} tiles, level {level}: {e}"));
+            let m = &r.measures;
+            println!(
+                "| {name} | vtile {} tiles, level {level} | {} | {:.3} | {:.2} | {:.1} % | {} |",
+                t.tile_count(),
+                r.mesh.triangles.len(),
+                100.0 * m.rms,
+                100.0 * m.hausdorff,
+                100.0 * m.min_angle_below_10,
+                if topo(&r.mesh) == topo(&mesh) { "yes" } else { "NO" }
+            );
+        }
     }
 }
