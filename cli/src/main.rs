@@ -461,9 +461,16 @@ fn read_input(args: &Args) -> Result<Input, ExitCode> {
     }
     input.ms_read = ms_since(t_read);
     let (name, n) = (&input.name, input.polygons_split);
-    let made = input.loaded.as_ref().map_or(0, |l| l.polygon_triangles_added);
+    let made = input
+        .loaded
+        .as_ref()
+        .map_or(0, |l| l.polygon_triangles_added);
     if n > 0 && !args.quiet {
-        let (polygons, were) = if n == 1 { ("polygon", "was") } else { ("polygons", "were") };
+        let (polygons, were) = if n == 1 {
+            ("polygon", "was")
+        } else {
+            ("polygons", "were")
+        };
         eprintln!(
             "vtile: {name}: {n} {polygons} with more than 3 corners {were} split into {made} triangles"
         );

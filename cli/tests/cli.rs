@@ -165,7 +165,11 @@ fn polygons_split_are_counted_with_the_triangles_they_gave() {
     std::fs::create_dir_all(&d).unwrap();
     let input = d.join("cube.obj");
     std::fs::write(&input, obj).unwrap();
-    let (_, _, err) = vtile(&[input.to_str().unwrap(), "-o", d.join("out").to_str().unwrap()]);
+    let (_, _, err) = vtile(&[
+        input.to_str().unwrap(),
+        "-o",
+        d.join("out").to_str().unwrap(),
+    ]);
     assert!(
         err.contains("5 polygons with more than 3 corners were split into 10 triangles"),
         "{err}"

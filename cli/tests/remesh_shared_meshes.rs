@@ -129,8 +129,8 @@ fn iso_side_by_side() {
         eprintln!("skipped: VT_ISO_DIR not set");
         return;
     };
-    println!("| mesh | tool | triangles | RMS % | Hausdorff % | min angle < 10° | manifold, topology as input |");
-    println!("|---|---|---|---|---|---|---|");
+    println!("| mesh | tool | triangles | RMS % | RMS % remesh → input, input → remesh | Hausdorff % | min angle < 10° | manifold, topology as input |");
+    println!("|---|---|---|---|---|---|---|---|");
     let mut iso_files: Vec<(String, std::path::PathBuf)> = std::fs::read_dir(&iso_dir)
         .unwrap_or_else(|e| panic!("{iso_dir}: {e}"))
         .filter_map(|e| {
@@ -184,12 +184,31 @@ fn iso_side_by_side() {
             _ => "?".to_string(),
         };
         println!(
-            "| {name} | Iso-parametrization | {} | {:.3} | {:.2} | {:.1} % | {same} |",
+            "| {name} | Iso-parametrization | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {same} |",
             iso.triangles.len(),
             100.0 * r1.max(r2),
+            100.0 * r1,
+            100.0 * r2,
             100.0 * m1.max(m2),
             100.0 * small
         );
+        let row = |label: String, r: &param::Remesh| {
+            let m = &r.measures;
+            println!(
+                "| {name} | {label} | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {} |",
+                r.mesh.triangles.len(),
+                100.0 * m.rms,
+                100.0 * m.rms_remesh_to_input,
+                100.0 * m.rms_input_to_remesh,
+                100.0 * m.hausdorff,
+                100.0 * m.min_angle_below_10,
+                if topo(&r.mesh) == topo(&mesh) {
+                    "yes"
+                } else {
+                    "NO"
+                }
+            );
+        };
         let t = vtile::tile(&mesh, &Options::default()).unwrap();
         // The two levels whose triangle counts bracket the other tool's.
         let nb = t.base.triangles.len();
@@ -199,40 +218,34 @@ fn iso_side_by_side() {
         for level in above.saturating_sub(1)..=above {
             let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
                 .unwrap_or_else(|e| panic!("{name} level {level}: {e}"));
-            let m = &r.measures;
-            println!(
-                "| {name} | vtile level {level} | {} | {:.3} | {:.2} | {:.1} % | {} |",
-                r.mesh.triangles.len(),
-                100.0 * m.rms,
-                100.0 * m.hausdorff,
-                100.0 * m.min_angle_below_10,
-                if topo(&r.mesh) == topo(&mesh) { "yes" } else { "NO" }
-            );
+            row(format!("vtile level {level}"), &r);
         }
-        // The count matched more closely: as many tiles as make F_base · 4^L
-        // about Iso's count (F_base = 2 (tiles − χ) on a closed surface),
-        // where that is no fewer than the default tiling has.
+        // The count matched: the most tiles whose level-L remesh has at most
+        // Iso's count (F_base = 2 (tiles − χ) on a closed surface; the tiler
+        // may add tiles beyond its target, so the target is lowered until
+        // it fits), where that is no fewer than the default tiling has.
         let euler = vtile::summarize(&mesh).map_or(2, |s| s.euler);
-        for level in 3..=4u32 {
-            let tiles = (iso.triangles.len() as f64 / (2u64 << (2 * level)) as f64).round() as i64
-                + euler;
-            if tiles < t.tile_count() as i64 {
-                continue;
-            }
-            let options = Options::default().with_target_tiles(tiles as u32);
-            let t = vtile::tile(&mesh, &options).unwrap();
+        for level in 2..=4u32 {
+            let per_base = 1usize << (2 * level);
+            let mut target = (iso.triangles.len() / per_base) as i64 / 2 + euler;
+            let matched = (0..20).find_map(|_| {
+                if target < t.tile_count() as i64 {
+                    return None;
+                }
+                let t = vtile::tile(&mesh, &Options::default().with_target_tiles(target as u32))
+                    .unwrap();
+                let excess =
+                    (t.base.triangles.len() * per_base).saturating_sub(iso.triangles.len());
+                if excess == 0 {
+                    return Some(t);
+                }
+                target -= excess.div_ceil(2 * per_base) as i64;
+                None
+            });
+            let Some(t) = matched else { continue };
             let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
-                .unwrap_or_else(|e| panic!("{name} {tiles} tiles, level {level}: {e}"));
-            let m = &r.measures;
-            println!(
-                "| {name} | vtile {} tiles, level {level} | {} | {:.3} | {:.2} | {:.1} % | {} |",
-                t.tile_count(),
-                r.mesh.triangles.len(),
-                100.0 * m.rms,
-                100.0 * m.hausdorff,
-                100.0 * m.min_angle_below_10,
-                if topo(&r.mesh) == topo(&mesh) { "yes" } else { "NO" }
-            );
+                .unwrap_or_else(|e| panic!("{name} {} tiles, level {level}: {e}", t.tile_count()));
+            row(format!("vtile {} tiles, level {level}", t.tile_count()), &r);
         }
     }
 }

@@ -1714,7 +1714,11 @@ fn region_stretch(region: &Region, p3: &[DVec3], q: &[DVec2]) -> Option<RegionSt
         // A vertex with only flat surface triangles around it keeps its weights.
         .map(|(&n, &d)| if d > 0.0 { (n / d).sqrt() } else { 1.0 })
         .collect::<Vec<f64>>();
-    let total = if area > 0.0 { (total / area).sqrt() } else { 0.0 };
+    let total = if area > 0.0 {
+        (total / area).sqrt()
+    } else {
+        0.0
+    };
     (total.is_finite() && per_vertex.iter().all(|s| s.is_finite() && *s > 0.0))
         .then_some(RegionStretch { total, per_vertex })
 }
