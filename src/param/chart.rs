@@ -1615,7 +1615,11 @@ const STRETCH_ITERATIONS: usize = 5;
 /// stretch-minimising re-solves (Yoshizawa, Belyaev, Seidel 2004: each
 /// vertex's weights divided by its L2 stretch; here by the square root of
 /// both ends' stretch, so the weights stay positive and symmetric and every
-/// solve is a convex combination, fold-free, by Cholesky). `None` if the
+/// solve is a convex combination, fold-free, by Cholesky). The stretch is
+/// weighted by the [`curvature_density`] wanted (signal-specialised
+/// stretch, Sander et al. 2002): more parameter area, so more remesh
+/// samples, where the surface bends, which lowers the distance of the remesh
+/// to the input at the same triangle count. `None` if the
 /// first re-solve failed or changed a triangle's orientation (the sector
 /// maps are kept, and counted as a fallback); a later one that does stops
 /// the iteration.
@@ -1631,6 +1635,9 @@ fn solve_region(
         .iter()
         .map(|&v| r.positions[v as usize])
         .collect();
+    let density = curvature_density(region, &p3);
+    let region_stretch =
+        |region: &Region, p3: &[DVec3], q: &[DVec2]| region_stretch(region, p3, q, &density);
     let mut best = (
         region_stretch(region, &p3, uv).map_or(f64::INFINITY, |s| s.total),
         uv.to_vec(),
@@ -1684,28 +1691,99 @@ fn solve_scaled(
     ok.then_some(q)
 }
 
-/// A region's L2 stretch: over all of it and per vertex (over its
-/// triangles), weighted by surface area.
+/// The exponent of the sample density wanted against curvature: a density
+/// proportional to κ^{2/3} minimises the L2 error of a piecewise-linear
+/// interpolant of a surface with curvature κ at a given vertex count (the
+/// error of a triangle of size h is about κ h², and ∫ κ² / ρ² under
+/// ∫ ρ = N is least at ρ ∝ κ^{2/3}).
+const DENSITY_EXPONENT: f64 = 2.0 / 3.0;
+
+/// The density relative to the region's mean stays within [1/4, 4], so
+/// that a crease or a flat part does not take the region's samples all to
+/// itself or none.
+const DENSITY_CLAMP: f64 = 4.0;
+
+/// Per region vertex, the sample density wanted there relative to the
+/// region's mean: (κ / κ̄)^{2/3} clamped to [1/4, 4], with κ the integrated
+/// dihedral curvature of the region's inner edges at the vertex (half of
+/// angle × length per edge end) per unit of its area. All 1 on a flat region.
+fn curvature_density(region: &Region, p3: &[DVec3]) -> Vec<f64> {
+    let n = p3.len();
+    let mut open: HashMap<(u32, u32), DVec3> = HashMap::new();
+    let (mut curv, mut area) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for t in &region.tris {
+        let p = t.map(|v| p3[v as usize]);
+        let c = (p[1] - p[0]).cross(p[2] - p[0]);
+        let normal = c.normalize_or_zero();
+        for i in 0..3 {
+            area[t[i] as usize] += c.length() / 6.0;
+            let (u, v) = (t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3]));
+            // The second triangle of an edge closes it: its dihedral angle.
+            match open.remove(&(u, v)) {
+                Some(other) => {
+                    let angle = normal.dot(other).clamp(-1.0, 1.0).acos();
+                    let half = 0.5 * angle * (p3[u as usize] - p3[v as usize]).length();
+                    curv[u as usize] += half;
+                    curv[v as usize] += half;
+                }
+                None => {
+                    open.insert((u, v), normal);
+                }
+            }
+        }
+    }
+    let kappa: Vec<f64> = (0..n)
+        .map(|v| {
+            if area[v] > 0.0 {
+                curv[v] / area[v]
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let total_area: f64 = area.iter().sum();
+    let mean = kappa.iter().zip(&area).map(|(k, a)| k * a).sum::<f64>() / total_area;
+    if !(mean > 0.0 && mean.is_finite()) {
+        return vec![1.0; n];
+    }
+    kappa
+        .iter()
+        .map(|&k| {
+            (k / mean)
+                .powf(DENSITY_EXPONENT)
+                .clamp(1.0 / DENSITY_CLAMP, DENSITY_CLAMP)
+        })
+        .collect()
+}
+
+/// A region's L2 stretch weighted by the wanted density: over all of it and
+/// per vertex (over its triangles), averaged by surface area.
 struct RegionStretch {
     total: f64,
     per_vertex: Vec<f64>,
 }
 
-/// The L2 stretch of the region's map from parameters `q` onto the surface;
-/// `None` if a parameter triangle is flat or a value is not finite.
-fn region_stretch(region: &Region, p3: &[DVec3], q: &[DVec2]) -> Option<RegionStretch> {
+/// The L2 stretch of the region's map from parameters `q` onto the surface,
+/// each triangle's weighted by the mean `density` of its corners; `None` if a parameter triangle is flat or a value is not finite.
+fn region_stretch(
+    region: &Region,
+    p3: &[DVec3],
+    q: &[DVec2],
+    density: &[f64],
+) -> Option<RegionStretch> {
     let mut num = vec![0.0f64; p3.len()];
     let mut den = vec![0.0f64; p3.len()];
     let (mut total, mut area) = (0.0, 0.0);
     for t in &region.tris {
         let p = t.map(|v| p3[v as usize]);
         let (s2, _) = super::measure::stretch_squared(p, t.map(|v| q[v as usize]))?;
+        let rho = t.iter().map(|&v| density[v as usize]).sum::<f64>() / 3.0;
         let a3 = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).length();
         for &v in t {
-            num[v as usize] += a3 * s2;
+            num[v as usize] += a3 * rho * s2;
             den[v as usize] += a3;
         }
-        total += a3 * s2;
+        total += a3 * rho * s2;
         area += a3;
     }
     let per_vertex = num

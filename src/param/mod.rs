@@ -60,11 +60,15 @@
 //!    symmetrised mean-value weights of step 1, then up to five times with
 //!    each edge's weight divided by the square root of its two ends' L2
 //!    stretch (Yoshizawa, Belyaev and Seidel 2004, symmetrised so that the
-//!    weights stay positive and the system SPD). Every solve is again a
-//!    convex combination onto a convex polygon, no interior edge joining two
-//!    points of one side, so fold-free; each is checked against the sector
-//!    maps' orientations, and the least stretched of the sector maps and the
-//!    re-solves is kept. The border is untouched, so continuity across base
+//!    weights stay positive and the system SPD). The stretch is weighted by
+//!    the sample density wanted, (κ / κ̄)^{2/3} of the surface's curvature
+//!    within the region, clamped to [1/4, 4] (the density that minimises the
+//!    L2 error of a linear interpolant; signal-specialised stretch, Sander et
+//!    al. 2002), so the remesh puts more of its vertices where the surface
+//!    bends. Every solve is again a convex combination onto a convex polygon,
+//!    no interior edge joining two points of one side, so fold-free; each is
+//!    checked against the sector maps' orientations, and the least
+//!    (weighted) stretched of the sector maps and the re-solves is kept. The border is untouched, so continuity across base
 //!    edges is too.
 //! 5. **Remesh.** A point of base triangle ABC at level j is located among the
 //!    refined triangles charted in ABC (a uniform grid) and placed by
@@ -115,11 +119,12 @@ pub struct RemeshOptions {
     pub measure: bool,
     /// Re-solve each base triangle's region onto the (equilateral) base
     /// triangle, keeping its border: mean-value weights, then a few
-    /// stretch-minimising re-weightings, keeping the least stretched of
+    /// stretch-minimising re-weightings (the stretch weighted by the sample
+    /// density the curvature asks for), keeping the least stretched of
     /// these and the sector maps; false keeps the piecewise-affine sector
     /// maps. Both are fold-free and checked; the re-solve lowers the L2
-    /// stretch, the RMS distance and the small-angle share on every shared
-    /// mesh at level 4, for 1.5–3.5× the time (docs/remesh.md).
+    /// stretch and the RMS distance on every shared mesh at level 4, for
+    /// 1.5–3.5× the time (docs/remesh.md).
     /// Default: true.
     pub smooth: bool,
 }
