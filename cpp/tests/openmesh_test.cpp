@@ -1137,6 +1137,30 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
     return s;
 }
 
+// OpenMesh's OFF reader takes no comment lines (which OFF allows): after
+// one it reads nothing (OpenMesh 9) or loops over counts it never read
+// (OpenMesh 11 under ASan, seen on gc_moebius_tri.off). Such a file is read
+// from a copy without its comment lines, in the test's own temporary file.
+fs::path readable_by_openmesh(const std::string& name) {
+    const fs::path path = shared_dir / name;
+    if (path.extension() != ".off") return path;
+    std::ifstream in(path);
+    std::ostringstream kept;
+    bool had_comments = false;
+    for (std::string line; std::getline(in, line);) {
+        if (!line.empty() && line[0] == '#') {
+            had_comments = true;
+        } else {
+            kept << line << '\n';
+        }
+    }
+    if (!had_comments) return path;
+    const fs::path copy = fs::temp_directory_path() /
+                          ("vtile-openmesh-test-" + std::to_string(getpid()) + "-" + name);
+    std::ofstream(copy) << kept.str();
+    return copy;
+}
+
 // Reads a shared mesh, or skips the test when ../shared/meshes is absent.
 #define LOAD_SHARED_OR_SKIP(mesh, name)                                                      \
     do {                                                                                     \
@@ -1145,8 +1169,10 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
                          << " (../shared/meshes from the repository root)";                  \
         }                                                                                    \
         ASSERT_TRUE(fs::is_regular_file(shared_dir / (name))) << shared_dir / (name);       \
-        ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, (shared_dir / (name)).string()))           \
-            << "OpenMesh cannot read " << (name);                                            \
+        const fs::path readable = readable_by_openmesh(name);                                \
+        const bool read_ok = OpenMesh::IO::read_mesh(mesh, readable.string());               \
+        if (readable != shared_dir / (name)) fs::remove(readable);                           \
+        ASSERT_TRUE(read_ok) << "OpenMesh cannot read " << (name);                           \
     } while (0)
 
 // The meshes vtile accepts (manifold; orientable, so OpenMesh holds them).
