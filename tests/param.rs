@@ -348,9 +348,10 @@ fn remesh_fingerprint_lines() -> Vec<String> {
 
 /// The fingerprints recorded at the start of the refactor, the smoothing lines
 /// and the checker's (default options) again when smoothing became
-/// stretch-minimising and the default, and when its stretch was weighted by
-/// the curvature density (VTILE_RECORD=1 prints the current ones instead of
-/// comparing).
+/// stretch-minimising and the default, when its stretch was weighted by the
+/// curvature density, and the non-orientable ones when that density took
+/// each normal in its chart's orientation (VTILE_RECORD=1 prints the current
+/// ones instead of comparing).
 const REMESH_FINGERPRINTS: &str = include_str!("data/remesh_fingerprints.txt");
 
 #[test]

@@ -460,11 +460,11 @@ fn read_input(args: &Args) -> Result<Input, ExitCode> {
         input.round_to_f32()?;
     }
     input.ms_read = ms_since(t_read);
-    let (name, n) = (&input.name, input.polygons_split);
-    let made = input
+    let name = &input.name;
+    let (n, made) = input
         .loaded
         .as_ref()
-        .map_or(0, |l| l.polygon_triangles_added);
+        .map_or((0, 0), |l| (l.polygons_split, l.polygon_triangles_added));
     if n > 0 && !args.quiet {
         let (polygons, were) = if n == 1 {
             ("polygon", "was")

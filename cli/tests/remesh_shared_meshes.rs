@@ -228,20 +228,21 @@ fn iso_side_by_side() {
         for level in 2..=4u32 {
             let per_base = 1usize << (2 * level);
             let mut target = (iso.triangles.len() / per_base) as i64 / 2 + euler;
-            let matched = (0..20).find_map(|_| {
+            let mut matched = None;
+            for _ in 0..20 {
                 if target < t.tile_count() as i64 {
-                    return None;
+                    break;
                 }
                 let t = vtile::tile(&mesh, &Options::default().with_target_tiles(target as u32))
                     .unwrap();
                 let excess =
                     (t.base.triangles.len() * per_base).saturating_sub(iso.triangles.len());
                 if excess == 0 {
-                    return Some(t);
+                    matched = Some(t);
+                    break;
                 }
                 target -= excess.div_ceil(2 * per_base) as i64;
-                None
-            });
+            }
             let Some(t) = matched else { continue };
             let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
                 .unwrap_or_else(|e| panic!("{name} {} tiles, level {level}: {e}", t.tile_count()));

@@ -1635,17 +1635,17 @@ fn solve_region(
         .iter()
         .map(|&v| r.positions[v as usize])
         .collect();
-    let density = curvature_density(region, &p3);
-    let region_stretch =
-        |region: &Region, p3: &[DVec3], q: &[DVec2]| region_stretch(region, p3, q, &density);
+    let density = curvature_density(region, &p3, uv);
     let mut best = (
-        region_stretch(region, &p3, uv).map_or(f64::INFINITY, |s| s.total),
+        region_stretch(region, &p3, uv, &density).map_or(f64::INFINITY, |s| s.total),
         uv.to_vec(),
     );
     let mut scale = vec![1.0; p3.len()];
     for round in 0..=STRETCH_ITERATIONS {
         let solved = solve_scaled(region, &p3, uv, unknown, ni, &scale);
-        let stretch = solved.as_ref().and_then(|q| region_stretch(region, &p3, q));
+        let stretch = solved
+            .as_ref()
+            .and_then(|q| region_stretch(region, &p3, q, &density));
         let (Some(q), Some(stretch)) = (solved, stretch) else {
             if round == 0 {
                 return None;
@@ -1707,14 +1707,18 @@ const DENSITY_CLAMP: f64 = 4.0;
 /// region's mean: (κ / κ̄)^{2/3} clamped to [1/4, 4], with κ the integrated
 /// dihedral curvature of the region's inner edges at the vertex (half of
 /// angle × length per edge end) per unit of its area. All 1 on a flat region.
-fn curvature_density(region: &Region, p3: &[DVec3]) -> Vec<f64> {
+/// Each triangle's normal is taken in the orientation its chart `uv` gives
+/// it, so that triangles of a non-orientable input met in opposite
+/// orientations do not read as a fold.
+fn curvature_density(region: &Region, p3: &[DVec3], uv: &[DVec2]) -> Vec<f64> {
     let n = p3.len();
     let mut open: HashMap<(u32, u32), DVec3> = HashMap::new();
     let (mut curv, mut area) = (vec![0.0f64; n], vec![0.0f64; n]);
     for t in &region.tris {
         let p = t.map(|v| p3[v as usize]);
         let c = (p[1] - p[0]).cross(p[2] - p[0]);
-        let normal = c.normalize_or_zero();
+        let chart_side = orient(uv[t[0] as usize], uv[t[1] as usize], uv[t[2] as usize]);
+        let normal = c.normalize_or_zero() * chart_side.signum();
         for i in 0..3 {
             area[t[i] as usize] += c.length() / 6.0;
             let (u, v) = (t[i].min(t[(i + 1) % 3]), t[i].max(t[(i + 1) % 3]));
@@ -1764,7 +1768,8 @@ struct RegionStretch {
 }
 
 /// The L2 stretch of the region's map from parameters `q` onto the surface,
-/// each triangle's weighted by the mean `density` of its corners; `None` if a parameter triangle is flat or a value is not finite.
+/// each triangle's weighted by the mean `density` of its corners; `None` if
+/// a parameter triangle is flat or a value is not finite.
 fn region_stretch(
     region: &Region,
     p3: &[DVec3],

@@ -68,8 +68,8 @@
 //!    bends. Every solve is again a convex combination onto a convex polygon,
 //!    no interior edge joining two points of one side, so fold-free; each is
 //!    checked against the sector maps' orientations, and the least
-//!    (weighted) stretched of the sector maps and the re-solves is kept. The border is untouched, so continuity across base
-//!    edges is too.
+//!    (weighted) stretched of the sector maps and the re-solves is kept. The
+//!    border is untouched, so continuity across base edges is too.
 //! 5. **Remesh.** A point of base triangle ABC at level j is located among the
 //!    refined triangles charted in ABC (a uniform grid) and placed by
 //!    interpolating that triangle's corners: exactly on an input triangle.
