@@ -439,7 +439,7 @@ fn walk_from_start(
 }
 
 /// What a cut is walked from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 enum StartAt {
     /// A triple point (these cuts come first).
     Triple,
@@ -449,8 +449,8 @@ enum StartAt {
 
 /// Where [`Borders::compute`] starts a cut that is no loop; ordered as it
 /// lists them: by kind, face, then slot.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-struct CutStart {
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct CutStart {
     from: StartAt,
     face: u32,
     slot: u32,
@@ -466,6 +466,33 @@ struct CutRec {
     /// Where [`Borders::compute`] starts it, which orders the cuts; closed
     /// cuts (`None`) come last, ordered by the border face list.
     start: Option<CutStart>,
+}
+
+/// A kept cut without its segments: what the kept checks read.
+#[derive(Clone, Copy, Debug)]
+pub struct CutSummary {
+    /// The two tiles, smaller first.
+    pub tiles: [TileId; 2],
+    /// Its ends; `None` for a closed cut.
+    pub ends: Option<[CutEnd; 2]>,
+    /// Its length (of a closed cut: as last walked).
+    pub length: f64,
+    /// Where it is walked from, which orders the cuts; `None`: closed.
+    pub start: Option<CutStart>,
+}
+
+/// A change to the kept borders, in the order made, for whoever keeps
+/// something derived from them up to date ([`super::kept_checks`]).
+#[derive(Clone, Copy, Debug)]
+pub enum CacheEvent {
+    /// The cut with this id was walked and filed.
+    CutAdded(u32),
+    /// The cut with this id was dropped; what it was.
+    CutRemoved(u32, CutSummary),
+    /// This face became a triple point (or was one again after a change).
+    TripleAdded(FaceId),
+    /// This face was a triple point and its corners changed tile.
+    TripleRemoved(FaceId),
 }
 
 /// The borders of a labelling, kept up to date as labels change: after a
@@ -487,6 +514,8 @@ pub struct BorderCache {
     marks: Marks,
     faces: Vec<FaceId>,
     scratch: Vec<(FaceId, EdgeId)>,
+    /// The changes since [`BorderCache::take_events`] was last called.
+    events: Vec<CacheEvent>,
 }
 
 impl BorderCache {
@@ -502,13 +531,70 @@ impl BorderCache {
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
             scratch: Vec::new(),
+            events: Vec::new(),
         }
+    }
+
+    /// The changes made since the last call, in order (and forgets them).
+    pub fn take_events(&mut self, into: &mut Vec<CacheEvent>) {
+        into.clear();
+        std::mem::swap(into, &mut self.events);
+    }
+
+    /// The kept cut with id `id`.
+    pub fn cut(&self, id: u32) -> CutSummary {
+        let c = self.cuts[id as usize].as_ref().expect("a kept cut");
+        CutSummary {
+            tiles: c.tiles,
+            ends: c.ends,
+            length: c.length,
+            start: c.start,
+        }
+    }
+
+    /// The cut through each edge slot of triple point `f` (`u32::MAX`: none).
+    pub fn triple_slots(&self, f: FaceId) -> Option<[u32; 3]> {
+        self.triple_cuts.get(&f.0).copied()
+    }
+
+    /// The closed cuts in the order [`Borders::compute`] lists them, each
+    /// walked again from where it does (so their lengths are its, to the bit).
+    pub fn walk_closed_cuts(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        border_slot: &[u32],
+    ) -> Vec<u32> {
+        if self.closed.is_empty() {
+            return Vec::new();
+        }
+        let order = self.closed_cuts_in_order(conn, label, border_slot);
+        order
+            .into_iter()
+            .map(|(i, f, id)| {
+                let c = self.cuts[id as usize].as_mut().expect("listed cut");
+                c.segs.clear();
+                let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
+                c.length = len;
+                id
+            })
+            .collect()
     }
 
     fn remove_cut(&mut self, c: u32) {
         let Some(rec) = self.cuts[c as usize].take() else {
             return;
         };
+        self.events.push(CacheEvent::CutRemoved(
+            c,
+            CutSummary {
+                tiles: rec.tiles,
+                ends: rec.ends,
+                length: rec.length,
+                start: rec.start,
+            },
+        ));
         for &(g, _) in &rec.segs {
             if self.face_cut[g.idx()] == c {
                 self.face_cut[g.idx()] = NONE;
@@ -561,6 +647,7 @@ impl BorderCache {
                 self.remove_cut(c);
             }
             if let Some(t) = self.triple_cuts.remove(&f.0) {
+                self.events.push(CacheEvent::TripleRemoved(f));
                 for c in t {
                     if c != NONE {
                         self.remove_cut(c);
@@ -571,7 +658,10 @@ impl BorderCache {
         for k in 0..self.faces.len() {
             let f = self.faces[k];
             if is_triple(conn, label, f) {
-                self.triple_cuts.entry(f.0).or_insert([NONE; 3]);
+                if let std::collections::btree_map::Entry::Vacant(e) = self.triple_cuts.entry(f.0) {
+                    e.insert([NONE; 3]);
+                    self.events.push(CacheEvent::TripleAdded(f));
+                }
             }
         }
         // Walk every border slot left without a cut.
@@ -654,6 +744,7 @@ impl BorderCache {
             }
         }
         self.cuts[id as usize] = Some(rec);
+        self.events.push(CacheEvent::CutAdded(id));
     }
 
     /// The segments of the cut with id `id` (see [`Borders::ids`]).
@@ -679,11 +770,7 @@ impl BorderCache {
         for &id in self.order.values() {
             self.list_cut(&mut b, &mut index, id);
         }
-        for (i, f, id) in self.closed_cuts_in_order(conn, label, border_slot) {
-            let c = self.cuts[id as usize].as_mut().expect("listed cut");
-            c.segs.clear();
-            let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
-            c.length = len;
+        for id in self.walk_closed_cuts(conn, pos, label, border_slot) {
             self.list_cut(&mut b, &mut index, id);
         }
         b.triples = self.triple_points(conn, label, &index);

@@ -51,6 +51,7 @@ pub mod borders;
 pub mod checks;
 pub mod face_based;
 pub mod growth;
+mod kept_checks;
 mod marks;
 mod restart;
 mod types;
@@ -60,8 +61,9 @@ use crate::connectivity::Connectivity;
 use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{BorderCache, Borders, BoundaryArc};
-use checks::{ArcView, BorderView, CutView, Seeder, TriplePoint};
+use borders::{BorderCache, Borders};
+use checks::Seeder;
+use kept_checks::KeptChecks;
 use glam::DVec3;
 use growth::{Growth, Violation};
 use restart::{CutRatioStep, Reason, Restarts};
@@ -359,18 +361,20 @@ pub enum Repair {
     Simplicial,
 }
 
-/// Owned data behind a [`BorderView`].
+/// Owned data behind a [`checks::BorderView`] (the self-check's reference).
+#[cfg(test)]
 struct View<S> {
-    cuts: Vec<CutView>,
-    triples: Vec<TriplePoint>,
-    arcs: Vec<Vec<ArcView<S>>>,
+    cuts: Vec<checks::CutView>,
+    triples: Vec<checks::TriplePoint>,
+    arcs: Vec<Vec<checks::ArcView<S>>>,
     boundary_length: Vec<f64>,
     tiles: usize,
 }
 
+#[cfg(test)]
 impl<S> View<S> {
-    fn as_view(&self) -> BorderView<'_, S> {
-        BorderView {
+    fn as_view(&self) -> checks::BorderView<'_, S> {
+        checks::BorderView {
             cuts: &self.cuts,
             triples: &self.triples,
             arcs: &self.arcs,
@@ -403,16 +407,16 @@ struct Tiler<'a> {
     /// (`None`), or removed from a slot.
     border_log: Option<Vec<(FaceId, Option<u32>)>>,
     cache: BorderCache,
+    /// The checks' indexes, kept in step with `cache`.
+    kept: KeptChecks,
     /// Vertices whose tile changed since the cut cache's last update.
     pending: Vec<VertexId>,
     pending_mark: Vec<bool>,
-    /// The borders of the last complete growth, and their view for the checks.
-    checked: Option<(Borders, View<VertexId>)>,
     /// Condition (5): the repair on trial, the repairs left, and the vertices
     /// whose repair did not help.
     trial: Option<Trial>,
     budget_5: Option<usize>,
-    hopeless: Vec<VertexId>,
+    hopeless: std::collections::HashSet<VertexId>,
     last_report: Instant,
     final_borders: Option<Borders>,
 }
@@ -435,12 +439,12 @@ impl<'a> Tiler<'a> {
             relabelled: Vec::new(),
             border_log: None,
             cache: BorderCache::new(conn),
+            kept: KeptChecks::new(conn),
             pending: Vec::new(),
             pending_mark: vec![false; conn.vertex_count()],
-            checked: None,
             trial: None,
             budget_5: None,
-            hopeless: Vec::new(),
+            hopeless: Default::default(),
             last_report: Instant::now(),
             final_borders: None,
         }
@@ -610,16 +614,31 @@ impl<'a> Tiler<'a> {
         self.add_seeds(&initial);
     }
 
-    fn borders(&mut self) -> Borders {
+    /// Brings the kept borders and the checks' indexes up to date with the
+    /// vertices whose tile changed (growth complete).
+    fn refresh(&mut self) {
         let labels = self.growth.labels();
         self.cache
             .update(self.conn, self.pos, labels, &self.pending);
+        self.kept.update(
+            self.conn,
+            &mut self.cache,
+            labels,
+            &self.pending,
+            self.growth.seeds(),
+        );
         for v in self.pending.drain(..) {
             self.pending_mark[v.idx()] = false;
         }
         if border_self_check() {
             self.cache.debug_check(self.conn, labels, "update");
         }
+    }
+
+    /// The borders listed as [`Borders::compute`] lists them (once, at the
+    /// end; and at every check in the self-check).
+    fn borders(&mut self) -> Borders {
+        self.refresh();
         let b = self.cache.borders(
             self.conn,
             self.pos,
@@ -686,13 +705,45 @@ impl<'a> Tiler<'a> {
         }
     }
 
+    /// The self-check: the kept checks' verdict is the one [`checks`] gives
+    /// on the borders listed from scratch.
+    #[cfg(test)]
+    fn check_verdict(&mut self, found: Option<(VertexId, Repair)>) {
+        let b = self.borders();
+        let view = self.view(&b);
+        let listed = ListedSeeder {
+            tiler: self,
+            ids: &b.ids,
+        };
+        let reference = checks::worst_violation(&view.as_view(), &listed)
+            .unwrap_or_else(|e| panic!("the listed checks failed: {e}"));
+        assert_eq!(
+            found, reference,
+            "kept checks and listed checks disagree ({} tiles)",
+            b.boundary_length.len()
+        );
+    }
+
+    /// The self-check of condition (5): the kept failures are the listed ones.
+    #[cfg(test)]
+    fn check_cut_ratio(&mut self, failures: &[(FaceId, usize)], ratio: f64) {
+        let b = self.borders();
+        let view = self.view(&b);
+        let reference: Vec<(FaceId, usize)> = checks::cut_ratio_failures::<VertexId>(&view.as_view(), ratio)
+            .into_iter()
+            .map(|(_, i, k)| (b.triples[i].face, k))
+            .collect();
+        assert_eq!(failures, &reference[..], "kept and listed (5) failures disagree");
+    }
+
     /// The method-neutral view of `b` for [`checks`].
+    #[cfg(test)]
     fn view(&self, b: &Borders) -> View<VertexId> {
         let labels = self.growth.labels();
         let cuts = b
             .cuts
             .iter()
-            .map(|c| CutView {
+            .map(|c| checks::CutView {
                 tiles: c.tiles,
                 ends_on_boundary: c
                     .ends
@@ -703,7 +754,7 @@ impl<'a> Tiler<'a> {
         let triples = b
             .triples
             .iter()
-            .map(|t| TriplePoint {
+            .map(|t| checks::TriplePoint {
                 tiles: self.conn.face(t.face).map(|v| labels[v.idx()]),
                 cuts: t.cuts,
             })
@@ -724,7 +775,12 @@ impl<'a> Tiler<'a> {
     }
 
     /// The checks' view of the boundary arcs of the tile seeded at `seed`.
-    fn arc_views(&self, seed: VertexId, arcs: &[BoundaryArc]) -> Vec<ArcView<VertexId>> {
+    #[cfg(test)]
+    fn arc_views(
+        &self,
+        seed: VertexId,
+        arcs: &[borders::BoundaryArc],
+    ) -> Vec<checks::ArcView<VertexId>> {
         let loops = self.conn.boundary_loops();
         // The checks look at a tile's arcs only when it has several or a
         // whole loop: a single arc needs no seed candidate.
@@ -742,7 +798,7 @@ impl<'a> Tiler<'a> {
                         .map(|k| at((len / 2 + k) % len))
                         .find(|&v| !self.growth.is_seed(v))
                 };
-                ArcView {
+                checks::ArcView {
                     len,
                     whole,
                     candidate,
@@ -751,34 +807,37 @@ impl<'a> Tiler<'a> {
             .collect()
     }
 
-    /// Condition (5) failures, worst first, each with the vertex to seed for
+    /// Condition (5) failures, worst first, each as the vertex to seed for
     /// it (`INVALID` where no new seed can help).
-    fn cut_ratio_violations(
-        &self,
-        b: &Borders,
-        view: &View<VertexId>,
-        ratio: f64,
-    ) -> Vec<(f64, VertexId)> {
-        checks::cut_ratio_failures(&view.as_view(), ratio)
+    fn cut_ratio_violations(&mut self) -> Vec<VertexId> {
+        let ratio = self.options.cut_ratio;
+        if ratio <= 0.0 {
+            return Vec::new();
+        }
+        let failures = self
+            .kept
+            .cut_ratio_failures(self.pos, &self.cache, ratio);
+        #[cfg(test)]
+        if border_self_check() {
+            self.check_cut_ratio(&failures, ratio);
+        }
+        failures
             .into_iter()
-            .map(|(r, i, k)| {
-                let v = self.conn.face(b.triples[i].face)[k];
-                (
-                    r,
-                    if self.growth.is_seed(v) {
-                        VertexId::INVALID
-                    } else {
-                        v
-                    },
-                )
+            .map(|(f, k)| {
+                let v = self.conn.face(f)[k];
+                if self.growth.is_seed(v) {
+                    VertexId::INVALID
+                } else {
+                    v
+                }
             })
             .collect()
     }
 
-    /// A non-seed vertex near the middle of cut `c`.
-    fn seed_on_cut(&self, b: &Borders, c: CutId) -> Result<VertexId, Error> {
-        let cut = &b.cuts[c.idx()];
-        let segs = self.cache.segments(b.ids[c.idx()]);
+    /// A non-seed vertex near the middle of the kept cut `id`.
+    fn seed_on_cut(&self, id: u32) -> Result<VertexId, Error> {
+        let cut = self.cache.cut(id);
+        let segs = self.cache.segments(id);
         let n = segs.len();
         // The segment where half the length is reached.
         let mut acc = 0.0;
@@ -825,37 +884,41 @@ impl Restarts for Tiler<'_> {
     }
 
     fn violation(&mut self) -> Result<Option<(VertexId, Reason)>, Error> {
-        // The last check's borders are stale: free them before new ones.
-        self.checked = None;
         if let Some((v, why)) = self.first_violation() {
             return Ok(Some((v, why.into())));
         }
-        let b = self.borders();
-        let view = self.view(&b);
-        self.checked = Some((b, view));
-        let (_, view) = self.checked.as_ref().expect("just set");
-        let found = checks::worst_violation(&view.as_view(), self)?;
+        self.refresh();
+        let labels = self.growth.labels();
+        let closed = self
+            .cache
+            .walk_closed_cuts(self.conn, self.pos, labels, &self.border_slot);
+        // Out of `self` while it answers where to seed.
+        let mut kept = std::mem::take(&mut self.kept);
+        let found = kept.worst_violation(
+            &self.cache,
+            &closed,
+            self.growth.seeds(),
+            |v| self.growth.is_seed(v),
+            &*self,
+        );
+        self.kept = kept;
+        let found = found?;
+        #[cfg(test)]
+        if border_self_check() {
+            self.check_verdict(found);
+        }
         Ok(found.map(|(v, why)| (v, why.into())))
     }
 
     fn cut_ratio_repair(&mut self, stats: &mut RunStats) -> CutRatioStep<VertexId> {
-        let (mut b, view) = self
-            .checked
-            .take()
-            .expect("violation() checked the borders of a valid tiling");
-        let ratio = self.options.cut_ratio;
-        let mut violations = if ratio > 0.0 {
-            self.cut_ratio_violations(&b, &view, ratio)
-        } else {
-            Vec::new()
-        };
+        let mut violations = self.cut_ratio_violations();
         if let Some(t) = self.trial.take() {
             if violations.len() >= t.violations_before {
                 self.undo();
                 *stats = t.stats;
-                self.hopeless.push(t.vertex);
-                b = self.borders();
-                violations = self.cut_ratio_violations(&b, &self.view(&b), ratio);
+                self.hopeless.insert(t.vertex);
+                self.refresh();
+                violations = self.cut_ratio_violations();
             } else {
                 self.commit();
             }
@@ -864,7 +927,7 @@ impl Restarts for Tiler<'_> {
         let budget = self.budget_5.get_or_insert(seeds + 4);
         let next = violations
             .iter()
-            .map(|&(_, v)| v)
+            .copied()
             .find(|v| v.is_valid() && !self.hopeless.contains(v));
         if let (Some(v), true) = (next, *budget > 0) {
             *budget -= 1;
@@ -876,7 +939,7 @@ impl Restarts for Tiler<'_> {
             });
             return CutRatioStep::Repair(v);
         }
-        self.final_borders = Some(b);
+        self.final_borders = Some(self.borders());
         CutRatioStep::Done {
             failures: violations.len(),
         }
@@ -890,12 +953,9 @@ impl Restarts for Tiler<'_> {
 /// Seeds for the vertex-based method's checks: vertices.
 impl Seeder for Tiler<'_> {
     type Seed = VertexId;
+    /// `c` is a kept cut's id ([`BorderCache::cut`]).
     fn seed_on_cut(&self, c: CutId) -> Result<VertexId, Error> {
-        let (b, _) = self
-            .checked
-            .as_ref()
-            .expect("seeds are asked for checked borders");
-        self.seed_on_cut(b, c)
+        self.seed_on_cut(c.0)
     }
     fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
         restart::seed_in_tiles(self, tiles)
@@ -905,6 +965,24 @@ impl Seeder for Tiler<'_> {
                     "a check failed at tiles {tiles:?} although every vertex of their component is a seed"
                 ))
             })
+    }
+}
+
+/// The self-check's seeder for the listed checks: cuts by listing index.
+#[cfg(test)]
+struct ListedSeeder<'t, 'a> {
+    tiler: &'t Tiler<'a>,
+    ids: &'t [u32],
+}
+
+#[cfg(test)]
+impl Seeder for ListedSeeder<'_, '_> {
+    type Seed = VertexId;
+    fn seed_on_cut(&self, c: CutId) -> Result<VertexId, Error> {
+        self.tiler.seed_on_cut(self.ids[c.idx()])
+    }
+    fn seed_in_tiles(&self, tiles: &[TileId]) -> Result<VertexId, Error> {
+        Seeder::seed_in_tiles(self.tiler, tiles)
     }
 }
 

@@ -1,0 +1,790 @@
+//! The vertex-based method's post-growth checks, kept up to date across
+//! restarts: what [`super::checks`] decides from a listing of every cut,
+//! triple point and boundary arc, decided here from indexes that the kept
+//! borders' changes ([`CacheEvent`]) and the changed vertices update. A
+//! check then costs what the restart changed, not the number of tiles.
+//!
+//! The decisions are exactly those of [`super::checks`] on the listed
+//! borders, ties included (the tiler's self-check compares both at every
+//! check, `border_tests.rs`): "the longest cut, ties to the first listed" is
+//! the longest, ties to the smallest [`CutStart`], because the cache lists
+//! cuts by start; closed cuts, listed last, are only ever compared among
+//! themselves (a closed cut is the first check). Condition (5)'s perimeters
+//! and boundary lengths are summed per tile in the listing's order, so they
+//! are the same to the bit.
+
+use super::borders::{BorderCache, CacheEvent, CutEnd, CutStart, CutSummary};
+use super::checks::Seeder;
+use super::{Error, Repair};
+use crate::connectivity::Connectivity;
+use crate::ids::{CutId, FaceId, TileId, VertexId};
+use glam::DVec3;
+use std::collections::{BTreeSet, HashMap, HashSet};
+
+const NONE: u32 = u32::MAX;
+
+/// Positive lengths in decreasing order (their bit patterns increase with them).
+fn longer_first(length: f64) -> u64 {
+    !length.to_bits()
+}
+
+/// A triangle of the base mesh at a tile: the other two tiles, and the
+/// triple point face it stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct LinkEdge {
+    a: TileId,
+    b: TileId,
+    face: u32,
+}
+
+/// The checks' indexes, see the module documentation.
+#[derive(Default)]
+pub struct KeptChecks {
+    /// Per tile pair, its cuts; the pairs with several.
+    pair_cuts: HashMap<[TileId; 2], Vec<u32>>,
+    shared: BTreeSet<[TileId; 2]>,
+    /// Per tile, its cuts.
+    tile_cuts: Vec<Vec<u32>>,
+    /// Cuts from boundary to boundary, longest first, ties by start.
+    between_boundaries: BTreeSet<(u64, CutStart, u32)>,
+    /// Per triple point face, its corners' tiles (in corner order).
+    triple_tiles: HashMap<u32, [TileId; 3]>,
+    /// Per sorted tile triple, its triple points; the triples with several.
+    by_key: HashMap<[TileId; 3], Vec<u32>>,
+    doubled: BTreeSet<[TileId; 3]>,
+    /// Per tile, its base triangles; the tiles with none.
+    links: Vec<Vec<LinkEdge>>,
+    unused: BTreeSet<TileId>,
+    /// Per tile pair, its base triangles; the pairs with more than two.
+    pair_triangles: HashMap<[TileId; 2], u32>,
+    crowded: BTreeSet<[TileId; 2]>,
+    /// Tiles whose link changed since their bow-tie verdict; the bow ties.
+    link_dirty: Vec<TileId>,
+    link_dirty_mark: Vec<bool>,
+    bow_ties: BTreeSet<TileId>,
+    boundary: KeptBoundary,
+    ratio: KeptCutRatio,
+    events: Vec<CacheEvent>,
+}
+
+impl KeptChecks {
+    /// Indexes for a mesh without borders yet (every label unset).
+    pub fn new(conn: &Connectivity) -> Self {
+        KeptChecks {
+            boundary: KeptBoundary::new(conn),
+            ..Default::default()
+        }
+    }
+
+    /// Brings the indexes up to date: `tiles` tiles now, the cache's changes
+    /// since the last call, and the vertices whose tile changed (`changed`,
+    /// the same the cache was updated with) under labels `label`.
+    pub fn update(
+        &mut self,
+        conn: &Connectivity,
+        cache: &mut BorderCache,
+        label: &[TileId],
+        changed: &[VertexId],
+        seeds: &[VertexId],
+    ) {
+        self.grow_tiles(seeds.len());
+        let mut events = std::mem::take(&mut self.events);
+        cache.take_events(&mut events);
+        for &ev in &events {
+            match ev {
+                CacheEvent::CutAdded(id) => self.add_cut(id, cache.cut(id)),
+                CacheEvent::CutRemoved(id, s) => self.remove_cut(id, s),
+                CacheEvent::TripleAdded(f) => {
+                    let tiles = conn.face(f).map(|v| label[v.idx()]);
+                    self.add_triple(f.0, tiles);
+                }
+                CacheEvent::TripleRemoved(f) => self.remove_triple(f.0),
+            }
+        }
+        self.events = events;
+        let ratio = &mut self.ratio;
+        self.boundary
+            .update(label, changed, seeds, |t| ratio.tile_changed(t));
+    }
+
+    fn grow_tiles(&mut self, tiles: usize) {
+        for t in self.links.len()..tiles {
+            self.unused.insert(TileId::from(t));
+        }
+        let n = tiles.max(self.links.len());
+        self.links.resize(n, Vec::new());
+        self.tile_cuts.resize(n, Vec::new());
+        self.link_dirty_mark.resize(n, false);
+        self.boundary.grow_tiles(n);
+        self.ratio.grow_tiles(n);
+    }
+
+    fn add_cut(&mut self, id: u32, s: CutSummary) {
+        let cuts = self.pair_cuts.entry(s.tiles).or_default();
+        cuts.push(id);
+        if cuts.len() == 2 {
+            self.shared.insert(s.tiles);
+        }
+        for t in s.tiles {
+            self.tile_cuts[t.idx()].push(id);
+        }
+        if let (Some(start), Some([CutEnd::Boundary(_), CutEnd::Boundary(_)])) = (s.start, s.ends)
+        {
+            self.between_boundaries
+                .insert((longer_first(s.length), start, id));
+        }
+        self.ratio.cut_changed(&s);
+    }
+
+    fn remove_cut(&mut self, id: u32, s: CutSummary) {
+        let cuts = self.pair_cuts.get_mut(&s.tiles).expect("a filed cut");
+        remove_one(cuts, &id);
+        match cuts.len() {
+            0 => {
+                self.pair_cuts.remove(&s.tiles);
+            }
+            1 => {
+                self.shared.remove(&s.tiles);
+            }
+            _ => {}
+        }
+        for t in s.tiles {
+            remove_one(&mut self.tile_cuts[t.idx()], &id);
+        }
+        if let Some(start) = s.start {
+            self.between_boundaries
+                .remove(&(longer_first(s.length), start, id));
+        }
+        self.ratio.cut_changed(&s);
+    }
+
+    fn add_triple(&mut self, f: u32, tiles: [TileId; 3]) {
+        self.triple_tiles.insert(f, tiles);
+        let key = sorted(tiles);
+        let faces = self.by_key.entry(key).or_default();
+        faces.push(f);
+        if faces.len() == 2 {
+            self.doubled.insert(key);
+        }
+        let [a, b, c] = key;
+        for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
+            let link = &mut self.links[t.idx()];
+            if link.is_empty() {
+                self.unused.remove(&t);
+            }
+            link.push(LinkEdge { a: x, b: y, face: f });
+            self.link_changed(t);
+        }
+        for pair in [[a, b], [a, c], [b, c]] {
+            let n = self.pair_triangles.entry(pair).or_default();
+            *n += 1;
+            if *n == 3 {
+                self.crowded.insert(pair);
+            }
+        }
+        self.ratio.triple_changed(f);
+    }
+
+    fn remove_triple(&mut self, f: u32) {
+        let tiles = self.triple_tiles.remove(&f).expect("a filed triple point");
+        let key = sorted(tiles);
+        let faces = self.by_key.get_mut(&key).expect("a filed triple point");
+        remove_one(faces, &f);
+        match faces.len() {
+            0 => {
+                self.by_key.remove(&key);
+            }
+            1 => {
+                self.doubled.remove(&key);
+            }
+            _ => {}
+        }
+        let [a, b, c] = key;
+        for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
+            let link = &mut self.links[t.idx()];
+            remove_one(link, &LinkEdge { a: x, b: y, face: f });
+            if link.is_empty() {
+                self.unused.insert(t);
+            }
+            self.link_changed(t);
+        }
+        for pair in [[a, b], [a, c], [b, c]] {
+            let n = self.pair_triangles.get_mut(&pair).expect("a counted pair");
+            *n -= 1;
+            match *n {
+                0 => {
+                    self.pair_triangles.remove(&pair);
+                }
+                2 => {
+                    self.crowded.remove(&pair);
+                }
+                _ => {}
+            }
+        }
+        self.ratio.triple_changed(f);
+    }
+
+    fn link_changed(&mut self, t: TileId) {
+        if !self.link_dirty_mark[t.idx()] {
+            self.link_dirty_mark[t.idx()] = true;
+            self.link_dirty.push(t);
+        }
+    }
+
+    /// The worst violation of (4) or of the base mesh being a simplicial
+    /// surface, as [`super::checks::worst_violation`] finds it on the listed
+    /// borders. `closed`: the closed cuts as listed
+    /// ([`BorderCache::walk_closed_cuts`]); `seeder` takes kept cuts' ids as
+    /// [`CutId`]s.
+    pub fn worst_violation<S: Seeder<Seed = VertexId>>(
+        &mut self,
+        cache: &BorderCache,
+        closed: &[u32],
+        seeds: &[VertexId],
+        is_seed: impl Fn(VertexId) -> bool,
+        seeder: &S,
+    ) -> Result<Option<(VertexId, Repair)>, Error> {
+        let on_cut = |c: u32, why: Repair| seeder.seed_on_cut(CutId(c)).map(|s| Some((s, why)));
+        // Listed in this order: the first of the longest.
+        let longest_closed = closed.iter().copied().fold(None, |best: Option<u32>, c| {
+            match best {
+                Some(b) if cache.cut(b).length >= cache.cut(c).length => Some(b),
+                _ => Some(c),
+            }
+        });
+        if let Some(c) = longest_closed {
+            return on_cut(c, Repair::Cuts);
+        }
+        let of_shared = self.shared.iter().flat_map(|p| &self.pair_cuts[p]).copied();
+        if let Some(c) = longest_open(cache, of_shared) {
+            return on_cut(c, Repair::Cuts);
+        }
+        if let Some(v) = self.boundary.arc_to_split_off(&is_seed) {
+            return Ok(Some((v, Repair::Cuts)));
+        }
+        if let Some(&(_, _, c)) = self.between_boundaries.first() {
+            return on_cut(c, Repair::Simplicial);
+        }
+        let of_doubled = self
+            .doubled
+            .iter()
+            .flat_map(|k| &self.by_key[k])
+            .flat_map(|&f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
+            .filter(|&c| c != NONE);
+        if let Some(c) = longest_open(cache, of_doubled) {
+            return on_cut(c, Repair::Simplicial);
+        }
+        self.base_mesh_violation(cache, seeds.len(), seeder)
+    }
+
+    /// Every tile in a base triangle, and the base mesh manifold: no base
+    /// edge in more than two triangles (the smallest such pair decides),
+    /// else every link one path or cycle (the smallest tile decides), as
+    /// [`Connectivity::build`] reports them.
+    fn base_mesh_violation<S: Seeder<Seed = VertexId>>(
+        &mut self,
+        cache: &BorderCache,
+        tiles: usize,
+        seeder: &S,
+    ) -> Result<Option<(VertexId, Repair)>, Error> {
+        if let Some(&t) = self.unused.first().filter(|t| t.idx() < tiles) {
+            return seeder
+                .seed_in_tiles(&[t])
+                .map(|s| Some((s, Repair::Simplicial)));
+        }
+        let bad: Vec<TileId> = if let Some(&[a, b]) = self.crowded.first() {
+            vec![a, b]
+        } else {
+            for t in std::mem::take(&mut self.link_dirty) {
+                self.link_dirty_mark[t.idx()] = false;
+                if several_fans(&self.links[t.idx()]) {
+                    self.bow_ties.insert(t);
+                } else {
+                    self.bow_ties.remove(&t);
+                }
+            }
+            match self.bow_ties.first() {
+                Some(&t) => vec![t],
+                None => return Ok(None),
+            }
+        };
+        let of_bad = bad.iter().flat_map(|t| &self.tile_cuts[t.idx()]).copied();
+        match longest_open(cache, of_bad) {
+            Some(c) => seeder
+                .seed_on_cut(CutId(c))
+                .map(|s| Some((s, Repair::Simplicial))),
+            None => seeder
+                .seed_in_tiles(&bad)
+                .map(|s| Some((s, Repair::Simplicial))),
+        }
+    }
+
+    /// Condition (5) failures, worst first, as
+    /// [`super::checks::cut_ratio_failures`] lists them: (triple point face,
+    /// position of the tile in it). For a valid tiling (no closed cut).
+    pub fn cut_ratio_failures(
+        &mut self,
+        pos: &[DVec3],
+        cache: &BorderCache,
+        ratio: f64,
+    ) -> Vec<(FaceId, usize)> {
+        self.ratio.refresh(
+            pos,
+            cache,
+            ratio,
+            &self.boundary,
+            &self.tile_cuts,
+            &self.links,
+            &self.triple_tiles,
+        );
+        self.ratio
+            .failures
+            .iter()
+            .map(|&(_, f, k)| (FaceId(f), k as usize))
+            .collect()
+    }
+}
+
+/// The longest of the open cuts `ids`; ties go to the smallest start.
+fn longest_open(cache: &BorderCache, ids: impl Iterator<Item = u32>) -> Option<u32> {
+    ids.map(|c| {
+        let s = cache.cut(c);
+        (longer_first(s.length), s.start.expect("an open cut"), c)
+    })
+    .min()
+    .map(|(_, _, c)| c)
+}
+
+fn sorted(mut t: [TileId; 3]) -> [TileId; 3] {
+    t.sort_unstable();
+    t
+}
+
+/// Removes one `x` from `v` (order is not kept).
+fn remove_one<T: PartialEq>(v: &mut Vec<T>, x: &T) {
+    let i = v.iter().position(|y| y == x).expect("an element filed");
+    v.swap_remove(i);
+}
+
+/// Whether the link of a tile (one edge per base triangle at it) is not
+/// connected: several fans. (Only asked when no link vertex has more than
+/// two edges.)
+fn several_fans(link: &[LinkEdge]) -> bool {
+    if link.is_empty() {
+        return false;
+    }
+    // Union-find over the link's vertices.
+    let mut vs: Vec<TileId> = link.iter().flat_map(|e| [e.a, e.b]).collect();
+    vs.sort_unstable();
+    vs.dedup();
+    let at = |t: TileId| vs.binary_search(&t).expect("a link vertex");
+    let mut parent: Vec<usize> = (0..vs.len()).collect();
+    fn root(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let mut parts = vs.len();
+    for e in link {
+        let (x, y) = (root(&mut parent, at(e.a)), root(&mut parent, at(e.b)));
+        if x != y {
+            parent[x] = y;
+            parts -= 1;
+        }
+    }
+    parts > 1
+}
+
+/// The boundary loops' runs of equal tiles, kept as the labels of boundary
+/// vertices change: where runs start, per tile its runs, the tiles with
+/// several runs or a whole loop (what condition (4) asks about).
+#[derive(Default)]
+struct KeptBoundary {
+    /// Per vertex, its position in the loops laid end to end (`NONE`: inside).
+    slot: Vec<u32>,
+    /// Per position, the vertex; per loop, its first position (and the end).
+    vertex: Vec<VertexId>,
+    loop_start: Vec<u32>,
+    loop_of: Vec<u32>,
+    /// The labels as last seen, per position.
+    label: Vec<TileId>,
+    /// Positions whose label differs from the one before in their loop.
+    changes: BTreeSet<u32>,
+    changes_per_loop: Vec<u32>,
+    /// Run starts per tile, as (tile, position); a whole loop's run starts
+    /// at its first position.
+    runs: BTreeSet<(TileId, u32)>,
+    /// Per tile: its runs, and of them whole loops.
+    run_count: Vec<u32>,
+    whole_count: Vec<u32>,
+    /// Tiles with several runs or a whole loop.
+    bad: BTreeSet<TileId>,
+    /// The arcs (4) would split off, longest first, then by tile and
+    /// position: every run of a bad tile but the one holding its seed (unless
+    /// that is a whole loop); per tile, its entries there.
+    to_split: BTreeSet<(u64, TileId, u32)>,
+    to_split_of: Vec<Vec<(u64, u32)>>,
+    /// Tiles whose runs changed since `to_split` was brought up to date.
+    dirty: Vec<TileId>,
+    dirty_mark: Vec<bool>,
+}
+
+impl KeptBoundary {
+    fn new(conn: &Connectivity) -> Self {
+        let mut b = KeptBoundary {
+            slot: vec![NONE; conn.vertex_count()],
+            ..Default::default()
+        };
+        for (l, lp) in conn.boundary_loops().iter().enumerate() {
+            b.loop_start.push(b.vertex.len() as u32);
+            for &v in lp {
+                b.slot[v.idx()] = b.vertex.len() as u32;
+                b.vertex.push(v);
+                b.loop_of.push(l as u32);
+            }
+        }
+        b.loop_start.push(b.vertex.len() as u32);
+        b.label = vec![TileId::INVALID; b.vertex.len()];
+        b.changes_per_loop = vec![0; conn.boundary_loops().len()];
+        b
+    }
+
+    fn grow_tiles(&mut self, n: usize) {
+        self.run_count.resize(n, 0);
+        self.whole_count.resize(n, 0);
+        self.to_split_of.resize(n, Vec::new());
+        self.dirty_mark.resize(n, false);
+    }
+
+    fn touch(&mut self, t: TileId) {
+        if t.is_valid() && !self.dirty_mark[t.idx()] {
+            self.dirty_mark[t.idx()] = true;
+            self.dirty.push(t);
+        }
+    }
+
+    /// The loop of position `p`: its first position and its size.
+    fn loop_span(&self, p: u32) -> (u32, u32) {
+        let l = self.loop_of[p as usize] as usize;
+        let s = self.loop_start[l];
+        (s, self.loop_start[l + 1] - s)
+    }
+
+    /// The position before / after `p` in its loop.
+    fn step(&self, p: u32, forward: bool) -> u32 {
+        let (s, n) = self.loop_span(p);
+        let k = p - s;
+        s + if forward { (k + 1) % n } else { (k + n - 1) % n }
+    }
+
+    fn is_change(&self, p: u32) -> bool {
+        self.label[p as usize] != self.label[self.step(p, false) as usize]
+    }
+
+    /// Files (`on`) or unfiles what position `p` contributes: a change point
+    /// and a run start there.
+    fn file_position(&mut self, p: u32, on: bool) {
+        if !self.is_change(p) {
+            return;
+        }
+        let l = self.loop_of[p as usize] as usize;
+        if on {
+            self.changes.insert(p);
+            self.changes_per_loop[l] += 1;
+        } else {
+            self.changes.remove(&p);
+            self.changes_per_loop[l] -= 1;
+        }
+        self.file_run(self.label[p as usize], p, on, false);
+    }
+
+    /// Files or unfiles the whole-loop run of `p`'s loop, if it has no change.
+    fn file_whole(&mut self, p: u32, on: bool) {
+        let l = self.loop_of[p as usize] as usize;
+        if self.changes_per_loop[l] == 0 {
+            let s = self.loop_start[l];
+            self.file_run(self.label[s as usize], s, on, true);
+        }
+    }
+
+    fn file_run(&mut self, t: TileId, p: u32, on: bool, whole: bool) {
+        if !t.is_valid() {
+            return;
+        }
+        let i = t.idx();
+        if on {
+            self.runs.insert((t, p));
+            self.run_count[i] += 1;
+            self.whole_count[i] += whole as u32;
+        } else {
+            self.runs.remove(&(t, p));
+            self.run_count[i] -= 1;
+            self.whole_count[i] -= whole as u32;
+        }
+        if self.run_count[i] >= 2 || self.whole_count[i] > 0 {
+            self.bad.insert(t);
+        } else {
+            self.bad.remove(&t);
+        }
+        self.touch(t);
+    }
+
+    /// Files again the arcs of the tiles whose runs changed (`seeds`: the
+    /// seed of every tile).
+    fn rank_arcs(&mut self, seeds: &[VertexId]) {
+        for t in std::mem::take(&mut self.dirty) {
+            self.dirty_mark[t.idx()] = false;
+            for (len, p) in std::mem::take(&mut self.to_split_of[t.idx()]) {
+                self.to_split.remove(&(len, t, p));
+            }
+            if !self.bad.contains(&t) || t.idx() >= seeds.len() {
+                continue;
+            }
+            let seed_slot = self.slot[seeds[t.idx()].idx()];
+            let mut entries = Vec::new();
+            for &(_, p) in self.runs.range((t, 0)..=(t, NONE)) {
+                let (len, whole) = self.run_len(p);
+                let (_, n) = self.loop_span(p);
+                let holds_seed = seed_slot != NONE
+                    && self.loop_of[seed_slot as usize] == self.loop_of[p as usize]
+                    && (seed_slot + n - p) % n < len;
+                // Two seeds are never in one tile: any other arc has a
+                // vertex that is no seed.
+                if !holds_seed || whole {
+                    entries.push((u64::from(!len), p));
+                }
+            }
+            for &(len, p) in &entries {
+                self.to_split.insert((len, t, p));
+            }
+            self.to_split_of[t.idx()] = entries;
+        }
+    }
+
+    /// Takes in the new labels of `changed` vertices; `touched` hears of
+    /// every tile whose share of the boundary may have changed.
+    fn update(
+        &mut self,
+        label: &[TileId],
+        changed: &[VertexId],
+        seeds: &[VertexId],
+        mut touched: impl FnMut(TileId),
+    ) {
+        for &v in changed {
+            let p = self.slot[v.idx()];
+            if p == NONE || self.label[p as usize] == label[v.idx()] {
+                continue;
+            }
+            let (before, after) = (self.step(p, false), self.step(p, true));
+            for q in [before, p, after] {
+                let t = self.label[q as usize];
+                touched(t);
+                // The run through `before` may end elsewhere now.
+                self.touch(t);
+            }
+            self.file_whole(p, false);
+            self.file_position(p, false);
+            if after != p {
+                self.file_position(after, false);
+            }
+            self.label[p as usize] = label[v.idx()];
+            self.file_position(p, true);
+            if after != p {
+                self.file_position(after, true);
+            }
+            self.file_whole(p, true);
+            touched(self.label[p as usize]);
+        }
+        self.rank_arcs(seeds);
+    }
+
+    /// The run starting at position `p` of tile `t`: its size, and whether
+    /// it is a whole loop.
+    fn run_len(&self, p: u32) -> (u32, bool) {
+        let (s, n) = self.loop_span(p);
+        let l = self.loop_of[p as usize] as usize;
+        if self.changes_per_loop[l] == 0 {
+            return (n, true);
+        }
+        let next = self
+            .changes
+            .range(p + 1..s + n)
+            .next()
+            .or_else(|| self.changes.range(s..=p).next())
+            .copied()
+            .expect("a loop with a change has two");
+        ((next + n - p) % n, false)
+    }
+
+    /// (4) A tile meeting the boundary along several arcs, or a whole loop:
+    /// a non-seed vertex near the middle of the longest arc without the
+    /// tile's seed (the first such arc on ties, tiles in order).
+    fn arc_to_split_off(&self, is_seed: &impl Fn(VertexId) -> bool) -> Option<VertexId> {
+        let &(len, _, p) = self.to_split.first()?;
+        let len = !(len as u32);
+        let (s, n) = self.loop_span(p);
+        let at = |k: u32| self.vertex[(s + (p - s + k) % n) as usize];
+        (0..len).map(|k| at((len / 2 + k) % len)).find(|&v| !is_seed(v))
+    }
+
+    /// The length of tile `t`'s share of the boundary, summed as
+    /// `borders::boundary_arcs` sums it: edge by edge in loop order, half an
+    /// edge whose ends are in two tiles.
+    fn length(&self, pos: &[DVec3], t: TileId) -> f64 {
+        let mut parts: Vec<(u32, f64)> = Vec::new();
+        let edge = |k: u32| {
+            let (v, w) = (self.vertex[k as usize], self.vertex[self.step(k, true) as usize]);
+            (pos[v.idx()] - pos[w.idx()]).length()
+        };
+        for &(_, p) in self.runs.range((t, 0)..=(t, NONE)) {
+            let (len, whole) = self.run_len(p);
+            let (s, n) = self.loop_span(p);
+            let at = |k: u32| s + (p - s + k) % n;
+            if whole {
+                parts.extend((0..n).map(|k| (at(k), edge(at(k)))));
+                continue;
+            }
+            let before = self.step(p, false);
+            parts.push((before, 0.5 * edge(before)));
+            parts.extend((0..len - 1).map(|k| (at(k), edge(at(k)))));
+            parts.push((at(len - 1), 0.5 * edge(at(len - 1))));
+        }
+        parts.sort_unstable_by_key(|&(k, _)| k);
+        parts.iter().fold(0.0, |acc, &(_, x)| acc + x)
+    }
+}
+
+/// Condition (5) kept: per tile its perimeter, the failures in order, each
+/// refreshed only where a cut, a triple point or a boundary share changed.
+#[derive(Default)]
+struct KeptCutRatio {
+    tile_dirty: Vec<bool>,
+    dirty_tiles: Vec<TileId>,
+    dirty_faces: HashSet<u32>,
+    perimeter: Vec<f64>,
+    /// The failures: (ratio, in increasing order; face; position in it).
+    failures: BTreeSet<(u64, u32, u8)>,
+    face_failures: HashMap<u32, Vec<(u64, u8)>>,
+    /// The ratio the failures are for (`NAN`: none yet).
+    ratio: Option<u64>,
+}
+
+impl KeptCutRatio {
+    fn grow_tiles(&mut self, n: usize) {
+        self.tile_dirty.resize(n, false);
+        self.perimeter.resize(n, 0.0);
+    }
+
+    fn tile_changed(&mut self, t: TileId) {
+        if t.is_valid() && t.idx() < self.tile_dirty.len() && !self.tile_dirty[t.idx()] {
+            self.tile_dirty[t.idx()] = true;
+            self.dirty_tiles.push(t);
+        }
+    }
+
+    fn cut_changed(&mut self, s: &CutSummary) {
+        for t in s.tiles {
+            self.tile_changed(t);
+        }
+        for end in s.ends.iter().flatten() {
+            if let CutEnd::Triple(f) = end {
+                self.dirty_faces.insert(f.0);
+            }
+        }
+    }
+
+    fn triple_changed(&mut self, f: u32) {
+        self.dirty_faces.insert(f);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn refresh(
+        &mut self,
+        pos: &[DVec3],
+        cache: &BorderCache,
+        ratio: f64,
+        boundary: &KeptBoundary,
+        tile_cuts: &[Vec<u32>],
+        links: &[Vec<LinkEdge>],
+        triple_tiles: &HashMap<u32, [TileId; 3]>,
+    ) {
+        if self.ratio != Some(ratio.to_bits()) {
+            // First use (or another ratio): everything is dirty.
+            self.ratio = Some(ratio.to_bits());
+            self.failures.clear();
+            self.face_failures.clear();
+            for t in 0..self.tile_dirty.len() {
+                self.tile_changed(TileId::from(t));
+            }
+            self.dirty_faces.extend(triple_tiles.keys().copied());
+        }
+        let mut order: Vec<(CutStart, f64)> = Vec::new();
+        for t in std::mem::take(&mut self.dirty_tiles) {
+            self.tile_dirty[t.idx()] = false;
+            order.clear();
+            order.extend(tile_cuts[t.idx()].iter().map(|&c| {
+                let s = cache.cut(c);
+                (s.start.expect("no closed cut in a valid tiling"), s.length)
+            }));
+            order.sort_unstable_by_key(|&(start, _)| start);
+            let mut p = boundary.length(pos, t);
+            for &(_, len) in &order {
+                p += len;
+            }
+            self.perimeter[t.idx()] = p;
+            self.dirty_faces
+                .extend(links[t.idx()].iter().map(|e| e.face));
+        }
+        for f in std::mem::take(&mut self.dirty_faces) {
+            for (r, k) in self.face_failures.remove(&f).into_iter().flatten() {
+                self.failures.remove(&(r, f, k));
+            }
+            let Some(&tiles) = triple_tiles.get(&f) else {
+                continue;
+            };
+            let found = self.face_failures_now(cache, ratio, FaceId(f), tiles);
+            for &(r, k) in &found {
+                self.failures.insert((r, f, k));
+            }
+            if !found.is_empty() {
+                self.face_failures.insert(f, found);
+            }
+        }
+    }
+
+    /// The failures at triple point `f` (tiles `tiles` by corner), as
+    /// [`super::checks::cut_ratio_failures`] finds them.
+    fn face_failures_now(
+        &self,
+        cache: &BorderCache,
+        ratio: f64,
+        f: FaceId,
+        tiles: [TileId; 3],
+    ) -> Vec<(u64, u8)> {
+        let slots = cache.triple_slots(f).expect("a kept triple point");
+        // The cut opposite each corner's tile.
+        let mut opposite = [NONE; 3];
+        for c in slots.into_iter().filter(|&c| c != NONE) {
+            let pair = cache.cut(c).tiles;
+            let k = (0..3)
+                .find(|&k| !pair.contains(&tiles[k]))
+                .expect("a triple point has a tile on neither side of each of its cuts");
+            opposite[k] = c;
+        }
+        let mut out = Vec::new();
+        for k in 0..3 {
+            let (c1, c2) = (opposite[(k + 1) % 3], opposite[(k + 2) % 3]);
+            if c1 == NONE || c2 == NONE {
+                continue;
+            }
+            let sum = cache.cut(c1).length + cache.cut(c2).length;
+            let p = self.perimeter[tiles[k].idx()];
+            if p > 0.0 && sum <= ratio * p {
+                out.push(((sum / p).to_bits(), k as u8));
+            }
+        }
+        out
+    }
+}
