@@ -28,12 +28,13 @@
 //! region a new seed changes, and [`borders::BorderCache`] walks again only
 //! the cuts through faces whose tiles changed since the last check (the same
 //! cuts, in the same order and walked from the same starts as borders
-//! computed from scratch, which `tests/tiling.rs` checks at every step). A
-//! condition (5) trial that is undone is undone from logs of what it changed
+//! computed from scratch, which `tests/tiling.rs` checks at every step), and
+//! the checks are decided from indexes kept in step with those cuts
+//! ([`kept_checks`]: the same decisions as [`checks`] on the listed borders,
+//! compared at every check by the self-check). A condition (5) trial that is
+//! undone is undone from logs of what it changed
 //! ([`growth::Growth::checkpoint`], and the border face list's own), not by
-//! copying the state. What is still proportional to the number of tiles at
-//! each check: listing the borders for [`checks`] and the checks themselves
-//! (see `docs/performance.md`).
+//! copying the state. See `docs/performance.md`.
 //!
 //! # Termination
 //!
