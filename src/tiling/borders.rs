@@ -281,6 +281,8 @@ fn cut_starts(
 }
 
 const NONE: u32 = u32::MAX;
+/// Marks a triple point in [`BorderCache`]'s per-face array.
+const TRIPLE: u32 = 1 << 31;
 
 /// Walks one cut as [`Borders::compute`] does, appending its segments to
 /// `segs`: from face `f0`, entering it through the boundary edge in slot `i0`
@@ -503,10 +505,14 @@ pub enum CacheEvent {
 /// segments, which [`BorderCache::segments`] gives per cut.
 #[derive(Clone, Debug)]
 pub struct BorderCache {
-    /// Per face: the cut through it (border faces that are no triple point).
+    /// Per face: the cut through it (border faces that are no triple point),
+    /// or, for a triple point, `TRIPLE` and its entry in `triples`. One
+    /// array, so that a face costs one look whatever it is.
     face_cut: Vec<u32>,
-    /// Per triple point face: the cut through each edge slot.
-    triple_cuts: std::collections::BTreeMap<u32, [u32; 3]>,
+    /// Per triple point entry: the cut through each edge slot; its face.
+    triples: Vec<[u32; 3]>,
+    triple_face: Vec<u32>,
+    free_triples: Vec<u32>,
     cuts: Vec<Option<CutRec>>,
     free: Vec<u32>,
     order: std::collections::BTreeMap<CutStart, u32>,
@@ -523,7 +529,9 @@ impl BorderCache {
     pub fn new(conn: &Connectivity) -> Self {
         BorderCache {
             face_cut: vec![NONE; conn.face_count()],
-            triple_cuts: Default::default(),
+            triples: Vec::new(),
+            triple_face: Vec::new(),
+            free_triples: Vec::new(),
             cuts: Vec::new(),
             free: Vec::new(),
             order: Default::default(),
@@ -554,7 +562,39 @@ impl BorderCache {
 
     /// The cut through each edge slot of triple point `f` (`u32::MAX`: none).
     pub fn triple_slots(&self, f: FaceId) -> Option<[u32; 3]> {
-        self.triple_cuts.get(&f.0).copied()
+        self.triple_entry(f).map(|t| self.triples[t])
+    }
+
+    /// The entry in `triples` of face `f`, if it is a triple point.
+    #[inline]
+    fn triple_entry(&self, f: FaceId) -> Option<usize> {
+        let c = self.face_cut[f.idx()];
+        (c != NONE && c & TRIPLE != 0).then_some((c & !TRIPLE) as usize)
+    }
+
+    /// Files face `f` as a triple point with no cuts yet.
+    fn add_triple(&mut self, f: FaceId) {
+        let t = match self.free_triples.pop() {
+            Some(t) => t,
+            None => {
+                self.triples.push([NONE; 3]);
+                self.triple_face.push(NONE);
+                (self.triples.len() - 1) as u32
+            }
+        };
+        self.triples[t as usize] = [NONE; 3];
+        self.triple_face[t as usize] = f.0;
+        self.face_cut[f.idx()] = TRIPLE | t;
+        self.events.push(CacheEvent::TripleAdded(f));
+    }
+
+    /// Unfiles triple point `f`: its cuts, by slot.
+    fn remove_triple(&mut self, f: FaceId, t: usize) -> [u32; 3] {
+        self.face_cut[f.idx()] = NONE;
+        self.triple_face[t] = NONE;
+        self.free_triples.push(t as u32);
+        self.events.push(CacheEvent::TripleRemoved(f));
+        self.triples[t]
     }
 
     /// The closed cuts in the order [`Borders::compute`] lists them, each
@@ -599,8 +639,8 @@ impl BorderCache {
             if self.face_cut[g.idx()] == c {
                 self.face_cut[g.idx()] = NONE;
             }
-            if let Some(t) = self.triple_cuts.get_mut(&g.0) {
-                for x in t.iter_mut().filter(|x| **x == c) {
+            if let Some(t) = self.triple_entry(g) {
+                for x in self.triples[t].iter_mut().filter(|x| **x == c) {
                     *x = NONE;
                 }
             }
@@ -642,26 +682,20 @@ impl BorderCache {
         let dirty = self.faces.len();
         for k in 0..dirty {
             let f = self.faces[k];
-            let c = self.face_cut[f.idx()];
-            if c != NONE {
-                self.remove_cut(c);
-            }
-            if let Some(t) = self.triple_cuts.remove(&f.0) {
-                self.events.push(CacheEvent::TripleRemoved(f));
-                for c in t {
+            if let Some(t) = self.triple_entry(f) {
+                for c in self.remove_triple(f, t) {
                     if c != NONE {
                         self.remove_cut(c);
                     }
                 }
+            } else if self.face_cut[f.idx()] != NONE {
+                self.remove_cut(self.face_cut[f.idx()]);
             }
         }
         for k in 0..self.faces.len() {
             let f = self.faces[k];
-            if is_triple(conn, label, f) {
-                if let std::collections::btree_map::Entry::Vacant(e) = self.triple_cuts.entry(f.0) {
-                    e.insert([NONE; 3]);
-                    self.events.push(CacheEvent::TripleAdded(f));
-                }
+            if self.triple_entry(f).is_none() && is_triple(conn, label, f) {
+                self.add_triple(f);
             }
         }
         // Walk every border slot left without a cut.
@@ -672,8 +706,8 @@ impl BorderCache {
                 if !edge_is_border(conn, label, e) {
                     continue;
                 }
-                let assigned = match self.triple_cuts.get(&f.0) {
-                    Some(t) => t[i] != NONE,
+                let assigned = match self.triple_entry(f) {
+                    Some(t) => self.triples[t][i] != NONE,
                     None => self.face_cut[f.idx()] != NONE,
                 };
                 if !assigned {
@@ -690,8 +724,8 @@ impl BorderCache {
         for (id, c) in self.cuts.iter().enumerate() {
             let Some(c) = c else { continue };
             for &(g, e) in &c.segs {
-                let owned = match self.triple_cuts.get(&g.0) {
-                    Some(t) => t[slot_of(conn, g, e)] == id as u32,
+                let owned = match self.triple_entry(g) {
+                    Some(t) => self.triples[t][slot_of(conn, g, e)] == id as u32,
                     None => self.face_cut[g.idx()] == id as u32,
                 };
                 let [x, y] = conn.edge(e);
@@ -714,7 +748,7 @@ impl BorderCache {
         i: usize,
     ) {
         let mut segs = std::mem::take(&mut self.scratch);
-        let triple = self.triple_cuts.contains_key(&f.0);
+        let triple = self.triple_entry(f).is_some();
         let start = compute_start(conn, pos, label, f, i, triple, &mut segs);
         let rec = walk_from_start(conn, pos, label, f, i, start, segs);
         self.record(conn, rec);
@@ -729,9 +763,12 @@ impl BorderCache {
                 (self.cuts.len() - 1) as u32
             }
         };
+        // Fewer cuts than 2^31: three per face at most, and the memory check
+        // refuses meshes of that size long before.
+        assert!(id & TRIPLE == 0, "more than 2^31 cuts");
         for &(g, e) in &rec.segs {
-            match self.triple_cuts.get_mut(&g.0) {
-                Some(t) => t[slot_of(conn, g, e)] = id,
+            match self.triple_entry(g) {
+                Some(t) => self.triples[t][slot_of(conn, g, e)] = id,
                 None => self.face_cut[g.idx()] = id,
             }
         }
@@ -831,9 +868,15 @@ impl BorderCache {
         label: &[TileId],
         index: &[u32],
     ) -> Vec<BorderTriple> {
-        self.triple_cuts
-            .iter()
-            .map(|(&f, slots)| {
+        let mut by_face: Vec<(u32, usize)> = (0..self.triples.len())
+            .filter(|&t| self.triple_face[t] != NONE)
+            .map(|t| (self.triple_face[t], t))
+            .collect();
+        by_face.sort_unstable();
+        by_face
+            .into_iter()
+            .map(|(f, t)| {
+                let slots = &self.triples[t];
                 let face = FaceId(f);
                 let mut cuts = [CutId::INVALID; 3];
                 for &c in slots.iter().filter(|&&c| c != NONE) {

@@ -15,6 +15,7 @@
 
 use super::borders::{BorderCache, CacheEvent, CutEnd, CutStart, CutSummary};
 use super::checks::Seeder;
+use super::tile_lists::TileLists;
 use super::{Error, Repair};
 use crate::connectivity::Connectivity;
 use crate::ids::{CutId, FaceId, TileId, VertexId};
@@ -40,23 +41,24 @@ struct LinkEdge {
 /// The checks' indexes, see the module documentation.
 #[derive(Default)]
 pub struct KeptChecks {
-    /// Per tile pair, its cuts; the pairs with several.
-    pair_cuts: HashMap<[TileId; 2], Vec<u32>>,
+    /// Per tile pair, its number of cuts; the pairs with several.
+    pair_cuts: HashMap<[TileId; 2], u32>,
     shared: BTreeSet<[TileId; 2]>,
     /// Per tile, its cuts.
-    tile_cuts: Vec<Vec<u32>>,
+    tile_cuts: TileLists<u32>,
     /// Cuts from boundary to boundary, longest first, ties by start.
     between_boundaries: BTreeSet<(u64, CutStart, u32)>,
     /// Per triple point face, its corners' tiles (in corner order).
     triple_tiles: HashMap<u32, [TileId; 3]>,
-    /// Per sorted tile triple, its triple points; the triples with several.
-    by_key: HashMap<[TileId; 3], Vec<u32>>,
+    /// Per sorted tile triple, its number of triple points; the triples
+    /// with several.
+    by_key: HashMap<[TileId; 3], u32>,
     doubled: BTreeSet<[TileId; 3]>,
     /// Per tile, its base triangles; the tiles with none.
-    links: Vec<Vec<LinkEdge>>,
+    links: TileLists<LinkEdge>,
+    tiles: usize,
     unused: BTreeSet<TileId>,
-    /// Per tile pair, its base triangles; the pairs with more than two.
-    pair_triangles: HashMap<[TileId; 2], u32>,
+    /// The base edges (tile pairs) in more than two base triangles.
     crowded: BTreeSet<[TileId; 2]>,
     /// Tiles whose link changed since their bow-tie verdict; the bow ties.
     link_dirty: Vec<TileId>,
@@ -108,12 +110,13 @@ impl KeptChecks {
     }
 
     fn grow_tiles(&mut self, tiles: usize) {
-        for t in self.links.len()..tiles {
+        for t in self.tiles..tiles {
             self.unused.insert(TileId::from(t));
         }
-        let n = tiles.max(self.links.len());
-        self.links.resize(n, Vec::new());
-        self.tile_cuts.resize(n, Vec::new());
+        let n = tiles.max(self.tiles);
+        self.tiles = n;
+        self.links.grow(n);
+        self.tile_cuts.grow(n);
         self.link_dirty_mark.resize(n, false);
         self.boundary.grow_tiles(n);
         self.ratio.grow_tiles(n);
@@ -121,12 +124,12 @@ impl KeptChecks {
 
     fn add_cut(&mut self, id: u32, s: CutSummary) {
         let cuts = self.pair_cuts.entry(s.tiles).or_default();
-        cuts.push(id);
-        if cuts.len() == 2 {
+        *cuts += 1;
+        if *cuts == 2 {
             self.shared.insert(s.tiles);
         }
         for t in s.tiles {
-            self.tile_cuts[t.idx()].push(id);
+            self.tile_cuts.push(t.idx(), id);
         }
         if let (Some(start), Some([CutEnd::Boundary(_), CutEnd::Boundary(_)])) = (s.start, s.ends)
         {
@@ -138,8 +141,8 @@ impl KeptChecks {
 
     fn remove_cut(&mut self, id: u32, s: CutSummary) {
         let cuts = self.pair_cuts.get_mut(&s.tiles).expect("a filed cut");
-        remove_one(cuts, &id);
-        match cuts.len() {
+        *cuts -= 1;
+        match *cuts {
             0 => {
                 self.pair_cuts.remove(&s.tiles);
             }
@@ -149,7 +152,7 @@ impl KeptChecks {
             _ => {}
         }
         for t in s.tiles {
-            remove_one(&mut self.tile_cuts[t.idx()], &id);
+            self.tile_cuts.remove(t.idx(), &id);
         }
         if let Some(start) = s.start {
             self.between_boundaries
@@ -162,23 +165,20 @@ impl KeptChecks {
         self.triple_tiles.insert(f, tiles);
         let key = sorted(tiles);
         let faces = self.by_key.entry(key).or_default();
-        faces.push(f);
-        if faces.len() == 2 {
+        *faces += 1;
+        if *faces == 2 {
             self.doubled.insert(key);
         }
         let [a, b, c] = key;
         for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
-            let link = &mut self.links[t.idx()];
-            if link.is_empty() {
+            if self.links.is_empty(t.idx()) {
                 self.unused.remove(&t);
             }
-            link.push(LinkEdge { a: x, b: y, face: f });
+            self.links.push(t.idx(), LinkEdge { a: x, b: y, face: f });
             self.link_changed(t);
         }
         for pair in [[a, b], [a, c], [b, c]] {
-            let n = self.pair_triangles.entry(pair).or_default();
-            *n += 1;
-            if *n == 3 {
+            if self.triangles_on(pair) == 3 {
                 self.crowded.insert(pair);
             }
         }
@@ -189,8 +189,8 @@ impl KeptChecks {
         let tiles = self.triple_tiles.remove(&f).expect("a filed triple point");
         let key = sorted(tiles);
         let faces = self.by_key.get_mut(&key).expect("a filed triple point");
-        remove_one(faces, &f);
-        match faces.len() {
+        *faces -= 1;
+        match *faces {
             0 => {
                 self.by_key.remove(&key);
             }
@@ -201,27 +201,26 @@ impl KeptChecks {
         }
         let [a, b, c] = key;
         for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
-            let link = &mut self.links[t.idx()];
-            remove_one(link, &LinkEdge { a: x, b: y, face: f });
-            if link.is_empty() {
+            self.links.remove(t.idx(), &LinkEdge { a: x, b: y, face: f });
+            if self.links.is_empty(t.idx()) {
                 self.unused.insert(t);
             }
             self.link_changed(t);
         }
         for pair in [[a, b], [a, c], [b, c]] {
-            let n = self.pair_triangles.get_mut(&pair).expect("a counted pair");
-            *n -= 1;
-            match *n {
-                0 => {
-                    self.pair_triangles.remove(&pair);
-                }
-                2 => {
-                    self.crowded.remove(&pair);
-                }
-                _ => {}
+            if self.triangles_on(pair) == 2 {
+                self.crowded.remove(&pair);
             }
         }
         self.ratio.triple_changed(f);
+    }
+
+    /// The base triangles on base edge `pair` (from its first tile's link).
+    fn triangles_on(&self, [a, b]: [TileId; 2]) -> usize {
+        self.links
+            .iter(a.idx())
+            .filter(|e| e.a == b || e.b == b)
+            .count()
     }
 
     fn link_changed(&mut self, t: TileId) {
@@ -255,7 +254,11 @@ impl KeptChecks {
         if let Some(c) = longest_closed {
             return on_cut(c, Repair::Cuts);
         }
-        let of_shared = self.shared.iter().flat_map(|p| &self.pair_cuts[p]).copied();
+        let of_shared = self.shared.iter().flat_map(|&p| {
+            self.tile_cuts
+                .iter(p[0].idx())
+                .filter(move |&c| cache.cut(c).tiles == p)
+        });
         if let Some(c) = longest_open(cache, of_shared) {
             return on_cut(c, Repair::Cuts);
         }
@@ -268,8 +271,13 @@ impl KeptChecks {
         let of_doubled = self
             .doubled
             .iter()
-            .flat_map(|k| &self.by_key[k])
-            .flat_map(|&f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
+            .flat_map(|&[a, b, c]| {
+                self.links
+                    .iter(a.idx())
+                    .filter(move |e| [e.a, e.b] == [b, c])
+                    .map(|e| e.face)
+            })
+            .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
             .filter(|&c| c != NONE);
         if let Some(c) = longest_open(cache, of_doubled) {
             return on_cut(c, Repair::Simplicial);
@@ -297,7 +305,7 @@ impl KeptChecks {
         } else {
             for t in std::mem::take(&mut self.link_dirty) {
                 self.link_dirty_mark[t.idx()] = false;
-                if several_fans(&self.links[t.idx()]) {
+                if several_fans(&self.links, t) {
                     self.bow_ties.insert(t);
                 } else {
                     self.bow_ties.remove(&t);
@@ -308,7 +316,7 @@ impl KeptChecks {
                 None => return Ok(None),
             }
         };
-        let of_bad = bad.iter().flat_map(|t| &self.tile_cuts[t.idx()]).copied();
+        let of_bad = bad.iter().flat_map(|t| self.tile_cuts.iter(t.idx()));
         match longest_open(cache, of_bad) {
             Some(c) => seeder
                 .seed_on_cut(CutId(c))
@@ -360,16 +368,11 @@ fn sorted(mut t: [TileId; 3]) -> [TileId; 3] {
     t
 }
 
-/// Removes one `x` from `v` (order is not kept).
-fn remove_one<T: PartialEq>(v: &mut Vec<T>, x: &T) {
-    let i = v.iter().position(|y| y == x).expect("an element filed");
-    v.swap_remove(i);
-}
-
 /// Whether the link of a tile (one edge per base triangle at it) is not
 /// connected: several fans. (Only asked when no link vertex has more than
 /// two edges.)
-fn several_fans(link: &[LinkEdge]) -> bool {
+fn several_fans(links: &TileLists<LinkEdge>, t: TileId) -> bool {
+    let link: Vec<LinkEdge> = links.iter(t.idx()).collect();
     if link.is_empty() {
         return false;
     }
@@ -387,7 +390,7 @@ fn several_fans(link: &[LinkEdge]) -> bool {
         x
     }
     let mut parts = vs.len();
-    for e in link {
+    for e in &link {
         let (x, y) = (root(&mut parent, at(e.a)), root(&mut parent, at(e.b)));
         if x != y {
             parent[x] = y;
@@ -632,8 +635,8 @@ impl KeptBoundary {
     /// The length of tile `t`'s share of the boundary, summed as
     /// `borders::boundary_arcs` sums it: edge by edge in loop order, half an
     /// edge whose ends are in two tiles.
-    fn length(&self, pos: &[DVec3], t: TileId) -> f64 {
-        let mut parts: Vec<(u32, f64)> = Vec::new();
+    fn length(&self, pos: &[DVec3], t: TileId, parts: &mut Vec<(u32, f64)>) -> f64 {
+        parts.clear();
         let edge = |k: u32| {
             let (v, w) = (self.vertex[k as usize], self.vertex[self.step(k, true) as usize]);
             (pos[v.idx()] - pos[w.idx()]).length()
@@ -706,8 +709,8 @@ impl KeptCutRatio {
         cache: &BorderCache,
         ratio: f64,
         boundary: &KeptBoundary,
-        tile_cuts: &[Vec<u32>],
-        links: &[Vec<LinkEdge>],
+        tile_cuts: &TileLists<u32>,
+        links: &TileLists<LinkEdge>,
         triple_tiles: &HashMap<u32, [TileId; 3]>,
     ) {
         if self.ratio != Some(ratio.to_bits()) {
@@ -721,21 +724,21 @@ impl KeptCutRatio {
             self.dirty_faces.extend(triple_tiles.keys().copied());
         }
         let mut order: Vec<(CutStart, f64)> = Vec::new();
+        let mut parts = Vec::new();
         for t in std::mem::take(&mut self.dirty_tiles) {
             self.tile_dirty[t.idx()] = false;
             order.clear();
-            order.extend(tile_cuts[t.idx()].iter().map(|&c| {
+            order.extend(tile_cuts.iter(t.idx()).map(|c| {
                 let s = cache.cut(c);
                 (s.start.expect("no closed cut in a valid tiling"), s.length)
             }));
             order.sort_unstable_by_key(|&(start, _)| start);
-            let mut p = boundary.length(pos, t);
+            let mut p = boundary.length(pos, t, &mut parts);
             for &(_, len) in &order {
                 p += len;
             }
             self.perimeter[t.idx()] = p;
-            self.dirty_faces
-                .extend(links[t.idx()].iter().map(|e| e.face));
+            self.dirty_faces.extend(links.iter(t.idx()).map(|e| e.face));
         }
         for f in std::mem::take(&mut self.dirty_faces) {
             for (r, k) in self.face_failures.remove(&f).into_iter().flatten() {

@@ -54,6 +54,7 @@ pub mod face_based;
 pub mod growth;
 mod kept_checks;
 mod marks;
+mod tile_lists;
 mod restart;
 mod types;
 pub use types::*;
