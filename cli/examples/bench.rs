@@ -4,8 +4,9 @@
 //!
 //! `cargo run --release --example bench [-- CASE...]` runs the named cases
 //! (all when none is named; `--list` lists them) and prints one table row
-//! per case: times per stage, their ratio to the bare pass, restarts,
-//! microseconds per restart, and peak heap bytes per triangle of both.
+//! per case: times per stage, their ratio to the bare pass, restarts, the
+//! time to the first complete growth and check and the microseconds per
+//! restart after it, and peak heap bytes per triangle of both.
 //!
 //! The bare pass is what any tiler must at least do: build a plain CSR
 //! adjacency from the triangles (sort and deduplicate each vertex's
@@ -107,6 +108,8 @@ struct Row {
     bare_ms: f64,
     conn_ms: f64,
     tiling_ms: f64,
+    first_check_ms: f64,
+    later_restarts: u32,
     rest_ms: f64,
     verify_ms: f64,
     total_ms: f64,
@@ -158,6 +161,8 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         bare_ms: bare * 1e3,
         conn_ms: s.ms_connectivity,
         tiling_ms: s.ms_tiling,
+        first_check_ms: s.ms_first_check,
+        later_restarts: s.restarts - s.restarts_first_check,
         rest_ms: s.ms_base_mesh + s.ms_retriangulate,
         verify_ms: verify_s * 1e3,
         total_ms: total * 1e3,
@@ -170,16 +175,16 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
 
 fn print_header() {
     println!(
-        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | µs/restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
+        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
 }
 
 fn print_row(r: &Row) {
     let x = |ms: f64| format!("{:.0} ({:.1}×)", ms, ms / r.bare_ms);
     let per_tri = |b: usize| b as f64 / r.triangles as f64;
     println!(
-        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
+        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
         r.name,
         r.triangles,
         r.tiles,
@@ -190,8 +195,12 @@ fn print_row(r: &Row) {
         x(r.rest_ms),
         x(r.verify_ms),
         x(r.total_ms),
-        if r.restarts > 0 {
-            format!("{:.0}", r.tiling_ms * 1e3 / r.restarts as f64)
+        r.first_check_ms,
+        if r.later_restarts > 0 {
+            format!(
+                "{:.0}",
+                (r.tiling_ms - r.first_check_ms) * 1e3 / r.later_restarts as f64
+            )
         } else {
             "-".into()
         },

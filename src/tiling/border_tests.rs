@@ -2,7 +2,10 @@
 //! through faces whose tiles changed are walked again, and a condition (5)
 //! trial is undone from a log) are, at every check, exactly the borders
 //! computed from scratch: same cuts in the same order, walked from the same
-//! starts, same lengths to the bit, same triple points and boundary arcs.
+//! starts, same lengths to the bit, same triple points and boundary arcs;
+//! and the checks kept across restarts decide what the checks on those
+//! listed borders decide (the same seed for the same reason, the same
+//! condition (5) failures in the same order).
 
 use super::{tile, Options, SELF_CHECK};
 use crate::shapes;
@@ -30,6 +33,13 @@ fn kept_borders_equal_borders_from_scratch() {
         ),
         ("scan_like(60,20,12,7)", shapes::scan_like(60, 20, 12, 7)),
         ("double_cone(200)", shapes::double_cone(200)),
+        ("strip(600,1)", shapes::strip(600, 1)),
+        ("scan_like(80,30,20,3)", shapes::scan_like(80, 30, 20, 3)),
+        ("triangle_soup(40,2)", shapes::triangle_soup(40, 2)),
+        (
+            "jittered genus(2,3)",
+            shapes::jitter(&shapes::genus(2, 3), 0.25, 7),
+        ),
         ("eck_failure", shapes::eck_failure()),
     ];
     for (name, m) in cases {

@@ -491,10 +491,11 @@ pub enum CacheEvent {
     CutAdded(u32),
     /// The cut with this id was dropped; what it was.
     CutRemoved(u32, CutSummary),
-    /// This face became a triple point (or was one again after a change).
-    TripleAdded(FaceId),
-    /// This face was a triple point and its corners changed tile.
-    TripleRemoved(FaceId),
+    /// This face became a triple point (or was one again after a change),
+    /// filed under this entry ([`BorderCache::triple_entry`]).
+    TripleAdded(FaceId, u32),
+    /// This face was a triple point and its corners changed tile; its entry.
+    TripleRemoved(FaceId, u32),
 }
 
 /// The borders of a labelling, kept up to date as labels change: after a
@@ -565,9 +566,10 @@ impl BorderCache {
         self.triple_entry(f).map(|t| self.triples[t])
     }
 
-    /// The entry in `triples` of face `f`, if it is a triple point.
+    /// The entry of face `f`, if it is a triple point: a small number,
+    /// reused once the face is no triple point any more.
     #[inline]
-    fn triple_entry(&self, f: FaceId) -> Option<usize> {
+    pub fn triple_entry(&self, f: FaceId) -> Option<usize> {
         let c = self.face_cut[f.idx()];
         (c != NONE && c & TRIPLE != 0).then_some((c & !TRIPLE) as usize)
     }
@@ -585,7 +587,7 @@ impl BorderCache {
         self.triples[t as usize] = [NONE; 3];
         self.triple_face[t as usize] = f.0;
         self.face_cut[f.idx()] = TRIPLE | t;
-        self.events.push(CacheEvent::TripleAdded(f));
+        self.events.push(CacheEvent::TripleAdded(f, t));
     }
 
     /// Unfiles triple point `f`: its cuts, by slot.
@@ -593,7 +595,7 @@ impl BorderCache {
         self.face_cut[f.idx()] = NONE;
         self.triple_face[t] = NONE;
         self.free_triples.push(t as u32);
-        self.events.push(CacheEvent::TripleRemoved(f));
+        self.events.push(CacheEvent::TripleRemoved(f, t as u32));
         self.triples[t]
     }
 

@@ -41,18 +41,18 @@ struct LinkEdge {
 /// The checks' indexes, see the module documentation.
 #[derive(Default)]
 pub struct KeptChecks {
-    /// Per tile pair, its number of cuts; the pairs with several.
-    pair_cuts: HashMap<[TileId; 2], u32>,
+    /// The tile pairs with several cuts.
     shared: BTreeSet<[TileId; 2]>,
-    /// Per tile, its cuts.
-    tile_cuts: TileLists<u32>,
+    /// Per tile, its cuts, each with the tile on its other side (events are
+    /// taken in order while the cache is already past them: what is filed
+    /// here must not need the cache).
+    tile_cuts: TileLists<(u32, TileId)>,
     /// Cuts from boundary to boundary, longest first, ties by start.
     between_boundaries: BTreeSet<(u64, CutStart, u32)>,
-    /// Per triple point face, its corners' tiles (in corner order).
-    triple_tiles: HashMap<u32, [TileId; 3]>,
-    /// Per sorted tile triple, its number of triple points; the triples
-    /// with several.
-    by_key: HashMap<[TileId; 3], u32>,
+    /// Per triple point (by its cache entry), its face and its corners'
+    /// tiles in corner order (`INVALID` tiles: a free entry).
+    triple_tiles: Vec<(u32, [TileId; 3])>,
+    /// The sorted tile triples with several triple points.
     doubled: BTreeSet<[TileId; 3]>,
     /// Per tile, its base triangles; the tiles with none.
     links: TileLists<LinkEdge>,
@@ -96,11 +96,11 @@ impl KeptChecks {
             match ev {
                 CacheEvent::CutAdded(id) => self.add_cut(id, cache.cut(id)),
                 CacheEvent::CutRemoved(id, s) => self.remove_cut(id, s),
-                CacheEvent::TripleAdded(f) => {
+                CacheEvent::TripleAdded(f, e) => {
                     let tiles = conn.face(f).map(|v| label[v.idx()]);
-                    self.add_triple(f.0, tiles);
+                    self.add_triple(f.0, e, tiles);
                 }
-                CacheEvent::TripleRemoved(f) => self.remove_triple(f.0),
+                CacheEvent::TripleRemoved(f, e) => self.remove_triple(f.0, e),
             }
         }
         self.events = events;
@@ -122,14 +122,25 @@ impl KeptChecks {
         self.ratio.grow_tiles(n);
     }
 
+    /// The cuts between the tiles of `pair`.
+    fn cuts_between(&self, [a, b]: [TileId; 2]) -> impl Iterator<Item = u32> + '_ {
+        self.tile_cuts
+            .iter(a.idx())
+            .filter(move |&(_, o)| o == b)
+            .map(|(c, _)| c)
+    }
+
+    /// The cuts of tile `t`.
+    fn cuts_of(&self, t: TileId) -> impl Iterator<Item = u32> + '_ {
+        self.tile_cuts.iter(t.idx()).map(|(c, _)| c)
+    }
+
     fn add_cut(&mut self, id: u32, s: CutSummary) {
-        let cuts = self.pair_cuts.entry(s.tiles).or_default();
-        *cuts += 1;
-        if *cuts == 2 {
+        let [a, b] = s.tiles;
+        self.tile_cuts.push(a.idx(), (id, b));
+        self.tile_cuts.push(b.idx(), (id, a));
+        if self.cuts_between(s.tiles).count() == 2 {
             self.shared.insert(s.tiles);
-        }
-        for t in s.tiles {
-            self.tile_cuts.push(t.idx(), id);
         }
         if let (Some(start), Some([CutEnd::Boundary(_), CutEnd::Boundary(_)])) = (s.start, s.ends)
         {
@@ -140,19 +151,11 @@ impl KeptChecks {
     }
 
     fn remove_cut(&mut self, id: u32, s: CutSummary) {
-        let cuts = self.pair_cuts.get_mut(&s.tiles).expect("a filed cut");
-        *cuts -= 1;
-        match *cuts {
-            0 => {
-                self.pair_cuts.remove(&s.tiles);
-            }
-            1 => {
-                self.shared.remove(&s.tiles);
-            }
-            _ => {}
-        }
-        for t in s.tiles {
-            self.tile_cuts.remove(t.idx(), &id);
+        let [a, b] = s.tiles;
+        self.tile_cuts.remove(a.idx(), &(id, b));
+        self.tile_cuts.remove(b.idx(), &(id, a));
+        if self.cuts_between(s.tiles).count() == 1 {
+            self.shared.remove(&s.tiles);
         }
         if let Some(start) = s.start {
             self.between_boundaries
@@ -161,14 +164,21 @@ impl KeptChecks {
         self.ratio.cut_changed(&s);
     }
 
-    fn add_triple(&mut self, f: u32, tiles: [TileId; 3]) {
-        self.triple_tiles.insert(f, tiles);
-        let key = sorted(tiles);
-        let faces = self.by_key.entry(key).or_default();
-        *faces += 1;
-        if *faces == 2 {
-            self.doubled.insert(key);
+    /// The triple points on the (sorted) tiles `key`.
+    fn triples_on(&self, [a, b, c]: [TileId; 3]) -> impl Iterator<Item = u32> + '_ {
+        self.links
+            .iter(a.idx())
+            .filter(move |e| [e.a, e.b] == [b, c])
+            .map(|e| e.face)
+    }
+
+    fn add_triple(&mut self, f: u32, entry: u32, tiles: [TileId; 3]) {
+        let e = entry as usize;
+        if e >= self.triple_tiles.len() {
+            self.triple_tiles.resize(e + 1, (NONE, [TileId::INVALID; 3]));
         }
+        self.triple_tiles[e] = (f, tiles);
+        let key = sorted(tiles);
         let [a, b, c] = key;
         for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
             if self.links.is_empty(t.idx()) {
@@ -182,23 +192,18 @@ impl KeptChecks {
                 self.crowded.insert(pair);
             }
         }
+        if self.triples_on(key).count() == 2 {
+            self.doubled.insert(key);
+        }
         self.ratio.triple_changed(f);
     }
 
-    fn remove_triple(&mut self, f: u32) {
-        let tiles = self.triple_tiles.remove(&f).expect("a filed triple point");
+    fn remove_triple(&mut self, f: u32, entry: u32) {
+        let (_, tiles) = std::mem::replace(
+            &mut self.triple_tiles[entry as usize],
+            (NONE, [TileId::INVALID; 3]),
+        );
         let key = sorted(tiles);
-        let faces = self.by_key.get_mut(&key).expect("a filed triple point");
-        *faces -= 1;
-        match *faces {
-            0 => {
-                self.by_key.remove(&key);
-            }
-            1 => {
-                self.doubled.remove(&key);
-            }
-            _ => {}
-        }
         let [a, b, c] = key;
         for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
             self.links.remove(t.idx(), &LinkEdge { a: x, b: y, face: f });
@@ -211,6 +216,9 @@ impl KeptChecks {
             if self.triangles_on(pair) == 2 {
                 self.crowded.remove(&pair);
             }
+        }
+        if self.triples_on(key).count() == 1 {
+            self.doubled.remove(&key);
         }
         self.ratio.triple_changed(f);
     }
@@ -254,11 +262,7 @@ impl KeptChecks {
         if let Some(c) = longest_closed {
             return on_cut(c, Repair::Cuts);
         }
-        let of_shared = self.shared.iter().flat_map(|&p| {
-            self.tile_cuts
-                .iter(p[0].idx())
-                .filter(move |&c| cache.cut(c).tiles == p)
-        });
+        let of_shared = self.shared.iter().flat_map(|&p| self.cuts_between(p));
         if let Some(c) = longest_open(cache, of_shared) {
             return on_cut(c, Repair::Cuts);
         }
@@ -271,12 +275,7 @@ impl KeptChecks {
         let of_doubled = self
             .doubled
             .iter()
-            .flat_map(|&[a, b, c]| {
-                self.links
-                    .iter(a.idx())
-                    .filter(move |e| [e.a, e.b] == [b, c])
-                    .map(|e| e.face)
-            })
+            .flat_map(|&k| self.triples_on(k))
             .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
             .filter(|&c| c != NONE);
         if let Some(c) = longest_open(cache, of_doubled) {
@@ -316,7 +315,7 @@ impl KeptChecks {
                 None => return Ok(None),
             }
         };
-        let of_bad = bad.iter().flat_map(|t| self.tile_cuts.iter(t.idx()));
+        let of_bad = bad.iter().flat_map(|&t| self.cuts_of(t));
         match longest_open(cache, of_bad) {
             Some(c) => seeder
                 .seed_on_cut(CutId(c))
@@ -413,12 +412,13 @@ struct KeptBoundary {
     loop_of: Vec<u32>,
     /// The labels as last seen, per position.
     label: Vec<TileId>,
-    /// Positions whose label differs from the one before in their loop.
-    changes: BTreeSet<u32>,
+    /// Positions whose label differs from the one before in their loop (a
+    /// bit each: the next one is found a word at a time).
+    changes: Vec<u64>,
     changes_per_loop: Vec<u32>,
-    /// Run starts per tile, as (tile, position); a whole loop's run starts
-    /// at its first position.
-    runs: BTreeSet<(TileId, u32)>,
+    /// Run starts per tile, as positions, unordered; a whole loop's run
+    /// starts at its first position.
+    runs: TileLists<u32>,
     /// Per tile: its runs, and of them whole loops.
     run_count: Vec<u32>,
     whole_count: Vec<u32>,
@@ -451,13 +451,29 @@ impl KeptBoundary {
         b.loop_start.push(b.vertex.len() as u32);
         b.label = vec![TileId::INVALID; b.vertex.len()];
         b.changes_per_loop = vec![0; conn.boundary_loops().len()];
+        b.changes = vec![0; b.vertex.len().div_ceil(64)];
         b
+    }
+
+    /// The first change point in positions `from..to`.
+    fn next_change(&self, from: u32, to: u32) -> Option<u32> {
+        let mut p = from;
+        while p < to {
+            let w = self.changes[(p / 64) as usize] >> (p % 64);
+            if w != 0 {
+                let q = p + w.trailing_zeros();
+                return (q < to).then_some(q);
+            }
+            p = (p / 64 + 1) * 64;
+        }
+        None
     }
 
     fn grow_tiles(&mut self, n: usize) {
         self.run_count.resize(n, 0);
         self.whole_count.resize(n, 0);
         self.to_split_of.resize(n, Vec::new());
+        self.runs.grow(n);
         self.dirty_mark.resize(n, false);
     }
 
@@ -494,10 +510,10 @@ impl KeptBoundary {
         }
         let l = self.loop_of[p as usize] as usize;
         if on {
-            self.changes.insert(p);
+            self.changes[(p / 64) as usize] |= 1 << (p % 64);
             self.changes_per_loop[l] += 1;
         } else {
-            self.changes.remove(&p);
+            self.changes[(p / 64) as usize] &= !(1 << (p % 64));
             self.changes_per_loop[l] -= 1;
         }
         self.file_run(self.label[p as usize], p, on, false);
@@ -518,11 +534,11 @@ impl KeptBoundary {
         }
         let i = t.idx();
         if on {
-            self.runs.insert((t, p));
+            self.runs.push(i, p);
             self.run_count[i] += 1;
             self.whole_count[i] += whole as u32;
         } else {
-            self.runs.remove(&(t, p));
+            self.runs.remove(i, &p);
             self.run_count[i] -= 1;
             self.whole_count[i] -= whole as u32;
         }
@@ -547,7 +563,7 @@ impl KeptBoundary {
             }
             let seed_slot = self.slot[seeds[t.idx()].idx()];
             let mut entries = Vec::new();
-            for &(_, p) in self.runs.range((t, 0)..=(t, NONE)) {
+            for p in self.runs.iter(t.idx()) {
                 let (len, whole) = self.run_len(p);
                 let (_, n) = self.loop_span(p);
                 let holds_seed = seed_slot != NONE
@@ -612,11 +628,8 @@ impl KeptBoundary {
             return (n, true);
         }
         let next = self
-            .changes
-            .range(p + 1..s + n)
-            .next()
-            .or_else(|| self.changes.range(s..=p).next())
-            .copied()
+            .next_change(p + 1, s + n)
+            .or_else(|| self.next_change(s, p + 1))
             .expect("a loop with a change has two");
         ((next + n - p) % n, false)
     }
@@ -641,7 +654,8 @@ impl KeptBoundary {
             let (v, w) = (self.vertex[k as usize], self.vertex[self.step(k, true) as usize]);
             (pos[v.idx()] - pos[w.idx()]).length()
         };
-        for &(_, p) in self.runs.range((t, 0)..=(t, NONE)) {
+        // The runs in any order: the parts are sorted by position.
+        for p in self.runs.iter(t.idx()) {
             let (len, whole) = self.run_len(p);
             let (s, n) = self.loop_span(p);
             let at = |k: u32| s + (p - s + k) % n;
@@ -709,9 +723,9 @@ impl KeptCutRatio {
         cache: &BorderCache,
         ratio: f64,
         boundary: &KeptBoundary,
-        tile_cuts: &TileLists<u32>,
+        tile_cuts: &TileLists<(u32, TileId)>,
         links: &TileLists<LinkEdge>,
-        triple_tiles: &HashMap<u32, [TileId; 3]>,
+        triple_tiles: &[(u32, [TileId; 3])],
     ) {
         if self.ratio != Some(ratio.to_bits()) {
             // First use (or another ratio): everything is dirty.
@@ -721,14 +735,15 @@ impl KeptCutRatio {
             for t in 0..self.tile_dirty.len() {
                 self.tile_changed(TileId::from(t));
             }
-            self.dirty_faces.extend(triple_tiles.keys().copied());
+            self.dirty_faces
+                .extend(triple_tiles.iter().map(|&(f, _)| f).filter(|&f| f != NONE));
         }
         let mut order: Vec<(CutStart, f64)> = Vec::new();
         let mut parts = Vec::new();
         for t in std::mem::take(&mut self.dirty_tiles) {
             self.tile_dirty[t.idx()] = false;
             order.clear();
-            order.extend(tile_cuts.iter(t.idx()).map(|c| {
+            order.extend(tile_cuts.iter(t.idx()).map(|(c, _)| {
                 let s = cache.cut(c);
                 (s.start.expect("no closed cut in a valid tiling"), s.length)
             }));
@@ -744,9 +759,10 @@ impl KeptCutRatio {
             for (r, k) in self.face_failures.remove(&f).into_iter().flatten() {
                 self.failures.remove(&(r, f, k));
             }
-            let Some(&tiles) = triple_tiles.get(&f) else {
+            let Some(e) = cache.triple_entry(FaceId(f)) else {
                 continue;
             };
+            let (_, tiles) = triple_tiles[e];
             let found = self.face_failures_now(cache, ratio, FaceId(f), tiles);
             for &(r, k) in &found {
                 self.failures.insert((r, f, k));

@@ -193,6 +193,11 @@ fn tile_vertex_based(
     tiler.seed_initially(&mut stats);
     restart::run(&mut tiler, &mut stats, progress)?;
     stats.ms_tiling = ms(t1);
+    if let Some((first, restarts)) = tiler.first_check {
+        // From the tiling stage's start, as `ms_tiling`.
+        stats.ms_first_check = first + stats.ms_tiling - ms(tiler.started);
+        stats.restarts_first_check = restarts;
+    }
     let labels = tiler.growth.labels().to_vec();
     let seeds = tiler.growth.seeds().to_vec();
     let borders = tiler
@@ -421,6 +426,11 @@ struct Tiler<'a> {
     hopeless: std::collections::HashSet<VertexId>,
     last_report: Instant,
     final_borders: Option<Borders>,
+    /// When the tiler started, the seeds added since, and when (and after
+    /// how many) growth was first complete and checked.
+    started: Instant,
+    seeds_added: u32,
+    first_check: Option<(f64, u32)>,
 }
 
 impl<'a> Tiler<'a> {
@@ -449,6 +459,9 @@ impl<'a> Tiler<'a> {
             hopeless: Default::default(),
             last_report: Instant::now(),
             final_borders: None,
+            started: Instant::now(),
+            seeds_added: 0,
+            first_check: None,
         }
     }
 
@@ -905,6 +918,9 @@ impl Restarts for Tiler<'_> {
         );
         self.kept = kept;
         let found = found?;
+        if self.first_check.is_none() {
+            self.first_check = Some((ms(self.started), self.seeds_added));
+        }
         #[cfg(test)]
         if border_self_check() {
             self.check_verdict(found);
@@ -948,6 +964,7 @@ impl Restarts for Tiler<'_> {
     }
 
     fn add_seed(&mut self, v: VertexId) {
+        self.seeds_added += 1;
         self.add_seeds(&[v]);
     }
 }

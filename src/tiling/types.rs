@@ -143,6 +143,12 @@ pub struct RunStats {
     pub ms_connectivity: f64,
     /// Milliseconds spent growing tiles and repairing (all restarts).
     pub ms_tiling: f64,
+    /// Vertex-based method: of `ms_tiling`, the milliseconds until growth
+    /// first reached every vertex and was checked; the rest is what the
+    /// later restarts cost (0 for the face-based method).
+    pub ms_first_check: f64,
+    /// Vertex-based method: the restarts made before that first check.
+    pub restarts_first_check: u32,
     /// Milliseconds spent building the base mesh.
     pub ms_base_mesh: f64,
     /// Milliseconds spent retriangulating.
