@@ -106,6 +106,7 @@ struct Row {
     tiles: u32,
     restarts: u32,
     bare_ms: f64,
+    csr_ms: f64,
     conn_ms: f64,
     tiling_ms: f64,
     first_check_ms: f64,
@@ -146,11 +147,13 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     drop(tiling);
     // The yardstick, best of three.
     let mut bare = f64::INFINITY;
+    let mut csr_best = f64::INFINITY;
     let mut bare_bytes = 0;
     for _ in 0..3 {
         let run = measure(|| bare_pass(m, &seeds));
         let (csr, pass) = run.value;
         bare = bare.min(csr + pass);
+        csr_best = csr_best.min(csr);
         bare_bytes = run.peak_bytes;
     }
     Row {
@@ -159,6 +162,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         tiles: s.tiles,
         restarts: s.restarts,
         bare_ms: bare * 1e3,
+        csr_ms: csr_best * 1e3,
         conn_ms: s.ms_connectivity,
         tiling_ms: s.ms_tiling,
         first_check_ms: s.ms_first_check,
@@ -175,22 +179,24 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
 
 fn print_header() {
     println!(
-        "| case | triangles | tiles | restarts | bare pass ms | connectivity ms (×) | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
+        "| case | triangles | tiles | restarts | bare pass ms | CSR ms | connectivity ms (×) | connectivity / CSR | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
 }
 
 fn print_row(r: &Row) {
     let x = |ms: f64| format!("{:.0} ({:.1}×)", ms, ms / r.bare_ms);
     let per_tri = |b: usize| b as f64 / r.triangles as f64;
     println!(
-        "| {} | {} | {} | {} | {:.0} | {} | {} | {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
+        "| {} | {} | {} | {} | {:.0} | {:.0} | {} | {:.1} | {} | {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
         r.name,
         r.triangles,
         r.tiles,
         r.restarts,
         r.bare_ms,
+        r.csr_ms,
         x(r.conn_ms),
+        r.conn_ms / r.csr_ms,
         x(r.tiling_ms),
         x(r.rest_ms),
         x(r.verify_ms),

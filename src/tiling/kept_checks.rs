@@ -20,7 +20,7 @@ use super::{Error, Repair};
 use crate::connectivity::Connectivity;
 use crate::ids::{CutId, FaceId, TileId, VertexId};
 use glam::DVec3;
-use std::collections::{BTreeSet, HashMap, HashSet};
+use std::collections::{BTreeSet, HashMap};
 
 const NONE: u32 = u32::MAX;
 
@@ -428,7 +428,7 @@ struct KeptBoundary {
     /// position: every run of a bad tile but the one holding its seed (unless
     /// that is a whole loop); per tile, its entries there.
     to_split: BTreeSet<(u64, TileId, u32)>,
-    to_split_of: Vec<Vec<(u64, u32)>>,
+    to_split_of: TileLists<(u64, u32)>,
     /// Tiles whose runs changed since `to_split` was brought up to date.
     dirty: Vec<TileId>,
     dirty_mark: Vec<bool>,
@@ -472,7 +472,7 @@ impl KeptBoundary {
     fn grow_tiles(&mut self, n: usize) {
         self.run_count.resize(n, 0);
         self.whole_count.resize(n, 0);
-        self.to_split_of.resize(n, Vec::new());
+        self.to_split_of.grow(n);
         self.runs.grow(n);
         self.dirty_mark.resize(n, false);
     }
@@ -555,15 +555,15 @@ impl KeptBoundary {
     fn rank_arcs(&mut self, seeds: &[VertexId]) {
         for t in std::mem::take(&mut self.dirty) {
             self.dirty_mark[t.idx()] = false;
-            for (len, p) in std::mem::take(&mut self.to_split_of[t.idx()]) {
+            for (len, p) in self.to_split_of.iter(t.idx()) {
                 self.to_split.remove(&(len, t, p));
             }
+            self.to_split_of.clear(t.idx());
             if !self.bad.contains(&t) || t.idx() >= seeds.len() {
                 continue;
             }
             let seed_slot = self.slot[seeds[t.idx()].idx()];
-            let mut entries = Vec::new();
-            for p in self.runs.iter(t.idx()) {
+            for p in self.runs.iter(t.idx()).collect::<Vec<_>>() {
                 let (len, whole) = self.run_len(p);
                 let (_, n) = self.loop_span(p);
                 let holds_seed = seed_slot != NONE
@@ -572,13 +572,11 @@ impl KeptBoundary {
                 // Two seeds are never in one tile: any other arc has a
                 // vertex that is no seed.
                 if !holds_seed || whole {
-                    entries.push((u64::from(!len), p));
+                    let len = u64::from(!len);
+                    self.to_split.insert((len, t, p));
+                    self.to_split_of.push(t.idx(), (len, p));
                 }
             }
-            for &(len, p) in &entries {
-                self.to_split.insert((len, t, p));
-            }
-            self.to_split_of[t.idx()] = entries;
         }
     }
 
@@ -679,11 +677,12 @@ impl KeptBoundary {
 struct KeptCutRatio {
     tile_dirty: Vec<bool>,
     dirty_tiles: Vec<TileId>,
-    dirty_faces: HashSet<u32>,
+    /// Faces whose failures may have changed (repeats removed when read).
+    dirty_faces: Vec<u32>,
     perimeter: Vec<f64>,
     /// The failures: (ratio, in increasing order; face; position in it).
     failures: BTreeSet<(u64, u32, u8)>,
-    face_failures: HashMap<u32, Vec<(u64, u8)>>,
+    face_failures: HashMap<u32, [Option<(u64, u8)>; 3]>,
     /// The ratio the failures are for (`NAN`: none yet).
     ratio: Option<u64>,
 }
@@ -707,13 +706,13 @@ impl KeptCutRatio {
         }
         for end in s.ends.iter().flatten() {
             if let CutEnd::Triple(f) = end {
-                self.dirty_faces.insert(f.0);
+                self.dirty_faces.push(f.0);
             }
         }
     }
 
     fn triple_changed(&mut self, f: u32) {
-        self.dirty_faces.insert(f);
+        self.dirty_faces.push(f);
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -755,8 +754,11 @@ impl KeptCutRatio {
             self.perimeter[t.idx()] = p;
             self.dirty_faces.extend(links.iter(t.idx()).map(|e| e.face));
         }
-        for f in std::mem::take(&mut self.dirty_faces) {
-            for (r, k) in self.face_failures.remove(&f).into_iter().flatten() {
+        let mut dirty = std::mem::take(&mut self.dirty_faces);
+        dirty.sort_unstable();
+        dirty.dedup();
+        for f in dirty {
+            for (r, k) in self.face_failures.remove(&f).into_iter().flatten().flatten() {
                 self.failures.remove(&(r, f, k));
             }
             let Some(e) = cache.triple_entry(FaceId(f)) else {
@@ -764,10 +766,10 @@ impl KeptCutRatio {
             };
             let (_, tiles) = triple_tiles[e];
             let found = self.face_failures_now(cache, ratio, FaceId(f), tiles);
-            for &(r, k) in &found {
+            for &(r, k) in found.iter().flatten() {
                 self.failures.insert((r, f, k));
             }
-            if !found.is_empty() {
+            if found.iter().any(Option::is_some) {
                 self.face_failures.insert(f, found);
             }
         }
@@ -781,7 +783,7 @@ impl KeptCutRatio {
         ratio: f64,
         f: FaceId,
         tiles: [TileId; 3],
-    ) -> Vec<(u64, u8)> {
+    ) -> [Option<(u64, u8)>; 3] {
         let slots = cache.triple_slots(f).expect("a kept triple point");
         // The cut opposite each corner's tile.
         let mut opposite = [NONE; 3];
@@ -792,7 +794,7 @@ impl KeptCutRatio {
                 .expect("a triple point has a tile on neither side of each of its cuts");
             opposite[k] = c;
         }
-        let mut out = Vec::new();
+        let mut out = [None; 3];
         for k in 0..3 {
             let (c1, c2) = (opposite[(k + 1) % 3], opposite[(k + 2) % 3]);
             if c1 == NONE || c2 == NONE {
@@ -801,7 +803,7 @@ impl KeptCutRatio {
             let sum = cache.cut(c1).length + cache.cut(c2).length;
             let p = self.perimeter[tiles[k].idx()];
             if p > 0.0 && sum <= ratio * p {
-                out.push(((sum / p).to_bits(), k as u8));
+                out[k] = Some(((sum / p).to_bits(), k as u8));
             }
         }
         out

@@ -68,6 +68,16 @@ impl<T: Copy + PartialEq> TileLists<T> {
         self.free.push(i);
     }
 
+    /// Empties tile `t`'s list.
+    pub fn clear(&mut self, t: usize) {
+        let mut i = self.head[t];
+        while i != END {
+            self.free.push(i);
+            i = self.next[i as usize];
+        }
+        self.head[t] = END;
+    }
+
     /// Whether tile `t`'s list is empty.
     pub fn is_empty(&self, t: usize) -> bool {
         self.head[t] == END
