@@ -489,8 +489,10 @@ pub struct CutSummary {
 pub enum CacheEvent {
     /// The cut with this id was walked and filed.
     CutAdded(u32),
-    /// The cut with this id was dropped; what it was.
-    CutRemoved(u32, CutSummary),
+    /// A cut was dropped: its id and what it was are at this index of the
+    /// removed cuts [`BorderCache::take_events`] gives (events stay small:
+    /// the first check files every cut of the mesh).
+    CutRemoved(u32),
     /// This face became a triple point (or was one again after a change),
     /// filed under this entry ([`BorderCache::triple_entry`]).
     TripleAdded(FaceId, u32),
@@ -523,6 +525,7 @@ pub struct BorderCache {
     scratch: Vec<(FaceId, EdgeId)>,
     /// The changes since [`BorderCache::take_events`] was last called.
     events: Vec<CacheEvent>,
+    removed: Vec<(u32, CutSummary)>,
 }
 
 impl BorderCache {
@@ -541,13 +544,20 @@ impl BorderCache {
             faces: Vec::new(),
             scratch: Vec::new(),
             events: Vec::new(),
+            removed: Vec::new(),
         }
     }
 
     /// The changes made since the last call, in order (and forgets them).
-    pub fn take_events(&mut self, into: &mut Vec<CacheEvent>) {
+    pub fn take_events(
+        &mut self,
+        into: &mut Vec<CacheEvent>,
+        removed: &mut Vec<(u32, CutSummary)>,
+    ) {
         into.clear();
         std::mem::swap(into, &mut self.events);
+        removed.clear();
+        std::mem::swap(removed, &mut self.removed);
     }
 
     /// The kept cut with id `id`.
@@ -628,7 +638,9 @@ impl BorderCache {
         let Some(rec) = self.cuts[c as usize].take() else {
             return;
         };
-        self.events.push(CacheEvent::CutRemoved(
+        self.events
+            .push(CacheEvent::CutRemoved(self.removed.len() as u32));
+        self.removed.push((
             c,
             CutSummary {
                 tiles: rec.tiles,

@@ -67,6 +67,7 @@ pub struct KeptChecks {
     boundary: KeptBoundary,
     ratio: KeptCutRatio,
     events: Vec<CacheEvent>,
+    removed: Vec<(u32, CutSummary)>,
 }
 
 impl KeptChecks {
@@ -91,11 +92,15 @@ impl KeptChecks {
     ) {
         self.grow_tiles(seeds.len());
         let mut events = std::mem::take(&mut self.events);
-        cache.take_events(&mut events);
+        let mut removed = std::mem::take(&mut self.removed);
+        cache.take_events(&mut events, &mut removed);
         for &ev in &events {
             match ev {
                 CacheEvent::CutAdded(id) => self.add_cut(id, cache.cut(id)),
-                CacheEvent::CutRemoved(id, s) => self.remove_cut(id, s),
+                CacheEvent::CutRemoved(i) => {
+                    let (id, s) = removed[i as usize];
+                    self.remove_cut(id, s);
+                }
                 CacheEvent::TripleAdded(f, e) => {
                     let tiles = conn.face(f).map(|v| label[v.idx()]);
                     self.add_triple(f.0, e, tiles);
@@ -104,6 +109,7 @@ impl KeptChecks {
             }
         }
         self.events = events;
+        self.removed = removed;
         let ratio = &mut self.ratio;
         self.boundary
             .update(label, changed, seeds, |t| ratio.tile_changed(t));
