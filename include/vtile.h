@@ -347,6 +347,16 @@ typedef struct vt_run_stats {
      * Milliseconds spent retriangulating.
      */
     double ms_retriangulate;
+    /**
+     * Vertex-based method: of `ms_tiling`, the milliseconds until growth
+     * first reached every vertex and was checked; the rest is what the
+     * later restarts cost (0 for the face-based method).
+     */
+    double ms_first_check;
+    /**
+     * Vertex-based method: the restarts made before that first check.
+     */
+    uint32_t restarts_first_check;
 } vt_run_stats;
 
 /**

@@ -216,6 +216,12 @@ pub struct vt_run_stats {
     pub ms_base_mesh: f64,
     /// Milliseconds spent retriangulating.
     pub ms_retriangulate: f64,
+    /// Vertex-based method: of `ms_tiling`, the milliseconds until growth
+    /// first reached every vertex and was checked; the rest is what the
+    /// later restarts cost (0 for the face-based method).
+    pub ms_first_check: f64,
+    /// Vertex-based method: the restarts made before that first check.
+    pub restarts_first_check: u32,
 }
 
 /// The result of `vt_tile`: an opaque handle, freed with `vt_result_free`.
@@ -1433,6 +1439,8 @@ fn run_stats(s: &RunStats) -> vt_run_stats {
         ms_tiling: s.ms_tiling,
         ms_base_mesh: s.ms_base_mesh,
         ms_retriangulate: s.ms_retriangulate,
+        ms_first_check: s.ms_first_check,
+        restarts_first_check: s.restarts_first_check,
     }
 }
 

@@ -738,6 +738,8 @@ static void check_outputs(const vt_result *r, const mesh *m, const outputs *o,
     CHECK(o->stats.unreferenced_vertices == unreferenced);
     CHECK(o->stats.verified == 1);
     CHECK(o->stats.ms_connectivity >= 0 && o->stats.ms_tiling >= 0);
+    CHECK(o->stats.ms_first_check >= 0 && o->stats.ms_first_check <= o->stats.ms_tiling);
+    CHECK(o->stats.restarts_first_check <= o->stats.restarts);
     /* The verifier. */
     CHECK_STATUS(vt_result_verify(r, 0.1), VT_OK);
     CHECK(vt_last_error()[0] == '\0');

@@ -79,9 +79,9 @@ impl KeptChecks {
         }
     }
 
-    /// Brings the indexes up to date: `tiles` tiles now, the cache's changes
-    /// since the last call, and the vertices whose tile changed (`changed`,
-    /// the same the cache was updated with) under labels `label`.
+    /// Brings the indexes up to date: the cache's changes since the last
+    /// call, and the vertices whose tile changed (`changed`, the same the
+    /// cache was updated with) under labels `label`; `seeds`: every tile's.
     pub fn update(
         &mut self,
         conn: &Connectivity,

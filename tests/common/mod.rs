@@ -11,6 +11,11 @@ pub fn check(name: &str, mesh: &TriMesh, options: &Options) -> Tiling {
     let report = verify(mesh, &t);
     assert!(report.is_ok(), "{name} ({options:?}): {report}");
     assert_eq!(t.stats.tiles as usize, t.tile_count());
+    let s = &t.stats;
+    assert!(
+        s.restarts_first_check <= s.restarts && s.ms_first_check <= s.ms_tiling,
+        "{name}: the first check's share exceeds the run: {s:?}"
+    );
     t
 }
 
@@ -24,6 +29,7 @@ pub fn same_output(a: &Tiling, b: &Tiling) -> bool {
         && a.new_vertex_source == b.new_vertex_source
         && a.tile_stats == b.tile_stats
         && a.stats.restarts == b.stats.restarts
+        && a.stats.restarts_first_check == b.stats.restarts_first_check
 }
 
 /// Seeded random test cases, from vtile's own generator.
