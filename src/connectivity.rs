@@ -254,12 +254,19 @@ struct BowTie {
     fans: usize,
 }
 
+/// Links up to this size are searched in place rather than indexed.
+const SMALL_LINK: usize = 16;
+
 /// The link of one vertex at a time, with scratch reused across vertices:
 /// everything costs the vertex's valence, never the vertex count.
 struct Link {
     neighbours: Vec<LinkNeighbour>,
-    /// Per mesh vertex, its index in `neighbours` (`u32::MAX`: not a neighbour).
+    /// Per mesh vertex, its index in `neighbours` (`u32::MAX`: not a
+    /// neighbour), filled only for a link of more than `SMALL_LINK`
+    /// neighbours (`indexed`); smaller ones are searched in place, which
+    /// stays in cache.
     slot_of: Vec<u32>,
+    indexed: bool,
     visited: Vec<bool>,
 }
 
@@ -276,6 +283,7 @@ impl Link {
         Link {
             neighbours: Vec::new(),
             slot_of: vec![u32::MAX; vertex_count],
+            indexed: false,
             visited: Vec::new(),
         }
     }
@@ -304,13 +312,31 @@ impl Link {
         self.visited.resize(self.neighbours.len(), false);
     }
 
+    /// The slot of neighbour `x`, if it is one.
+    #[inline]
+    fn find(&self, x: u32) -> Option<usize> {
+        if self.indexed {
+            let s = self.slot_of[x as usize];
+            (s != u32::MAX).then_some(s as usize)
+        } else {
+            self.neighbours.iter().position(|n| n.vertex == x)
+        }
+    }
+
     /// The slot of neighbour `x`, made on its first sight.
     fn slot(&mut self, x: u32) -> usize {
-        let s = self.slot_of[x as usize];
-        if s != u32::MAX {
-            return s as usize;
+        if let Some(s) = self.find(x) {
+            return s;
         }
-        self.slot_of[x as usize] = self.neighbours.len() as u32;
+        if self.indexed {
+            self.slot_of[x as usize] = self.neighbours.len() as u32;
+        } else if self.neighbours.len() == SMALL_LINK {
+            for (i, n) in self.neighbours.iter().enumerate() {
+                self.slot_of[n.vertex as usize] = i as u32;
+            }
+            self.slot_of[x as usize] = self.neighbours.len() as u32;
+            self.indexed = true;
+        }
         self.neighbours.push(LinkNeighbour {
             vertex: x,
             steps: [LinkStep {
@@ -324,9 +350,21 @@ impl Link {
 
     /// Forgets the slots of this link (the scratch is clean for the next).
     fn clear_slots(&mut self) {
-        for n in &self.neighbours {
-            self.slot_of[n.vertex as usize] = u32::MAX;
+        if self.indexed {
+            for n in &self.neighbours {
+                self.slot_of[n.vertex as usize] = u32::MAX;
+            }
+            self.indexed = false;
         }
+    }
+
+    /// Whether two faces of this link may have the same three vertices: a
+    /// neighbour reached twice with the same step, or an edge in more than
+    /// two faces. A repeated triangle always shows so at its corners.
+    fn may_repeat_a_triangle(&self) -> bool {
+        self.neighbours
+            .iter()
+            .any(|n| n.degree > 2 || (n.degree == 2 && n.steps[0].to == n.steps[1].to))
     }
 
     /// Notes the edges from `v` in more than two faces, each once (from its
@@ -374,7 +412,7 @@ impl Link {
                 break;
             };
             ring_face.push(FaceId(step.face));
-            let next = self.slot_of[step.to as usize] as usize;
+            let next = self.find(step.to).expect("a link step ends at a neighbour");
             if self.visited[next] {
                 break; // closed the cycle back at the start
             }
@@ -402,7 +440,7 @@ impl Link {
             self.visited[s0] = true;
             while let Some(c) = stack.pop() {
                 for step in self.neighbours[c].steps() {
-                    let next = self.slot_of[step.to as usize] as usize;
+                    let next = self.find(step.to).expect("a link step ends at a neighbour");
                     if !self.visited[next] {
                         self.visited[next] = true;
                         stack.push(next);
@@ -427,8 +465,12 @@ impl Rings {
     /// edge (a, b) per face (v, a, b). Manifold: every neighbour has link
     /// degree 1 or 2 (the edge v-a lies in 1 or 2 faces) and the link is one
     /// path or one cycle. Non-manifold edges are reported before non-manifold
-    /// vertices.
-    fn build(triangles: &[[u32; 3]], vertex_faces: &VertexFaces) -> Result<Self, MeshError> {
+    /// vertices. Also says whether some link may hold a repeated triangle
+    /// ([`Link::may_repeat_a_triangle`]), which the caller reports first.
+    fn build(
+        triangles: &[[u32; 3]],
+        vertex_faces: &VertexFaces,
+    ) -> (Result<Self, MeshError>, bool) {
         let nv = vertex_faces.vertex_count();
         let mut rings = Rings {
             offset: vec![0u32; nv + 1],
@@ -439,8 +481,10 @@ impl Rings {
         let mut link = Link::new(nv);
         let mut crowded = Offenders::new();
         let mut bow_ties = Offenders::new();
+        let mut may_repeat = false;
         for v in 0..nv {
             link.gather(v, vertex_faces.of(v), triangles);
+            may_repeat |= link.may_repeat_a_triangle();
             rings.offset[v] = rings.vertex.len() as u32;
             let crowded_here = link.note_crowded_edges(v, &mut crowded);
             // After a non-manifold edge no ring is needed: it is reported.
@@ -458,21 +502,23 @@ impl Rings {
             link.clear_slots();
         }
         if let Some(e) = crowded.first {
-            return Err(MeshError::NonManifoldEdge {
+            let error = MeshError::NonManifoldEdge {
                 edge: (VertexId(e.a), VertexId(e.b)),
                 triangles: e.triangles,
                 count: crowded.count,
-            });
+            };
+            return (Err(error), may_repeat);
         }
         if let Some(b) = bow_ties.first {
-            return Err(MeshError::NonManifoldVertex {
+            let error = MeshError::NonManifoldVertex {
                 vertex: VertexId(b.vertex),
                 fans: b.fans,
                 count: bow_ties.count,
-            });
+            };
+            return (Err(error), may_repeat);
         }
         rings.offset[nv] = rings.vertex.len() as u32;
-        Ok(rings)
+        (Ok(rings), may_repeat)
     }
 
     fn vertex_count(&self) -> usize {
@@ -650,8 +696,14 @@ impl Connectivity {
         check_indices(vertex_count, triangles)?;
         check_repeated_corners(triangles)?;
         let vertex_faces = VertexFaces::build(vertex_count, triangles);
-        check_duplicate_triangles(triangles, &vertex_faces)?;
-        let rings = Rings::build(triangles, &vertex_faces)?;
+        // Repeated triangles are reported before what the rings find, and
+        // looked for only where a link shows one may be (a sort per vertex
+        // saved on every valid mesh).
+        let (rings, may_repeat) = Rings::build(triangles, &vertex_faces);
+        if may_repeat {
+            check_duplicate_triangles(triangles, &vertex_faces)?;
+        }
+        let rings = rings?;
         drop(vertex_faces);
         let edges = Edges::build(triangles, &rings);
         let boundary_loops = boundary_loops(&rings);

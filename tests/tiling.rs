@@ -214,6 +214,28 @@ fn invalid_meshes_name_the_element_and_count() {
     assert!(
         matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 4 && first.0 == 0)
     );
+    // Repeated triangles come first whatever else is wrong, in either
+    // orientation, alone or three times, in a closed mesh or apart.
+    let mut m = tet.clone();
+    m.triangles.push([t0[1], t0[0], t0[2]]);
+    m.triangles.push(t0);
+    assert!(
+        matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 2 } if triangle.0 == 4 && first.0 == 0)
+    );
+    let mut m = tet.clone();
+    m.positions.push(glam::DVec3::new(2.0, 2.0, 2.0));
+    m.triangles.push([0, 1, 4]); // a third triangle on edge (0, 1)
+    m.triangles.push(m.triangles[3]);
+    assert!(
+        matches!(err(&m), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 5 && first.0 == 3)
+    );
+    let two = TriMesh::from_f64(
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        &[[0, 1, 2], [0, 1, 2]],
+    );
+    assert!(
+        matches!(err(&two), MeshError::DuplicateTriangle { triangle, first, count: 1 } if triangle.0 == 1 && first.0 == 0)
+    );
     // Three triangles on edge (0, 1).
     let m = TriMesh::from_f64(
         &[
