@@ -17,7 +17,9 @@
 
 use super::marks::Marks;
 use crate::connectivity::Connectivity;
-use crate::ids::{CutId, EdgeId, FaceId, LoopId, TileId, VertexId};
+use crate::ids::{EdgeId, FaceId, TileId, VertexId};
+#[cfg(test)]
+use crate::ids::{CutId, LoopId};
 use glam::DVec3;
 
 /// Where a cut ends.
@@ -30,6 +32,7 @@ pub enum CutEnd {
 }
 
 /// A cut: a maximal border chain between two tiles.
+#[cfg(test)]
 #[derive(Clone, Debug)]
 pub struct Cut {
     /// The two tiles, smaller id first.
@@ -43,6 +46,7 @@ pub struct Cut {
 }
 
 /// A triple point: a face whose corners are in three tiles.
+#[cfg(test)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BorderTriple {
     /// The face.
@@ -54,6 +58,7 @@ pub struct BorderTriple {
 }
 
 /// A run of consecutive boundary vertices in one tile.
+#[cfg(test)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BoundaryArc {
     /// The boundary loop it lies on.
@@ -65,6 +70,7 @@ pub struct BoundaryArc {
 }
 
 /// Border structure of a labelling.
+#[cfg(test)]
 #[derive(Debug, Default)]
 pub struct Borders {
     /// All cuts.
@@ -131,6 +137,7 @@ fn tile_pair(conn: &Connectivity, label: &[TileId], e: EdgeId) -> [TileId; 2] {
 
 /// The corner slot of triple point `f` whose tile is not one of `tiles`
 /// (a cut's): where that cut is filed at `f`.
+#[cfg(test)]
 fn opposite_slot(conn: &Connectivity, label: &[TileId], f: FaceId, tiles: [TileId; 2]) -> usize {
     conn.face(f)
         .iter()
@@ -145,6 +152,7 @@ fn other_border_slot(conn: &Connectivity, label: &[TileId], f: FaceId, i: usize)
     (0..3).find(|&k| k != i && edge_is_border(conn, label, fe[k]))
 }
 
+#[cfg(test)]
 impl Borders {
     /// No cuts, no triple points; empty arcs and zero boundary lengths for
     /// `tile_count` tiles.
@@ -242,6 +250,7 @@ impl Borders {
 }
 
 /// The triple points among `border_faces`, sorted.
+#[cfg(test)]
 fn triple_faces(conn: &Connectivity, label: &[TileId], border_faces: &[FaceId]) -> Vec<FaceId> {
     let mut t: Vec<FaceId> = border_faces
         .iter()
@@ -255,6 +264,7 @@ fn triple_faces(conn: &Connectivity, label: &[TileId], border_faces: &[FaceId]) 
 /// Where [`Borders::compute`] starts walking cuts, in order: every slot of
 /// every triple point, then every border slot on the boundary (by face and
 /// slot), each with the end it starts from.
+#[cfg(test)]
 fn cut_starts(
     conn: &Connectivity,
     label: &[TileId],
@@ -560,6 +570,16 @@ impl BorderCache {
         std::mem::swap(removed, &mut self.removed);
     }
 
+    /// Every kept cut in the order [`Borders::compute`] lists them when no
+    /// cut is closed (as in a valid tiling; closed cuts, if any, come last
+    /// by id, as last walked).
+    pub fn cuts_in_order(&self) -> impl Iterator<Item = CutSummary> + '_ {
+        self.order
+            .values()
+            .chain(self.closed.iter())
+            .map(|&id| self.cut(id))
+    }
+
     /// The kept cut with id `id`.
     pub fn cut(&self, id: u32) -> CutSummary {
         let c = self.cuts[id as usize].as_ref().expect("a kept cut");
@@ -807,6 +827,7 @@ impl BorderCache {
     /// (`Borders::ids` names each cut's id here). `border_slot` is the slot
     /// of every border face in the tiler's border face list, which orders the
     /// closed cuts (each is walked again from its first face in that list).
+    #[cfg(test)]
     pub fn borders(
         &mut self,
         conn: &Connectivity,
@@ -830,6 +851,7 @@ impl BorderCache {
     }
 
     /// Appends the kept cut `id` to `b.cuts` (without segments).
+    #[cfg(test)]
     fn list_cut(&self, b: &mut Borders, index: &mut [u32], id: u32) {
         let c = self.cuts[id as usize].as_ref().expect("listed cut");
         index[id as usize] = b.cuts.len() as u32;
@@ -876,6 +898,7 @@ impl BorderCache {
 
     /// The triple points, by face, with their cuts' indices in the list
     /// (`index`, per cache id).
+    #[cfg(test)]
     fn triple_points(
         &self,
         conn: &Connectivity,
@@ -904,6 +927,7 @@ impl BorderCache {
 }
 
 /// Boundary arcs and lengths per tile: runs of equal tiles along each loop.
+#[cfg(test)]
 fn boundary_arcs(conn: &Connectivity, pos: &[DVec3], label: &[TileId], b: &mut Borders) {
     let lab = |v: VertexId| label[v.idx()];
     for (li, lp) in conn.boundary_loops().iter().enumerate() {

@@ -332,6 +332,14 @@ impl KeptChecks {
         }
     }
 
+    /// Every tile's share of the boundary, summed as the listing sums it.
+    pub fn boundary_lengths(&self, pos: &[DVec3], tiles: usize) -> Vec<f64> {
+        let mut parts = Vec::new();
+        (0..tiles)
+            .map(|t| self.boundary.length(pos, TileId::from(t), &mut parts))
+            .collect()
+    }
+
     /// Condition (5) failures, worst first, as
     /// [`super::checks::cut_ratio_failures`] lists them: (triple point face,
     /// position of the tile in it). For a valid tiling (no closed cut).

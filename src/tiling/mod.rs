@@ -63,7 +63,9 @@ use crate::connectivity::Connectivity;
 use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::{BorderCache, Borders};
+use borders::BorderCache;
+#[cfg(test)]
+use borders::Borders;
 use checks::Seeder;
 use kept_checks::KeptChecks;
 use glam::DVec3;
@@ -215,10 +217,9 @@ fn tile_vertex_based(
     let retri = crate::retriangulate::build(conn, &mesh.positions, &labels);
     stats.ms_retriangulate = ms(t3);
 
-    let cuts: Vec<([TileId; 2], f64)> = borders.cuts.iter().map(|c| (c.tiles, c.length)).collect();
     let mut tile_stats = tile_statistics(
         seeds.len(),
-        &cuts,
+        &borders.cuts,
         &borders.boundary_length,
         &retri.face_tile,
     );
@@ -391,6 +392,13 @@ impl<S> View<S> {
     }
 }
 
+/// The final borders as the tile statistics take them: every cut's tiles and
+/// length in the listing's order, every tile's share of the boundary.
+struct FinalBorders {
+    cuts: Vec<([TileId; 2], f64)>,
+    boundary_length: Vec<f64>,
+}
+
 /// A condition (5) repair on trial: what to go back to (the growth state
 /// and the border face list keep logs of their changes since).
 struct Trial {
@@ -408,6 +416,7 @@ struct Tiler<'a> {
     border_faces: Vec<FaceId>,
     border_slot: Vec<u32>,
     /// Scratch for borders from scratch (the self-check only).
+    #[cfg(test)]
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
     /// Changes to `border_faces` since the open trial began: a face pushed
@@ -425,7 +434,7 @@ struct Tiler<'a> {
     budget_5: Option<usize>,
     hopeless: std::collections::HashSet<VertexId>,
     last_report: Instant,
-    final_borders: Option<Borders>,
+    final_borders: Option<FinalBorders>,
     /// When the tiler started, the seeds added since, and when (and after
     /// how many) growth was first complete and checked.
     started: Instant,
@@ -447,6 +456,7 @@ impl<'a> Tiler<'a> {
             options,
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
+            #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
             border_log: None,
@@ -650,8 +660,34 @@ impl<'a> Tiler<'a> {
         }
     }
 
-    /// The borders listed as [`Borders::compute`] lists them (once, at the
-    /// end; and at every check in the self-check).
+    /// What the tile statistics need of the final borders, from the kept
+    /// ones: no listing of every cut and arc, which costs a list per tile.
+    fn final_borders(&mut self) -> FinalBorders {
+        self.refresh();
+        let tiles = self.growth.seeds().len();
+        let f = FinalBorders {
+            cuts: self.cache.cuts_in_order().map(|c| (c.tiles, c.length)).collect(),
+            boundary_length: self.kept.boundary_lengths(self.pos, tiles),
+        };
+        #[cfg(test)]
+        if border_self_check() {
+            let b = self.borders();
+            let listed: Vec<_> = b.cuts.iter().map(|c| (c.tiles, c.length.to_bits())).collect();
+            let kept: Vec<_> = f.cuts.iter().map(|&(t, l)| (t, l.to_bits())).collect();
+            assert_eq!(kept, listed, "final cuts differ from the listed ones");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&f.boundary_length),
+                bits(&b.boundary_length),
+                "final boundary lengths differ from the listed ones"
+            );
+        }
+        f
+    }
+
+    /// The borders listed as [`Borders::compute`] lists them (at every
+    /// check in the self-check).
+    #[cfg(test)]
     fn borders(&mut self) -> Borders {
         self.refresh();
         let b = self.cache.borders(
@@ -668,6 +704,7 @@ impl<'a> Tiler<'a> {
     }
 
     /// Compares the kept borders with borders computed from scratch.
+    #[cfg(test)]
     fn check_borders(&mut self, b: &Borders) {
         if self.visited.is_empty() {
             self.visited = vec![0; self.conn.face_count()];
@@ -957,7 +994,7 @@ impl Restarts for Tiler<'_> {
             });
             return CutRatioStep::Repair(v);
         }
-        self.final_borders = Some(self.borders());
+        self.final_borders = Some(self.final_borders());
         CutRatioStep::Done {
             failures: violations.len(),
         }
