@@ -11,9 +11,12 @@
 //! the mesh boundary. Every other node has two segments, so the segments form
 //! chains: the cuts.
 //!
-//! [`Borders::compute`] builds them from scratch; [`BorderCache`] keeps them
-//! up to date as tiles change, walking again only the cuts through faces
-//! whose corners changed tile, and lists exactly what `compute` would.
+//! [`BorderCache`] keeps them up to date as tiles change, walking again only
+//! the cuts through faces whose corners changed tile, and reports each change
+//! ([`CacheEvent`]) to the checks kept on them ([`super::kept_checks`]).
+//! `Borders::compute` builds them from scratch, and `BorderCache::borders`
+//! lists the kept ones exactly as `compute` does: both are the self-check's
+//! reference (tests only).
 
 use super::marks::Marks;
 use crate::connectivity::Connectivity;
@@ -52,7 +55,7 @@ pub struct BorderTriple {
     /// The face.
     pub face: FaceId,
     /// The cut ending here opposite each corner's tile (between the other
-    /// two corners' tiles), by index in [`Borders::cuts`]; `CutId::INVALID`
+    /// two corners' tiles), by index in `Borders::cuts`; `CutId::INVALID`
     /// where none is known.
     pub cuts: [CutId; 3],
 }
@@ -83,7 +86,7 @@ pub struct Borders {
     pub boundary_arcs: Vec<Vec<BoundaryArc>>,
     /// Per tile: length of its part of the mesh boundary.
     pub boundary_length: Vec<f64>,
-    /// From [`BorderCache::borders`]: each cut's id in the cache, whose
+    /// From `BorderCache::borders`: each cut's id in the cache, whose
     /// [`BorderCache::segments`] it has (`segments` is then empty).
     pub ids: Vec<u32>,
 }
@@ -261,7 +264,7 @@ fn triple_faces(conn: &Connectivity, label: &[TileId], border_faces: &[FaceId]) 
     t
 }
 
-/// Where [`Borders::compute`] starts walking cuts, in order: every slot of
+/// Where `Borders::compute` starts walking cuts, in order: every slot of
 /// every triple point, then every border slot on the boundary (by face and
 /// slot), each with the end it starts from.
 #[cfg(test)]
@@ -294,7 +297,7 @@ const NONE: u32 = u32::MAX;
 /// Marks a triple point in [`BorderCache`]'s per-face array.
 const TRIPLE: u32 = 1 << 31;
 
-/// Walks one cut as [`Borders::compute`] does, appending its segments to
+/// Walks one cut as `Borders::compute` does, appending its segments to
 /// `segs`: from face `f0`, entering it through the boundary edge in slot `i0`
 /// (`from_boundary`) or leaving it through slot `i0`. Returns the end reached
 /// (`None` when it comes back to `f0`: a closed cut) and the length, summed in
@@ -357,7 +360,7 @@ fn slot_of(conn: &Connectivity, f: FaceId, e: EdgeId) -> usize {
         .expect("a cut's segment edge is an edge of its face")
 }
 
-/// Where [`Borders::compute`] starts the cut through slot `i` of border face
+/// Where `Borders::compute` starts the cut through slot `i` of border face
 /// `f` (`triple`: `f` is a triple point), as (kind, face, slot): 0 from a
 /// triple point, 1 from the boundary; `None` for a closed cut (walked again
 /// from its start when listed). Walks the cut both ways in `segs` (scratch).
@@ -459,7 +462,7 @@ enum StartAt {
     Boundary,
 }
 
-/// Where [`Borders::compute`] starts a cut that is no loop; ordered as it
+/// Where `Borders::compute` starts a cut that is no loop; ordered as it
 /// lists them: by kind, face, then slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct CutStart {
@@ -475,7 +478,7 @@ struct CutRec {
     ends: Option<[CutEnd; 2]>,
     length: f64,
     segs: Vec<(FaceId, EdgeId)>,
-    /// Where [`Borders::compute`] starts it, which orders the cuts; closed
+    /// Where `Borders::compute` starts it, which orders the cuts; closed
     /// cuts (`None`) come last, ordered by the border face list.
     start: Option<CutStart>,
 }
@@ -513,7 +516,7 @@ pub enum CacheEvent {
 /// The borders of a labelling, kept up to date as labels change: after a
 /// restart only the cuts through faces whose corners changed tile are walked
 /// again, so its cost is the changed region's, not the mesh's.
-/// [`BorderCache::borders`] gives exactly what [`Borders::compute`] gives (the
+/// `BorderCache::borders` gives exactly what `Borders::compute` gives (the
 /// same cuts in the same order, each walked from the same start), without the
 /// segments, which [`BorderCache::segments`] gives per cut.
 #[derive(Clone, Debug)]
@@ -570,7 +573,7 @@ impl BorderCache {
         std::mem::swap(removed, &mut self.removed);
     }
 
-    /// Every kept cut in the order [`Borders::compute`] lists them when no
+    /// Every kept cut in the order `Borders::compute` lists them when no
     /// cut is closed (as in a valid tiling; closed cuts, if any, come last
     /// by id, as last walked).
     pub fn cuts_in_order(&self) -> impl Iterator<Item = CutSummary> + '_ {
@@ -629,7 +632,7 @@ impl BorderCache {
         self.triples[t]
     }
 
-    /// The closed cuts in the order [`Borders::compute`] lists them, each
+    /// The closed cuts in the order `Borders::compute` lists them, each
     /// walked again from where it does (so their lengths are its, to the bit).
     pub fn walk_closed_cuts(
         &mut self,
@@ -772,7 +775,7 @@ impl BorderCache {
     }
 
     /// Finds the cut through slot `i` of border face `f`, walks it from where
-    /// [`Borders::compute`] would, and records it.
+    /// `Borders::compute` would, and records it.
     fn add_cut(
         &mut self,
         conn: &Connectivity,
@@ -818,12 +821,12 @@ impl BorderCache {
         self.events.push(CacheEvent::CutAdded(id));
     }
 
-    /// The segments of the cut with id `id` (see [`Borders::ids`]).
+    /// The segments of the cut with id `id` (see `Borders::ids`).
     pub fn segments(&self, id: u32) -> &[(FaceId, EdgeId)] {
         self.cuts[id as usize].as_ref().map_or(&[], |c| &c.segs)
     }
 
-    /// The borders, as [`Borders::compute`] gives them but without segments
+    /// The borders, as `Borders::compute` gives them but without segments
     /// (`Borders::ids` names each cut's id here). `border_slot` is the slot
     /// of every border face in the tiler's border face list, which orders the
     /// closed cuts (each is walked again from its first face in that list).
@@ -864,7 +867,7 @@ impl BorderCache {
         b.ids.push(id);
     }
 
-    /// The closed cuts in the order [`Borders::compute`] finds them, each as
+    /// The closed cuts in the order `Borders::compute` finds them, each as
     /// where it walks it from: (slot, face, cache id); the face is the cut's
     /// first in the border face list (`border_slot`), the slot its first
     /// border slot.

@@ -685,7 +685,7 @@ impl<'a> Tiler<'a> {
         f
     }
 
-    /// The borders listed as [`Borders::compute`] lists them (at every
+    /// The borders listed as `Borders::compute` lists them (at every
     /// check in the self-check).
     #[cfg(test)]
     fn borders(&mut self) -> Borders {
