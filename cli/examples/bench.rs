@@ -181,7 +181,9 @@ fn print_header() {
     println!(
         "| case | triangles | tiles | restarts | bare pass ms | CSR ms | connectivity ms (×) | connectivity / CSR | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!(
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
 }
 
 fn print_row(r: &Row) {

@@ -20,9 +20,9 @@
 
 use super::marks::Marks;
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 #[cfg(test)]
 use crate::ids::{CutId, LoopId};
+use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 use glam::DVec3;
 
 /// Where a cut ends.

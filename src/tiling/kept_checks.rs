@@ -148,8 +148,7 @@ impl KeptChecks {
         if self.cuts_between(s.tiles).count() == 2 {
             self.shared.insert(s.tiles);
         }
-        if let (Some(start), Some([CutEnd::Boundary(_), CutEnd::Boundary(_)])) = (s.start, s.ends)
-        {
+        if let (Some(start), Some([CutEnd::Boundary(_), CutEnd::Boundary(_)])) = (s.start, s.ends) {
             self.between_boundaries
                 .insert((longer_first(s.length), start, id));
         }
@@ -181,7 +180,8 @@ impl KeptChecks {
     fn add_triple(&mut self, f: u32, entry: u32, tiles: [TileId; 3]) {
         let e = entry as usize;
         if e >= self.triple_tiles.len() {
-            self.triple_tiles.resize(e + 1, (NONE, [TileId::INVALID; 3]));
+            self.triple_tiles
+                .resize(e + 1, (NONE, [TileId::INVALID; 3]));
         }
         self.triple_tiles[e] = (f, tiles);
         let key = sorted(tiles);
@@ -190,7 +190,14 @@ impl KeptChecks {
             if self.links.is_empty(t.idx()) {
                 self.unused.remove(&t);
             }
-            self.links.push(t.idx(), LinkEdge { a: x, b: y, face: f });
+            self.links.push(
+                t.idx(),
+                LinkEdge {
+                    a: x,
+                    b: y,
+                    face: f,
+                },
+            );
             self.link_changed(t);
         }
         for pair in [[a, b], [a, c], [b, c]] {
@@ -212,7 +219,14 @@ impl KeptChecks {
         let key = sorted(tiles);
         let [a, b, c] = key;
         for (t, x, y) in [(a, b, c), (b, a, c), (c, a, b)] {
-            self.links.remove(t.idx(), &LinkEdge { a: x, b: y, face: f });
+            self.links.remove(
+                t.idx(),
+                &LinkEdge {
+                    a: x,
+                    b: y,
+                    face: f,
+                },
+            );
             if self.links.is_empty(t.idx()) {
                 self.unused.insert(t);
             }
@@ -259,12 +273,13 @@ impl KeptChecks {
     ) -> Result<Option<(VertexId, Repair)>, Error> {
         let on_cut = |c: u32, why: Repair| seeder.seed_on_cut(CutId(c)).map(|s| Some((s, why)));
         // Listed in this order: the first of the longest.
-        let longest_closed = closed.iter().copied().fold(None, |best: Option<u32>, c| {
-            match best {
+        let longest_closed = closed
+            .iter()
+            .copied()
+            .fold(None, |best: Option<u32>, c| match best {
                 Some(b) if cache.cut(b).length >= cache.cut(c).length => Some(b),
                 _ => Some(c),
-            }
-        });
+            });
         if let Some(c) = longest_closed {
             return on_cut(c, Repair::Cuts);
         }
@@ -509,7 +524,11 @@ impl KeptBoundary {
     fn step(&self, p: u32, forward: bool) -> u32 {
         let (s, n) = self.loop_span(p);
         let k = p - s;
-        s + if forward { (k + 1) % n } else { (k + n - 1) % n }
+        s + if forward {
+            (k + 1) % n
+        } else {
+            (k + n - 1) % n
+        }
     }
 
     fn is_change(&self, p: u32) -> bool {
@@ -654,7 +673,9 @@ impl KeptBoundary {
         let len = !(len as u32);
         let (s, n) = self.loop_span(p);
         let at = |k: u32| self.vertex[(s + (p - s + k) % n) as usize];
-        (0..len).map(|k| at((len / 2 + k) % len)).find(|&v| !is_seed(v))
+        (0..len)
+            .map(|k| at((len / 2 + k) % len))
+            .find(|&v| !is_seed(v))
     }
 
     /// The length of tile `t`'s share of the boundary, summed as
@@ -663,7 +684,10 @@ impl KeptBoundary {
     fn length(&self, pos: &[DVec3], t: TileId, parts: &mut Vec<(u32, f64)>) -> f64 {
         parts.clear();
         let edge = |k: u32| {
-            let (v, w) = (self.vertex[k as usize], self.vertex[self.step(k, true) as usize]);
+            let (v, w) = (
+                self.vertex[k as usize],
+                self.vertex[self.step(k, true) as usize],
+            );
             (pos[v.idx()] - pos[w.idx()]).length()
         };
         // The runs in any order: the parts are sorted by position.
@@ -772,7 +796,13 @@ impl KeptCutRatio {
         dirty.sort_unstable();
         dirty.dedup();
         for f in dirty {
-            for (r, k) in self.face_failures.remove(&f).into_iter().flatten().flatten() {
+            for (r, k) in self
+                .face_failures
+                .remove(&f)
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
                 self.failures.remove(&(r, f, k));
             }
             let Some(e) = cache.triple_entry(FaceId(f)) else {

@@ -54,8 +54,8 @@ pub mod face_based;
 pub mod growth;
 mod kept_checks;
 mod marks;
-mod tile_lists;
 mod restart;
+mod tile_lists;
 mod types;
 pub use types::*;
 
@@ -67,9 +67,9 @@ use borders::BorderCache;
 #[cfg(test)]
 use borders::Borders;
 use checks::Seeder;
-use kept_checks::KeptChecks;
 use glam::DVec3;
 use growth::{Growth, Violation};
+use kept_checks::KeptChecks;
 use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
 
@@ -666,13 +666,21 @@ impl<'a> Tiler<'a> {
         self.refresh();
         let tiles = self.growth.seeds().len();
         let f = FinalBorders {
-            cuts: self.cache.cuts_in_order().map(|c| (c.tiles, c.length)).collect(),
+            cuts: self
+                .cache
+                .cuts_in_order()
+                .map(|c| (c.tiles, c.length))
+                .collect(),
             boundary_length: self.kept.boundary_lengths(self.pos, tiles),
         };
         #[cfg(test)]
         if border_self_check() {
             let b = self.borders();
-            let listed: Vec<_> = b.cuts.iter().map(|c| (c.tiles, c.length.to_bits())).collect();
+            let listed: Vec<_> = b
+                .cuts
+                .iter()
+                .map(|c| (c.tiles, c.length.to_bits()))
+                .collect();
             let kept: Vec<_> = f.cuts.iter().map(|&(t, l)| (t, l.to_bits())).collect();
             assert_eq!(kept, listed, "final cuts differ from the listed ones");
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
@@ -770,7 +778,8 @@ impl<'a> Tiler<'a> {
         let reference = checks::worst_violation(&view.as_view(), &listed)
             .unwrap_or_else(|e| panic!("the listed checks failed: {e}"));
         assert_eq!(
-            found, reference,
+            found,
+            reference,
             "kept checks and listed checks disagree ({} tiles)",
             b.boundary_length.len()
         );
@@ -781,11 +790,16 @@ impl<'a> Tiler<'a> {
     fn check_cut_ratio(&mut self, failures: &[(FaceId, usize)], ratio: f64) {
         let b = self.borders();
         let view = self.view(&b);
-        let reference: Vec<(FaceId, usize)> = checks::cut_ratio_failures::<VertexId>(&view.as_view(), ratio)
-            .into_iter()
-            .map(|(_, i, k)| (b.triples[i].face, k))
-            .collect();
-        assert_eq!(failures, &reference[..], "kept and listed (5) failures disagree");
+        let reference: Vec<(FaceId, usize)> =
+            checks::cut_ratio_failures::<VertexId>(&view.as_view(), ratio)
+                .into_iter()
+                .map(|(_, i, k)| (b.triples[i].face, k))
+                .collect();
+        assert_eq!(
+            failures,
+            &reference[..],
+            "kept and listed (5) failures disagree"
+        );
     }
 
     /// The method-neutral view of `b` for [`checks`].
@@ -866,9 +880,7 @@ impl<'a> Tiler<'a> {
         if ratio <= 0.0 {
             return Vec::new();
         }
-        let failures = self
-            .kept
-            .cut_ratio_failures(self.pos, &self.cache, ratio);
+        let failures = self.kept.cut_ratio_failures(self.pos, &self.cache, ratio);
         #[cfg(test)]
         if border_self_check() {
             self.check_cut_ratio(&failures, ratio);
