@@ -56,6 +56,7 @@ pub struct KeptChecks {
     doubled: BTreeSet<[TileId; 3]>,
     /// Per tile, its base triangles; the tiles with none.
     links: TileLists<LinkEdge>,
+    /// Tiles the per-tile state has room for (new ones start in `unused`).
     tiles: usize,
     unused: BTreeSet<TileId>,
     /// The base edges (tile pairs) in more than two base triangles.
@@ -650,8 +651,8 @@ impl KeptBoundary {
         self.rank_arcs(seeds);
     }
 
-    /// The run starting at position `p` of tile `t`: its size, and whether
-    /// it is a whole loop.
+    /// The run starting at position `p`: its size, and whether it is a
+    /// whole loop.
     fn run_len(&self, p: u32) -> (u32, bool) {
         let (s, n) = self.loop_span(p);
         let l = self.loop_of[p as usize] as usize;
@@ -721,7 +722,7 @@ struct KeptCutRatio {
     /// The failures: (ratio, in increasing order; face; position in it).
     failures: BTreeSet<(u64, u32, u8)>,
     face_failures: HashMap<u32, [Option<(u64, u8)>; 3]>,
-    /// The ratio the failures are for (`NAN`: none yet).
+    /// The ratio the failures are for, as bits (`None`: none computed yet).
     ratio: Option<u64>,
 }
 
