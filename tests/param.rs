@@ -350,8 +350,10 @@ fn remesh_fingerprint_lines() -> Vec<String> {
 /// and the checker's (default options) again when smoothing became
 /// stretch-minimising and the default, when its stretch was weighted by the
 /// curvature density, and the non-orientable ones when that density took
-/// each normal in its chart's orientation (VTILE_RECORD=1 prints the current
-/// ones instead of comparing).
+/// each normal in its chart's orientation, all again when the solves began
+/// to share one sparsity pattern per region (the entries are summed in
+/// another order: rounding only, the horse's RMS distance agrees to 10
+/// digits) (VTILE_RECORD=1 prints the current ones instead of comparing).
 const REMESH_FINGERPRINTS: &str = include_str!("data/remesh_fingerprints.txt");
 
 #[test]

@@ -10,7 +10,8 @@ use crate::connectivity::Connectivity;
 use crate::ids::{FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Mat;
 use glam::{DVec2, DVec3};
 use std::collections::HashMap;
@@ -120,7 +121,7 @@ impl Local {
     }
 }
 
-fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+pub(super) fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
     (b - a).perp_dot(c - a)
 }
 
@@ -1322,7 +1323,8 @@ fn solve_tutte(
     ni: usize,
     uniform: bool,
 ) -> Result<Vec<DVec2>, String> {
-    weighted_system(&l.tris, &l.p3, p2, unknown, ni, uniform, None).solve()
+    let weights = edge_weights(&l.tris, &l.p3, uniform);
+    weighted_system(&l.tris, &weights, p2, unknown, ni, None).solve()
 }
 
 /// A sparse symmetric system for the unknown positions.
@@ -1332,21 +1334,14 @@ struct ConvexSystem {
     rhs: Vec<DVec2>,
 }
 
-/// The convex-combination system over triangles `tris` with 3D positions
-/// `p3`: the vertices with an `unknown` index are placed, the others stay
-/// at `p2`. With `vertex_scale`, each edge's weight is divided by its two ends'
-/// factors (positive), which keeps the weights positive and symmetric.
-fn weighted_system(
-    tris: &[[u32; 3]],
-    p3: &[DVec3],
-    p2: &[DVec2],
-    unknown: &[u32],
-    ni: usize,
-    uniform: bool,
-    vertex_scale: Option<&[f64]>,
-) -> ConvexSystem {
-    let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
-    let mut rhs = vec![DVec2::ZERO; ni];
+/// Per triangle and side k (from corner k to corner k + 1), that side's
+/// share of its edge's weight: half the symmetrised mean-value weight
+/// (tan(α/2) + tan(β/2)) / 2|x_i − x_j| of the two corners at it, or 1/2
+/// with `uniform` (Tutte). An interior edge gets its two triangles' shares.
+fn edge_weights(tris: &[[u32; 3]], p3: &[DVec3], uniform: bool) -> Vec<[f64; 3]> {
+    if uniform {
+        return vec![[0.5; 3]; tris.len()];
+    }
     let mut scale = 0.0f64;
     for t in tris {
         for k in 0..3 {
@@ -1354,27 +1349,42 @@ fn weighted_system(
         }
     }
     let floor = 1e-12 * scale.max(1e-300);
-    for t in tris {
-        let p = [p3[t[0] as usize], p3[t[1] as usize], p3[t[2] as usize]];
-        let th = if uniform {
-            [1.0; 3]
-        } else {
-            [
+    tris.iter()
+        .map(|t| {
+            let p = [p3[t[0] as usize], p3[t[1] as usize], p3[t[2] as usize]];
+            let th = [
                 tan_half(p[1] - p[0], p[2] - p[0]),
                 tan_half(p[2] - p[1], p[0] - p[1]),
                 tan_half(p[0] - p[2], p[1] - p[2]),
-            ]
-        };
+            ];
+            std::array::from_fn(|k| {
+                0.25 * (th[k] + th[(k + 1) % 3]) / (p[k] - p[(k + 1) % 3]).length().max(floor)
+            })
+        })
+        .collect()
+}
+
+/// The convex-combination system over triangles `tris` with side weights
+/// `weights` ([`edge_weights`]): the vertices with an `unknown` index are
+/// placed, the others stay at `p2`. With `vertex_scale`, each edge's weight
+/// is divided by its two ends' factors (positive), which keeps the weights
+/// positive and symmetric.
+fn weighted_system(
+    tris: &[[u32; 3]],
+    weights: &[[f64; 3]],
+    p2: &[DVec2],
+    unknown: &[u32],
+    ni: usize,
+    vertex_scale: Option<&[f64]>,
+) -> ConvexSystem {
+    let mut trip: Vec<(usize, usize, f64)> = Vec::with_capacity(tris.len() * 9);
+    let mut rhs = vec![DVec2::ZERO; ni];
+    for (t, tw) in tris.iter().zip(weights) {
         for k in 0..3 {
             let (i, j) = (t[k] as usize, t[(k + 1) % 3] as usize);
-            let w = if uniform {
-                0.5
-            } else {
-                0.25 * (th[k] + th[(k + 1) % 3]) / (p[k] - p[(k + 1) % 3]).length().max(floor)
-            };
             let w = match vertex_scale {
-                Some(s) => w / (s[i] * s[j]),
-                None => w,
+                Some(s) => tw[k] / (s[i] * s[j]),
+                None => tw[k],
             };
             // Each interior edge appears in two triangles: contributions add up.
             for (x, y) in [(i, j), (j, i)] {
@@ -1398,22 +1408,33 @@ fn weighted_system(
 impl ConvexSystem {
     /// Solves it: sparse Cholesky, LU if that fails.
     fn solve(self) -> Result<Vec<DVec2>, String> {
-        let (mut trip, rhs) = (self.entries, self.rhs);
-        let ni = rhs.len();
-        trip.sort_unstable_by_key(|x| (x.1, x.0));
-        let mut merged: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(trip.len());
-        for (r, c, v) in trip {
-            match merged.last_mut() {
-                Some(m) if m.row == r && m.col == c => m.val += v,
-                _ => merged.push(Triplet::new(r, c, v)),
-            }
+        self.solve_with(&mut None)
+    }
+
+    /// Solves it with `pattern`, made on the first call and reused after:
+    /// [`weighted_system`] emits its entries in an order that depends only
+    /// on the triangles and the unknowns, so the re-weightings of one region
+    /// share the matrix's pattern and its symbolic factorisation.
+    fn solve_with(self, pattern: &mut Option<Pattern>) -> Result<Vec<DVec2>, String> {
+        let ni = self.rhs.len();
+        let p = match pattern {
+            Some(p) if p.place.len() == self.entries.len() => p,
+            _ => pattern.insert(Pattern::new(&self.entries, ni)),
+        };
+        let mut val = vec![0.0f64; p.symbolic.row_idx().len()];
+        for (&k, &(_, _, v)) in p.place.iter().zip(&self.entries) {
+            val[k as usize] += v;
         }
-        let mat = SparseColMat::<usize, f64>::try_new_from_triplets(ni, ni, &merged)
-            .map_err(|e| format!("sparse matrix: {e:?}"))?;
+        let mat = SparseColMatRef::new(p.symbolic.as_ref(), &val);
+        let rhs = &self.rhs;
         let b = Mat::<f64>::from_fn(ni, 2, |i, j| if j == 0 { rhs[i].x } else { rhs[i].y });
-        let x = match mat.sp_cholesky(faer::Side::Lower) {
-            Ok(llt) => llt.solve(&b),
-            Err(_) => mat
+        let llt = p
+            .llt
+            .as_ref()
+            .and_then(|s| Llt::try_new_with_symbolic(s.clone(), mat, faer::Side::Lower).ok());
+        let x = match llt {
+            Some(llt) => llt.solve(&b),
+            None => mat
                 .sp_lu()
                 .map_err(|e| format!("sparse factorisation failed: {e:?}"))?
                 .solve(&b),
@@ -1423,6 +1444,57 @@ impl ConvexSystem {
             return Err("the convex-combination solve gave non-finite positions".into());
         }
         Ok(out)
+    }
+}
+
+/// The sparsity pattern of a convex-combination system and its symbolic
+/// Cholesky factorisation, with each entry's place among the values.
+struct Pattern {
+    symbolic: SymbolicSparseColMat<usize>,
+    /// Per entry of the system, in its order: the index of its value.
+    place: Vec<u32>,
+    /// `None` if the symbolic factorisation failed (then LU).
+    llt: Option<SymbolicLlt<usize>>,
+}
+
+impl Pattern {
+    /// Columns by a counting sort, rows sorted within each, repeats merged.
+    fn new(entries: &[(usize, usize, f64)], n: usize) -> Pattern {
+        let mut start = vec![0usize; n + 1];
+        for &(_, c, _) in entries {
+            start[c + 1] += 1;
+        }
+        for c in 0..n {
+            start[c + 1] += start[c];
+        }
+        let mut by_col = vec![0u32; entries.len()];
+        let mut next = start.clone();
+        for (k, &(_, c, _)) in entries.iter().enumerate() {
+            by_col[next[c]] = k as u32;
+            next[c] += 1;
+        }
+        let mut place = vec![0u32; entries.len()];
+        let (mut col_ptr, mut row_idx) = (Vec::with_capacity(n + 1), Vec::new());
+        col_ptr.push(0usize);
+        for c in 0..n {
+            let col = &mut by_col[start[c]..start[c + 1]];
+            col.sort_unstable_by_key(|&k| (entries[k as usize].0, k));
+            for &k in col.iter() {
+                let r = entries[k as usize].0;
+                if row_idx.len() == *col_ptr.last().expect("pushed first") || row_idx.last() != Some(&r) {
+                    row_idx.push(r);
+                }
+                place[k as usize] = (row_idx.len() - 1) as u32;
+            }
+            col_ptr.push(row_idx.len());
+        }
+        let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let llt = SymbolicLlt::try_new(symbolic.as_ref(), faer::Side::Lower).ok();
+        Pattern {
+            symbolic,
+            place,
+            llt,
+        }
     }
 }
 
@@ -1534,18 +1606,18 @@ fn spoke_step(l: &mut Local, v: u32, c: u32) -> Result<u32, String> {
 }
 
 /// One base triangle's region: the refined triangles charted in it.
-struct Region {
+pub(super) struct Region {
     /// Its refined vertices.
-    verts: Vec<u32>,
+    pub verts: Vec<u32>,
     /// Its triangles over indices into `verts`.
-    tris: Vec<[u32; 3]>,
+    pub tris: Vec<[u32; 3]>,
     /// Per vertex of `verts`: on the region's border (kept).
-    fixed: Vec<bool>,
+    pub fixed: Vec<bool>,
 }
 
 /// The region of the refined triangles `tris`; `slot` maps refined
 /// vertices to the region's and is all `u32::MAX` again on return.
-fn gather_region(r: &Refined, tris: &[u32], slot: &mut [u32]) -> Region {
+pub(super) fn gather_region(r: &Refined, tris: &[u32], slot: &mut [u32]) -> Region {
     let mut verts: Vec<u32> = Vec::new();
     // Triangles on each edge: the region's border edges have one.
     let mut edges: HashMap<(u32, u32), u32> = HashMap::new();
@@ -1583,7 +1655,7 @@ fn gather_region(r: &Refined, tris: &[u32], slot: &mut [u32]) -> Region {
 }
 
 /// Height of the equilateral base triangle of side 1.
-fn equilateral_height() -> f64 {
+pub(super) fn equilateral_height() -> f64 {
     0.75f64.sqrt()
 }
 
@@ -1623,7 +1695,7 @@ const STRETCH_ITERATIONS: usize = 5;
 /// first re-solve failed or changed a triangle's orientation (the sector
 /// maps are kept, and counted as a fallback); a later one that does stops
 /// the iteration.
-fn solve_region(
+pub(super) fn solve_region(
     r: &Refined,
     region: &Region,
     uv: &[DVec2],
@@ -1641,8 +1713,10 @@ fn solve_region(
         uv.to_vec(),
     );
     let mut scale = vec![1.0; p3.len()];
+    let mut pattern = None;
+    let weights = edge_weights(&region.tris, &p3, false);
     for round in 0..=STRETCH_ITERATIONS {
-        let solved = solve_scaled(region, &p3, uv, unknown, ni, &scale);
+        let solved = solve_scaled(region, &weights, uv, unknown, ni, &scale, &mut pattern);
         let stretch = solved
             .as_ref()
             .and_then(|q| region_stretch(region, &p3, q, &density));
@@ -1667,14 +1741,15 @@ fn solve_region(
 /// triangle against the sector maps `uv`.
 fn solve_scaled(
     region: &Region,
-    p3: &[DVec3],
+    weights: &[[f64; 3]],
     uv: &[DVec2],
     unknown: &[u32],
     ni: usize,
     scale: &[f64],
+    pattern: &mut Option<Pattern>,
 ) -> Option<Vec<DVec2>> {
-    let x = weighted_system(&region.tris, p3, uv, unknown, ni, false, Some(scale))
-        .solve()
+    let x = weighted_system(&region.tris, weights, uv, unknown, ni, Some(scale))
+        .solve_with(pattern)
         .ok()?;
     let mut q = uv.to_vec();
     for i in 0..q.len() {
@@ -1851,7 +1926,7 @@ pub(crate) fn smooth_regions(base: &TriMesh, r: &mut Refined) -> Result<usize, R
 
 /// Numbers the vertices that are not `fixed` 0, 1, ... (`u32::MAX` for
 /// the fixed ones); returns the numbers and their count.
-fn number_unknowns(fixed: &[bool]) -> (Vec<u32>, usize) {
+pub(super) fn number_unknowns(fixed: &[bool]) -> (Vec<u32>, usize) {
     let mut unknown = vec![u32::MAX; fixed.len()];
     let mut ni = 0usize;
     for (u, &fx) in unknown.iter_mut().zip(fixed) {
