@@ -1481,7 +1481,9 @@ impl Pattern {
             col.sort_unstable_by_key(|&k| (entries[k as usize].0, k));
             for &k in col.iter() {
                 let r = entries[k as usize].0;
-                if row_idx.len() == *col_ptr.last().expect("pushed first") || row_idx.last() != Some(&r) {
+                if row_idx.len() == *col_ptr.last().expect("pushed first")
+                    || row_idx.last() != Some(&r)
+                {
                     row_idx.push(r);
                 }
                 place[k as usize] = (row_idx.len() - 1) as u32;

@@ -70,7 +70,23 @@
 //!    checked against the sector maps' orientations, and the least
 //!    (weighted) stretched of the sector maps and the re-solves is kept. The
 //!    border is untouched, so continuity across base edges is too.
-//! 5. **Remesh.** A point of base triangle ABC at level j is located among the
+//! 5. **Diamonds** (with smoothing). Step 4 leaves every base edge on its
+//!    curve from step 3, its points spread by arc length, and at low levels
+//!    most remesh vertices lie on base edges (9 of a base triangle's 15
+//!    lattice points at level 2). So each interior base edge's two regions
+//!    are then solved again as one, in edge order: the two base triangles
+//!    realised as a rhombus (convex), its outer border kept, everything
+//!    inside (the old curve too) placed by the same stretch-minimising
+//!    solves; the new curve is the rhombus' diagonal, along which the
+//!    refined triangles it crosses are split (new vertices on refined
+//!    edges, so on input triangles), each piece charted on its side. Fold-free
+//!    for the same reasons (a convex combination onto a convex polygon, each
+//!    triangle's orientation checked, pieces of a triangle cut by a line keep
+//!    its orientation, checked again in base coordinates; a diamond where
+//!    rounding breaks any of it keeps its map). See `diamond.rs`. On the
+//!    horse at 15.6 k remesh triangles (level 2) the RMS distance drops by
+//!    16 %.
+//! 6. **Remesh.** A point of base triangle ABC at level j is located among the
 //!    refined triangles charted in ABC (a uniform grid) and placed by
 //!    interpolating that triangle's corners: exactly on an input triangle.
 //!    Base vertices are the seeds; points on base edges and at base vertices
@@ -88,6 +104,7 @@
 
 mod chart;
 pub mod check;
+mod diamond;
 pub mod measure;
 mod sample;
 
@@ -121,10 +138,11 @@ pub struct RemeshOptions {
     /// triangle, keeping its border: mean-value weights, then a few
     /// stretch-minimising re-weightings (the stretch weighted by the sample
     /// density the curvature asks for), keeping the least stretched of
-    /// these and the sector maps; false keeps the piecewise-affine sector
-    /// maps. Both are fold-free and checked; the re-solve lowers the L2
-    /// stretch and the RMS distance on every shared mesh at level 4, for
-    /// 1.5–3.5× the time (docs/remesh.md).
+    /// these and the sector maps; then each interior base edge's two
+    /// regions solved again as one, so that the edge's curve moves too.
+    /// False keeps the piecewise-affine sector maps. Both are fold-free and
+    /// checked; the re-solves lower the L2 stretch and the RMS distance
+    /// (docs/remesh.md).
     /// Default: true.
     pub smooth: bool,
 }
@@ -214,7 +232,7 @@ pub struct Remesh {
     /// vertices in no triangle).
     pub vertex_base: Vec<BasePoint>,
     /// The parametrized mesh: the retriangulated mesh refined along the spokes
-    /// (its first vertices are the input's, unmoved; every triangle lies in
+    /// and the base edges' curves (its first vertices are the input's, unmoved; every triangle lies in
     /// one input triangle and is charted in one base triangle).
     pub refined: TriMesh,
     /// Place on the base mesh of every refined vertex.
@@ -503,7 +521,9 @@ fn parametrize(
         }
     }
     let region_fallbacks = if smooth {
-        chart::smooth_regions(&tiling.base, &mut refined)?
+        let kept = chart::smooth_regions(&tiling.base, &mut refined)?;
+        diamond::smooth_diamonds(&tiling.base, &inputs.conn_b, &mut refined)?;
+        kept
     } else {
         0
     };
