@@ -129,8 +129,8 @@ fn iso_side_by_side() {
         eprintln!("skipped: VT_ISO_DIR not set");
         return;
     };
-    println!("| mesh | tool | triangles | RMS % | RMS % remesh → input, input → remesh | Hausdorff % | min angle < 10° | manifold, topology as input |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| mesh | tool | triangles | RMS % | RMS % remesh → input, input → remesh | Hausdorff % | min angle < 10° | manifold, topology as input | vtile ms (tiling + remesh) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
     let mut iso_files: Vec<(String, std::path::PathBuf)> = std::fs::read_dir(&iso_dir)
         .unwrap_or_else(|e| panic!("{iso_dir}: {e}"))
         .filter_map(|e| {
@@ -184,7 +184,7 @@ fn iso_side_by_side() {
             _ => "?".to_string(),
         };
         println!(
-            "| {name} | Iso-parametrization | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {same} |",
+            "| {name} | Iso-parametrization | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {same} | |",
             iso.triangles.len(),
             100.0 * r1.max(r2),
             100.0 * r1,
@@ -192,10 +192,10 @@ fn iso_side_by_side() {
             100.0 * m1.max(m2),
             100.0 * small
         );
-        let row = |label: String, r: &param::Remesh| {
+        let row = |label: String, r: &param::Remesh, tiling_ms: f64| {
             let m = &r.measures;
             println!(
-                "| {name} | {label} | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {} |",
+                "| {name} | {label} | {} | {:.4} | {:.4}, {:.4} | {:.2} | {:.1} % | {} | {:.0} |",
                 r.mesh.triangles.len(),
                 100.0 * m.rms,
                 100.0 * m.rms_remesh_to_input,
@@ -206,10 +206,13 @@ fn iso_side_by_side() {
                     "yes"
                 } else {
                     "NO"
-                }
+                },
+                tiling_ms + m.milliseconds
             );
         };
+        let clock = std::time::Instant::now();
         let t = vtile::tile(&mesh, &Options::default()).unwrap();
+        let default_ms = clock.elapsed().as_secs_f64() * 1e3;
         // The two levels whose triangle counts bracket the other tool's.
         let nb = t.base.triangles.len();
         let above = (0..=6u32)
@@ -218,7 +221,7 @@ fn iso_side_by_side() {
         for level in above.saturating_sub(1)..=above {
             let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
                 .unwrap_or_else(|e| panic!("{name} level {level}: {e}"));
-            row(format!("vtile level {level}"), &r);
+            row(format!("vtile level {level}"), &r, default_ms);
         }
         // The count matched: the most tiles whose level-L remesh has at most
         // Iso's count (F_base = 2 (tiles − χ) on a closed surface; the tiler
@@ -229,12 +232,15 @@ fn iso_side_by_side() {
             let per_base = 1usize << (2 * level);
             let mut target = (iso.triangles.len() / per_base) as i64 / 2 + euler;
             let mut matched = None;
+            let mut tiling_ms = 0.0;
             for _ in 0..20 {
                 if target < t.tile_count() as i64 {
                     break;
                 }
+                let clock = std::time::Instant::now();
                 let t = vtile::tile(&mesh, &Options::default().with_target_tiles(target as u32))
                     .unwrap();
+                tiling_ms = clock.elapsed().as_secs_f64() * 1e3;
                 let excess =
                     (t.base.triangles.len() * per_base).saturating_sub(iso.triangles.len());
                 if excess == 0 {
@@ -246,7 +252,11 @@ fn iso_side_by_side() {
             let Some(t) = matched else { continue };
             let r = param::remesh(&mesh, &t, &RemeshOptions::default().with_level(level))
                 .unwrap_or_else(|e| panic!("{name} {} tiles, level {level}: {e}", t.tile_count()));
-            row(format!("vtile {} tiles, level {level}", t.tile_count()), &r);
+            row(
+                format!("vtile {} tiles, level {level}", t.tile_count()),
+                &r,
+                tiling_ms,
+            );
         }
     }
 }
