@@ -353,7 +353,8 @@ fn remesh_fingerprint_lines() -> Vec<String> {
 /// each normal in its chart's orientation, all again when the solves began
 /// to share one sparsity pattern per region (the entries are summed in
 /// another order: rounding only, the horse's RMS distance agrees to 10
-/// digits) (VTILE_RECORD=1 prints the current ones instead of comparing).
+/// digits), and the smoothed ones and the checker's when the diamonds came
+/// (VTILE_RECORD=1 prints the current ones instead of comparing).
 const REMESH_FINGERPRINTS: &str = include_str!("data/remesh_fingerprints.txt");
 
 #[test]

@@ -1418,7 +1418,7 @@ impl ConvexSystem {
     fn solve_with(self, pattern: &mut Option<Pattern>) -> Result<Vec<DVec2>, String> {
         let ni = self.rhs.len();
         let p = match pattern {
-            Some(p) if p.place.len() == self.entries.len() => p,
+            Some(p) if p.place.len() == self.entries.len() && p.n == ni => p,
             _ => pattern.insert(Pattern::new(&self.entries, ni)),
         };
         let mut val = vec![0.0f64; p.symbolic.row_idx().len()];
@@ -1450,6 +1450,8 @@ impl ConvexSystem {
 /// The sparsity pattern of a convex-combination system and its symbolic
 /// Cholesky factorisation, with each entry's place among the values.
 struct Pattern {
+    /// Unknowns (rows and columns).
+    n: usize,
     symbolic: SymbolicSparseColMat<usize>,
     /// Per entry of the system, in its order: the index of its value.
     place: Vec<u32>,
@@ -1493,6 +1495,7 @@ impl Pattern {
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let llt = SymbolicLlt::try_new(symbolic.as_ref(), faer::Side::Lower).ok();
         Pattern {
+            n,
             symbolic,
             place,
             llt,

@@ -79,6 +79,10 @@ pub(crate) fn smooth_diamonds(
     Ok(kept)
 }
 
+/// Rhombus points this close to the diagonal, relative to the triangles'
+/// height, are put on it.
+const SNAP: f64 = 1e-9;
+
 /// An interior base edge (A, B) and its two triangles, f1 = (A, B, C) above
 /// and f2 = (A, B, D) below, realised as the rhombus A = (0, 0), B = (1, 0),
 /// C = (1/2, h), D = (1/2, −h).
@@ -165,8 +169,8 @@ impl Diamond {
     fn base_point(&self, base: &TriMesh, q: DVec2) -> Bp {
         let fi = usize::from(q.y < 0.0);
         let h = chart::equilateral_height();
-        let apex = q.y.abs() / h;
-        let wb = (q.x - 0.5 * apex).max(0.0);
+        let apex = (q.y.abs() / h).min(1.0);
+        let wb = (q.x - 0.5 * apex).clamp(0.0, 1.0 - apex);
         let wa = (1.0 - wb - apex).max(0.0);
         let f = self.faces[fi];
         let t = base.triangles[f as usize];
@@ -197,8 +201,18 @@ impl Diamond {
         unknown: &[u32],
     ) -> Option<Cut> {
         let nl = region.verts.len();
+        let mut q = q.to_vec();
+        // A point the solve puts on the diagonal in exact arithmetic comes
+        // out a rounding error off it (symmetric inputs): on it, so that no
+        // sliver piece is cut off next to it (the pieces are checked below).
+        let on_diagonal = SNAP * chart::equilateral_height();
+        for (i, p) in q.iter_mut().enumerate() {
+            if unknown[i] != u32::MAX && p.y.abs() <= on_diagonal {
+                p.y = 0.0;
+            }
+        }
         let mut cut = Cut {
-            q: q.to_vec(),
+            q,
             p3: Vec::new(),
             pieces: Vec::with_capacity(tris.len() + tris.len() / 4),
             bp: Vec::new(),
@@ -214,16 +228,21 @@ impl Diamond {
             }
         };
         for (ti, t) in region.tris.iter().enumerate() {
-            let s = t.map(|v| side(q[v as usize].y));
+            let s = t.map(|v| side(cut.q[v as usize].y));
             let sign = chart::orient(uv[t[0] as usize], uv[t[1] as usize], uv[t[2] as usize]);
             let push = |c: &mut Cut, p: [u32; 3]| c.pieces.push((ti as u32, p, sign));
             if !(s.contains(&1) && s.contains(&-1)) {
                 push(&mut cut, *t);
                 continue;
             }
-            let mut cross = |c: &mut Cut, u: u32, w: u32| -> u32 {
+            let mut cross = |c: &mut Cut, u: u32, w: u32| -> Option<u32> {
                 let key = (u.min(w), u.max(w));
-                *crossing.entry(key).or_insert_with(|| {
+                // An edge of the outer border is never crossed (its ends lie
+                // on one side); were it, its other triangle would not be split.
+                if unknown[key.0 as usize] == u32::MAX && unknown[key.1 as usize] == u32::MAX {
+                    return None;
+                }
+                Some(*crossing.entry(key).or_insert_with(|| {
                     let (u, w) = (key.0 as usize, key.1 as usize);
                     let (qu, qw) = (c.q[u], c.q[w]);
                     let lam = qu.y / (qu.y - qw.y);
@@ -232,7 +251,7 @@ impl Diamond {
                     c.p3.push(p(u).lerp(p(w), lam));
                     c.q.push(DVec2::new(qu.x + lam * (qw.x - qu.x), 0.0));
                     id
-                })
+                }))
             };
             // Rotate (keeping the cyclic order) to the corner on the diagonal,
             // or else to the one alone on its side.
@@ -242,11 +261,11 @@ impl Diamond {
                 .expect("a triangle with corners on both sides has a lone one");
             let [x, y, z] = [t[k], t[(k + 1) % 3], t[(k + 2) % 3]];
             if s[k] == 0 {
-                let m = cross(&mut cut, y, z);
+                let m = cross(&mut cut, y, z)?;
                 push(&mut cut, [x, y, m]);
                 push(&mut cut, [x, m, z]);
             } else {
-                let (m1, m2) = (cross(&mut cut, x, y), cross(&mut cut, x, z));
+                let (m1, m2) = (cross(&mut cut, x, y)?, cross(&mut cut, x, z)?);
                 push(&mut cut, [x, m1, m2]);
                 // The quad (m1, y, z, m2) is convex: the better of its diagonals.
                 let area = |p: [u32; 3]| {

@@ -17,6 +17,10 @@ pub struct Measures {
     /// Base triangles whose mean-value re-solve ([`super::RemeshOptions::smooth`])
     /// folded in rounding and kept the sector maps.
     pub region_fallbacks: usize,
+    /// Interior base edges whose two regions, solved again as one
+    /// ([`super::RemeshOptions::smooth`]), kept their map: no lower
+    /// stretch, or a fold in rounding.
+    pub diamonds_kept: usize,
     /// Remesh points found outside every parameter triangle by more than
     /// 1e-6 (must be 0; they are clamped onto the nearest).
     pub location_misses: usize,

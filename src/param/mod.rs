@@ -231,9 +231,10 @@ pub struct Remesh {
     /// Place on the base mesh of every input vertex ([`BasePoint::NONE`] for
     /// vertices in no triangle).
     pub vertex_base: Vec<BasePoint>,
-    /// The parametrized mesh: the retriangulated mesh refined along the spokes
-    /// and the base edges' curves (its first vertices are the input's, unmoved; every triangle lies in
-    /// one input triangle and is charted in one base triangle).
+    /// The parametrized mesh: the retriangulated mesh refined along the
+    /// spokes and the base edges' curves (its first vertices are the input's,
+    /// unmoved; every triangle lies in one input triangle and is charted in
+    /// one base triangle).
     pub refined: TriMesh,
     /// Place on the base mesh of every refined vertex.
     pub refined_vertex_base: Vec<BasePoint>,
@@ -365,12 +366,12 @@ pub fn remesh(
 ) -> Result<Remesh, RemeshError> {
     let t0 = Instant::now();
     let inputs = check_inputs(mesh, tiling, options)?;
-    let (refined, region_fallbacks) = parametrize(mesh, tiling, &inputs, options.smooth)?;
+    let (refined, kept) = parametrize(mesh, tiling, &inputs, options.smooth)?;
     let ms_param = ms(t0);
     let t1 = Instant::now();
     let sampled = sample_remesh(mesh, tiling, &inputs, &refined, options.level)?;
     let ms_remesh = ms(t1);
-    let mut out = assemble(mesh, options.level, refined, region_fallbacks, sampled);
+    let mut out = assemble(mesh, options.level, refined, kept, sampled);
     out.measures.ms_parametrize = ms_param;
     out.measures.ms_remesh = ms_remesh;
     if options.measure {
@@ -475,15 +476,22 @@ fn triple_faces(mesh: &TriMesh, tiling: &Tiling) -> Result<Vec<u32>, RemeshError
     Ok(triple_face)
 }
 
+/// Regions and diamonds whose re-solve kept the map they had.
+#[derive(Clone, Copy, Default)]
+struct Kept {
+    regions: usize,
+    diamonds: usize,
+}
+
 /// The parametrization: every tile's chart, checked to give every
 /// retriangulated vertex in a triangle a parameter, and re-solved per base
-/// triangle if `smooth` (returns the regions that kept the sector maps).
+/// triangle and per base edge if `smooth` (returns how many kept their map).
 fn parametrize(
     mesh: &TriMesh,
     tiling: &Tiling,
     inputs: &Inputs,
     smooth: bool,
-) -> Result<(chart::Refined, usize), RemeshError> {
+) -> Result<(chart::Refined, Kept), RemeshError> {
     let retri = &tiling.retriangulated;
     let (nv, nr) = (mesh.positions.len(), retri.positions.len());
     let mut tile_faces: Vec<Vec<u32>> = vec![Vec::new(); tiling.tile_count()];
@@ -520,14 +528,14 @@ fn parametrize(
             )));
         }
     }
-    let region_fallbacks = if smooth {
-        let kept = chart::smooth_regions(&tiling.base, &mut refined)?;
-        diamond::smooth_diamonds(&tiling.base, &inputs.conn_b, &mut refined)?;
-        kept
+    let kept = if smooth {
+        let regions = chart::smooth_regions(&tiling.base, &mut refined)?;
+        let diamonds = diamond::smooth_diamonds(&tiling.base, &inputs.conn_b, &mut refined)?;
+        Kept { regions, diamonds }
     } else {
-        0
+        Kept::default()
     };
-    Ok((refined, region_fallbacks))
+    Ok((refined, kept))
 }
 
 /// The result from the parametrization and the samples, with their counts
@@ -536,7 +544,7 @@ fn assemble(
     mesh: &TriMesh,
     level: u32,
     refined: chart::Refined,
-    region_fallbacks: usize,
+    kept: Kept,
     sampled: Sampled,
 ) -> Remesh {
     let refined_vertex_base: Vec<BasePoint> = refined.vparam.iter().map(|p| p.public()).collect();
@@ -556,7 +564,8 @@ fn assemble(
         measures: Measures {
             flipped: refined.flipped,
             uniform_fallbacks: refined.uniform_fallbacks,
-            region_fallbacks,
+            region_fallbacks: kept.regions,
+            diamonds_kept: kept.diamonds,
             location_misses: sampled.misses,
             ..Default::default()
         },
