@@ -47,10 +47,78 @@ pub fn components(conn: &Connectivity) -> Vec<ComponentTopology> {
         .collect()
 }
 
-/// Whether each component is orientable: propagate a flip bit per face across
-/// edges; two faces on an edge agree when they run along it in opposite
-/// directions.
+/// Whether each component is orientable. Each face gets a flip bit; two
+/// faces on an edge agree when, flipped as their bits say, they run along
+/// it in opposite directions. The bits are kept relative to a root in a
+/// union-find over the faces (the parity against the parent in the top bit
+/// of the parent's index), visited edge by edge: the edges, their faces and
+/// corners are read in order, where a search from face to face would jump
+/// around memory (it was most of the verifier's topology time). A component
+/// is not orientable when an edge joins two faces of one set whose bits
+/// disagree.
 fn orientability(conn: &Connectivity) -> Vec<bool> {
+    const PARITY: u32 = 1 << 31;
+    let nf = conn.face_count();
+    let mut ok = vec![true; conn.component_count()];
+    if nf >= PARITY as usize {
+        // Beyond what the indices here hold: the search from face to face.
+        return orientability_by_search(conn);
+    }
+    let mut parent: Vec<u32> = (0..nf as u32).collect();
+    // The root of face f and f's parity against it, halving the path.
+    let find = |parent: &mut [u32], mut f: u32| -> (u32, u32) {
+        let mut parity = 0;
+        loop {
+            let p = parent[f as usize];
+            let up = p & !PARITY;
+            if up == f {
+                return (f, parity);
+            }
+            let q = parent[up as usize];
+            let upup = q & !PARITY;
+            if upup == up {
+                return (up, parity ^ (p >> 31));
+            }
+            // f now points to its grandparent, with both parities.
+            let both = (p ^ q) & PARITY;
+            parent[f as usize] = upup | both;
+            parity ^= both >> 31;
+            f = upup;
+        }
+    };
+    // Whether face f runs from a to b.
+    let runs = |f: FaceId, a: VertexId, b: VertexId| {
+        let t = conn.face(f);
+        (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b)
+    };
+    for e in 0..conn.edge_count() {
+        let e = EdgeId::from(e);
+        let [f, g] = conn.edge_faces(e);
+        if !f.is_valid() || !g.is_valid() {
+            continue;
+        }
+        let [a, b] = conn.edge(e);
+        // Running the same way, exactly one of the two must flip.
+        let want = u32::from(runs(f, a, b) == runs(g, a, b));
+        let (rf, pf) = find(&mut parent, f.0);
+        let (rg, pg) = find(&mut parent, g.0);
+        if rf == rg {
+            if pf ^ pg != want {
+                ok[conn.face_component(f).idx()] = false;
+            }
+        } else {
+            // The larger root under the smaller: the result does not depend
+            // on how the sets grew.
+            let (lo, hi) = (rf.min(rg), rf.max(rg));
+            parent[hi as usize] = lo | ((pf ^ pg ^ want) << 31);
+        }
+    }
+    ok
+}
+
+/// [`orientability`] by a search from face to face (for meshes of 2³¹
+/// faces and more).
+fn orientability_by_search(conn: &Connectivity) -> Vec<bool> {
     let nf = conn.face_count();
     let mut flip = vec![u8::MAX; nf];
     let mut ok = vec![true; conn.component_count()];
@@ -127,4 +195,52 @@ pub fn summary(conn: &Connectivity) -> Summary {
 /// (the base mesh is homeomorphic to the input).
 pub fn summarize(mesh: &crate::mesh::TriMesh) -> Result<Summary, crate::mesh::MeshError> {
     Ok(summary(&crate::validate::validate(mesh)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use crate::shapes;
+    use crate::TriMesh;
+
+    /// The union-find and the search from face to face agree, on surfaces
+    /// orientable or not, with faces reversed at random (orientability does
+    /// not depend on the orientation given) and several components.
+    #[test]
+    fn union_find_and_search_agree() {
+        let mut several = shapes::torus(12, 8, 1.0, 0.3);
+        several.append(&shapes::moebius(20, 3));
+        several.append(&shapes::klein_bottle(10, 8));
+        several.append(&shapes::disc(3, 12));
+        let cases: Vec<(&str, TriMesh, Vec<bool>)> = vec![
+            ("icosphere", shapes::icosphere(2), vec![true]),
+            ("torus", shapes::torus(16, 8, 1.0, 0.4), vec![true]),
+            ("genus 3", shapes::genus(3, 2), vec![true]),
+            ("strip", shapes::strip(30, 2), vec![true]),
+            ("moebius", shapes::moebius(30, 3), vec![false]),
+            ("klein", shapes::klein_bottle(12, 8), vec![false]),
+            ("several", several, vec![true, false, false, true]),
+        ];
+        let mut rng = SplitMix64(7);
+        for (name, mesh, want) in cases {
+            for round in 0..4 {
+                let mut m = mesh.clone();
+                if round > 0 {
+                    for t in &mut m.triangles {
+                        if rng.below(2) == 1 {
+                            t.swap(1, 2);
+                        }
+                    }
+                }
+                let conn = Connectivity::build(m.vertex_count(), &m.triangles).unwrap();
+                assert_eq!(orientability(&conn), want, "{name}, round {round}");
+                assert_eq!(
+                    orientability_by_search(&conn),
+                    want,
+                    "{name}, round {round}"
+                );
+            }
+        }
+    }
 }
