@@ -656,30 +656,45 @@ struct Components {
     count: usize,
 }
 
-/// Components, numbered by their smallest vertex.
+/// Components, numbered by their smallest vertex: a union-find over the
+/// vertices, triangle by triangle (read in order; a search along the rings
+/// jumps around memory), each set's root its smallest vertex (the larger
+/// root goes under the smaller, so every parent is smaller than its child).
 fn components(triangles: &[[u32; 3]], rings: &Rings) -> Components {
     let nv = rings.vertex_count();
-    let mut vertex = vec![ComponentId::INVALID; nv];
-    let mut count = 0usize;
-    let mut stack = Vec::new();
-    for v in 0..nv {
-        if vertex[v].is_valid() || rings.range(v).is_empty() {
-            continue;
+    let mut parent: Vec<u32> = (0..nv as u32).collect();
+    let find = |parent: &mut [u32], mut x: u32| -> u32 {
+        while parent[x as usize] != x {
+            let up = parent[parent[x as usize] as usize];
+            parent[x as usize] = up;
+            x = up;
         }
-        let c = ComponentId::from(count);
-        count += 1;
-        vertex[v] = c;
-        stack.push(v);
-        while let Some(u) = stack.pop() {
-            for k in rings.range(u) {
-                let w = rings.vertex[k].idx();
-                if !vertex[w].is_valid() {
-                    vertex[w] = c;
-                    stack.push(w);
-                }
+        x
+    };
+    for t in triangles {
+        let r0 = find(&mut parent, t[0]);
+        for &c in &t[1..] {
+            let (r0, rc) = (find(&mut parent, r0), find(&mut parent, c));
+            if r0 != rc {
+                parent[r0.max(rc) as usize] = r0.min(rc);
             }
         }
     }
+    // In increasing order: a root takes the next number, any other vertex
+    // its parent's (smaller, so already numbered), which is its root's.
+    let mut count = 0usize;
+    for v in 0..nv {
+        let p = parent[v] as usize;
+        parent[v] = if rings.range(v).is_empty() {
+            ComponentId::INVALID.0
+        } else if p == v {
+            count += 1;
+            (count - 1) as u32
+        } else {
+            parent[p]
+        };
+    }
+    let vertex: Vec<ComponentId> = parent.into_iter().map(ComponentId).collect();
     let face = triangles.iter().map(|t| vertex[t[0] as usize]).collect();
     Components {
         vertex,
@@ -848,5 +863,80 @@ impl Connectivity {
             .iter()
             .position(|&x| x == b)
             .map(|k| self.ring_edge[r.start + k])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use crate::shapes;
+
+    /// Components numbered by their smallest vertex, as a plain search over
+    /// the triangles finds them, whatever the vertex numbering.
+    #[test]
+    fn components_are_numbered_by_their_smallest_vertex() {
+        let mut m = shapes::torus(10, 6, 1.0, 0.3);
+        m.append(&shapes::moebius(12, 2));
+        m.append(&shapes::disc(2, 8));
+        m.append(&shapes::tetrahedron());
+        m.append(&shapes::single_triangle());
+        let nv = m.vertex_count();
+        let mut rng = SplitMix64(3);
+        for round in 0..5 {
+            // A random renumbering, with two unreferenced vertices.
+            let mut perm: Vec<u32> = (0..nv as u32 + 2).collect();
+            for i in (1..perm.len()).rev() {
+                perm.swap(i, rng.below(i + 1));
+            }
+            let tris: Vec<[u32; 3]> = m
+                .triangles
+                .iter()
+                .map(|t| t.map(|v| perm[v as usize]))
+                .collect();
+            let conn = Connectivity::build(nv + 2, &tris).unwrap();
+            // The reference: vertices joined by a triangle, searched from
+            // the smallest unlabelled one.
+            let mut adj = vec![Vec::new(); nv + 2];
+            for t in &tris {
+                for k in 0..3 {
+                    adj[t[k] as usize].push(t[(k + 1) % 3] as usize);
+                    adj[t[(k + 1) % 3] as usize].push(t[k] as usize);
+                }
+            }
+            let mut want = vec![usize::MAX; nv + 2];
+            let mut count = 0;
+            for v in 0..nv + 2 {
+                if want[v] != usize::MAX || adj[v].is_empty() {
+                    continue;
+                }
+                let mut stack = vec![v];
+                want[v] = count;
+                while let Some(u) = stack.pop() {
+                    for &w in &adj[u] {
+                        if want[w] == usize::MAX {
+                            want[w] = count;
+                            stack.push(w);
+                        }
+                    }
+                }
+                count += 1;
+            }
+            assert_eq!(conn.component_count(), 5, "round {round}");
+            for (v, &w) in want.iter().enumerate() {
+                let c = conn.vertex_component(VertexId::from(v));
+                if w == usize::MAX {
+                    assert!(!c.is_valid(), "round {round}: vertex {v}");
+                } else {
+                    assert_eq!(c.idx(), w, "round {round}: vertex {v}");
+                }
+            }
+            for (f, t) in tris.iter().enumerate() {
+                assert_eq!(
+                    conn.face_component(FaceId::from(f)).idx(),
+                    want[t[0] as usize]
+                );
+            }
+        }
     }
 }
