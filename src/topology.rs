@@ -50,39 +50,33 @@ pub fn components(conn: &Connectivity) -> Vec<ComponentTopology> {
 /// Whether each component is orientable. Each face gets a flip bit; two
 /// faces on an edge agree when, flipped as their bits say, they run along
 /// it in opposite directions. The bits are kept relative to a root in a
-/// union-find over the faces (the parity against the parent in the top bit
-/// of the parent's index), visited edge by edge: the edges, their faces and
-/// corners are read in order, where a search from face to face would jump
-/// around memory (it was most of the verifier's topology time). A component
-/// is not orientable when an edge joins two faces of one set whose bits
-/// disagree.
+/// union-find over the faces (each face's parity against its parent beside
+/// it), visited edge by edge: the edges, their faces and corners are read
+/// in order, where a search from face to face would jump around memory (it
+/// was most of the verifier's topology time). A component is not orientable
+/// when an edge joins two faces of one set whose bits disagree.
 fn orientability(conn: &Connectivity) -> Vec<bool> {
-    const PARITY: u32 = 1 << 31;
     let nf = conn.face_count();
     let mut ok = vec![true; conn.component_count()];
-    if nf >= PARITY as usize {
-        // Beyond what the indices here hold: the search from face to face.
-        return orientability_by_search(conn);
-    }
     let mut parent: Vec<u32> = (0..nf as u32).collect();
+    let mut parity = vec![0u8; nf];
     // The root of face f and f's parity against it, halving the path.
-    let find = |parent: &mut [u32], mut f: u32| -> (u32, u32) {
-        let mut parity = 0;
+    let find = |parent: &mut [u32], parity: &mut [u8], mut f: u32| -> (u32, u8) {
+        let mut acc = 0;
         loop {
-            let p = parent[f as usize];
-            let up = p & !PARITY;
+            let up = parent[f as usize];
             if up == f {
-                return (f, parity);
+                return (f, acc);
             }
-            let q = parent[up as usize];
-            let upup = q & !PARITY;
+            let upup = parent[up as usize];
             if upup == up {
-                return (up, parity ^ (p >> 31));
+                return (up, acc ^ parity[f as usize]);
             }
             // f now points to its grandparent, with both parities.
-            let both = (p ^ q) & PARITY;
-            parent[f as usize] = upup | both;
-            parity ^= both >> 31;
+            let both = parity[f as usize] ^ parity[up as usize];
+            parent[f as usize] = upup;
+            parity[f as usize] = both;
+            acc ^= both;
             f = upup;
         }
     };
@@ -99,9 +93,9 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
         }
         let [a, b] = conn.edge(e);
         // Running the same way, exactly one of the two must flip.
-        let want = u32::from(runs(f, a, b) == runs(g, a, b));
-        let (rf, pf) = find(&mut parent, f.0);
-        let (rg, pg) = find(&mut parent, g.0);
+        let want = u8::from(runs(f, a, b) == runs(g, a, b));
+        let (rf, pf) = find(&mut parent, &mut parity, f.0);
+        let (rg, pg) = find(&mut parent, &mut parity, g.0);
         if rf == rg {
             if pf ^ pg != want {
                 ok[conn.face_component(f).idx()] = false;
@@ -110,47 +104,8 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
             // The larger root under the smaller: the result does not depend
             // on how the sets grew.
             let (lo, hi) = (rf.min(rg), rf.max(rg));
-            parent[hi as usize] = lo | ((pf ^ pg ^ want) << 31);
-        }
-    }
-    ok
-}
-
-/// [`orientability`] by a search from face to face (for meshes of 2³¹
-/// faces and more).
-fn orientability_by_search(conn: &Connectivity) -> Vec<bool> {
-    let nf = conn.face_count();
-    let mut flip = vec![u8::MAX; nf];
-    let mut ok = vec![true; conn.component_count()];
-    let mut stack = Vec::new();
-    // Direction of edge e in face f: +1 if f runs from edge(e)[0] to edge(e)[1],
-    // that is if edge(e)[0] is corner i of f where e is edge i (corners i, i + 1).
-    let dir = |f: FaceId, e: EdgeId| -> u8 {
-        let i = conn
-            .edge_slot(f, e)
-            .expect("the edges walked are edges of the face");
-        u8::from(conn.face(f)[i] == conn.edge(e)[0])
-    };
-    for f0 in 0..nf {
-        if flip[f0] != u8::MAX {
-            continue;
-        }
-        flip[f0] = 0;
-        stack.push(FaceId::from(f0));
-        while let Some(f) = stack.pop() {
-            for e in conn.face_edges(f) {
-                let Some(g) = conn.face_across(f, e) else {
-                    continue;
-                };
-                // Oriented directions must differ: dir(f)^flip(f) != dir(g)^flip(g).
-                let want = dir(f, e) ^ flip[f.idx()] ^ 1 ^ dir(g, e);
-                if flip[g.idx()] == u8::MAX {
-                    flip[g.idx()] = want;
-                    stack.push(g);
-                } else if flip[g.idx()] != want {
-                    ok[conn.face_component(f).idx()] = false;
-                }
-            }
+            parent[hi as usize] = lo;
+            parity[hi as usize] = pf ^ pg ^ want;
         }
     }
     ok
@@ -204,11 +159,11 @@ mod tests {
     use crate::shapes;
     use crate::TriMesh;
 
-    /// The union-find and the search from face to face agree, on surfaces
-    /// orientable or not, with faces reversed at random (orientability does
-    /// not depend on the orientation given) and several components.
+    /// Orientability per component, on surfaces orientable or not, with
+    /// faces reversed at random (it does not depend on the orientation
+    /// given) and several components.
     #[test]
-    fn union_find_and_search_agree() {
+    fn orientability_per_component() {
         let mut several = shapes::torus(12, 8, 1.0, 0.3);
         several.append(&shapes::moebius(20, 3));
         several.append(&shapes::klein_bottle(10, 8));
@@ -235,11 +190,6 @@ mod tests {
                 }
                 let conn = Connectivity::build(m.vertex_count(), &m.triangles).unwrap();
                 assert_eq!(orientability(&conn), want, "{name}, round {round}");
-                assert_eq!(
-                    orientability_by_search(&conn),
-                    want,
-                    "{name}, round {round}"
-                );
             }
         }
     }

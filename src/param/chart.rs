@@ -1687,8 +1687,8 @@ fn region_images(
 /// How many stretch-minimising re-weightings a region gets at most.
 const STRETCH_ITERATIONS: usize = 5;
 
-/// The region's least stretched parametrization among its sector maps `uv`,
-/// the mean-value re-solve of its interior and up to [`STRETCH_ITERATIONS`]
+/// The region's least stretched parametrization among its current map `uv`
+/// (the sector maps, or a diamond's map so far), the mean-value re-solve of its interior and up to [`STRETCH_ITERATIONS`]
 /// stretch-minimising re-solves (Yoshizawa, Belyaev, Seidel 2004: each
 /// vertex's weights divided by its L2 stretch; here by the square root of
 /// both ends' stretch, so the weights stay positive and symmetric and every
@@ -1697,9 +1697,9 @@ const STRETCH_ITERATIONS: usize = 5;
 /// stretch, Sander et al. 2002): more parameter area, so more remesh
 /// samples, where the surface bends, which lowers the distance of the remesh
 /// to the input at the same triangle count. `None` if the
-/// first re-solve failed or changed a triangle's orientation (the sector
-/// maps are kept, and counted as a fallback); a later one that does stops
-/// the iteration.
+/// first re-solve failed or changed a triangle's orientation (the current
+/// map is kept, and counted by the caller); a later one that does stops the
+/// iteration.
 pub(super) fn solve_region(
     r: &Refined,
     region: &Region,
@@ -1743,7 +1743,7 @@ pub(super) fn solve_region(
 
 /// One convex-combination re-solve of the region's interior with weights
 /// scaled per vertex, or `None` if it failed or changed the orientation of a
-/// triangle against the sector maps `uv`.
+/// triangle against the current map `uv`.
 fn solve_scaled(
     region: &Region,
     weights: &[[f64; 3]],

@@ -215,6 +215,7 @@ impl Diamond {
             q,
             p3: Vec::new(),
             pieces: Vec::with_capacity(tris.len() + tris.len() / 4),
+            piece_face: Vec::new(),
             bp: Vec::new(),
         };
         let mut crossing: HashMap<(u32, u32), u32> = HashMap::new();
@@ -285,15 +286,16 @@ impl Diamond {
         }
         // Every piece keeps its triangle's orientation, in the rhombus and in
         // the (u, v) of the base triangle it goes to.
-        let bp: Vec<Option<Bp>> = (0..cut.q.len())
+        cut.bp = (0..cut.q.len())
             .map(|i| {
                 if i < nl && unknown[i] == u32::MAX {
-                    Some(r.vparam[region.verts[i] as usize])
+                    r.vparam[region.verts[i] as usize]
                 } else {
-                    Some(self.base_point(base, cut.q[i]))
+                    self.base_point(base, cut.q[i])
                 }
             })
             .collect();
+        let mut piece_face = Vec::with_capacity(cut.pieces.len());
         for &(_, p, sign) in &cut.pieces {
             let fi = cut.face_of(&p)?;
             let in_rhombus = chart::orient(
@@ -301,7 +303,7 @@ impl Diamond {
                 cut.q[p[1] as usize],
                 cut.q[p[2] as usize],
             );
-            let w = p.map(|v| bp[v as usize].and_then(|b| chart::express(base, b, self.faces[fi])));
+            let w = p.map(|v| chart::express(base, cut.bp[v as usize], self.faces[fi]));
             let [Some(w0), Some(w1), Some(w2)] = w else {
                 return None;
             };
@@ -313,8 +315,9 @@ impl Diamond {
             if !(in_rhombus * sign > 0.0 && in_uv * sign * self.uv_sign[fi] > 0.0) {
                 return None;
             }
+            piece_face.push(fi);
         }
-        cut.bp = bp.into_iter().flatten().collect();
+        cut.piece_face = piece_face;
         Some(cut)
     }
 }
@@ -329,7 +332,10 @@ struct Cut {
     /// Per piece: the region triangle it comes from, its corners, that
     /// triangle's orientation in the previous map.
     pieces: Vec<(u32, [u32; 3], f64)>,
-    /// Base points of every vertex (set once the pieces are checked).
+    /// Per piece, its base triangle: 0 above the diagonal, 1 below (set once
+    /// the pieces are checked).
+    piece_face: Vec<usize>,
+    /// Base points of every vertex.
     bp: Vec<Bp>,
 }
 
@@ -374,11 +380,10 @@ impl Cut {
             per_face[f as usize].clear();
         }
         let mut first = vec![true; tris.len()];
-        for (ti, p, _) in &self.pieces {
-            let fi = self.face_of(p).expect("checked in Diamond::cut");
+        for (&(ti, p, _), &fi) in self.pieces.iter().zip(&self.piece_face) {
             let g = p.map(|v| gid[v as usize]);
-            let parent = tris[*ti as usize] as usize;
-            let id = if std::mem::take(&mut first[*ti as usize]) {
+            let parent = tris[ti as usize] as usize;
+            let id = if std::mem::take(&mut first[ti as usize]) {
                 r.triangles[parent] = g;
                 r.tri_base[parent] = faces[fi];
                 parent as u32
