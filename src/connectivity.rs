@@ -474,8 +474,11 @@ impl Rings {
         let nv = vertex_faces.vertex_count();
         let mut rings = Rings {
             offset: vec![0u32; nv + 1],
-            vertex: Vec::with_capacity(2 * triangles.len() + nv),
-            face: Vec::with_capacity(2 * triangles.len() + nv),
+            // A ring has a vertex per face at its centre, and one more if
+            // it is an open fan: 3 per triangle and at most one per vertex,
+            // so the arrays never grow (doubling would hold twice as much).
+            vertex: Vec::with_capacity(3 * triangles.len() + nv),
+            face: Vec::with_capacity(3 * triangles.len() + nv),
             boundary_vertex: vec![false; nv],
         };
         let mut link = Link::new(nv);
@@ -518,6 +521,8 @@ impl Rings {
             return (Err(error), may_repeat);
         }
         rings.offset[nv] = rings.vertex.len() as u32;
+        rings.vertex.shrink_to_fit();
+        rings.face.shrink_to_fit();
         (Ok(rings), may_repeat)
     }
 

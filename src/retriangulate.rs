@@ -33,20 +33,67 @@ pub struct Retriangulated {
 
 /// Splits the input along the borders of `labels`.
 pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangulated {
+    let size = Size::count(conn, labels);
+    let new_vertices = size.midpoints + size.split_faces;
+    let mut positions = Vec::with_capacity(pos.len() + new_vertices);
+    positions.extend_from_slice(pos);
     let mut out = Retriangulated {
         mesh: TriMesh {
-            positions: pos.to_vec(),
-            triangles: Vec::with_capacity(conn.face_count()),
+            positions,
+            triangles: Vec::with_capacity(size.triangles),
         },
-        face_tile: Vec::with_capacity(conn.face_count()),
-        face_source: Vec::with_capacity(conn.face_count()),
-        new_vertex_source: Vec::new(),
+        face_tile: Vec::with_capacity(size.triangles),
+        face_source: Vec::with_capacity(size.triangles),
+        new_vertex_source: Vec::with_capacity(new_vertices),
     };
     let edge_mid = out.add_edge_midpoints(conn, pos, labels);
     for f in 0..conn.face_count() {
         out.add_face(conn, pos, labels, &edge_mid, FaceId::from(f));
     }
+    debug_assert_eq!(out.mesh.triangles.len(), size.triangles);
+    debug_assert_eq!(out.mesh.positions.len(), pos.len() + new_vertices);
     out
+}
+
+/// What the retriangulated mesh holds, counted first so that every array is
+/// allocated once at its size (grown by doubling, they would hold up to
+/// twice that, which is most of the verifier's peak on meshes split a lot).
+struct Size {
+    midpoints: usize,
+    split_faces: usize,
+    triangles: usize,
+}
+
+impl Size {
+    fn count(conn: &Connectivity, labels: &[TileId]) -> Self {
+        let split_edge = |e: crate::ids::EdgeId| {
+            let [a, b] = conn.edge(e);
+            labels[a.idx()] != labels[b.idx()]
+        };
+        let midpoints = (0..conn.edge_count())
+            .filter(|&e| split_edge(e.into()))
+            .count();
+        let (mut split_faces, mut triangles) = (0, 0);
+        for f in 0..conn.face_count() {
+            // A split face: three fan triangles and one more per split side.
+            let split_sides = conn
+                .face_edges(FaceId::from(f))
+                .into_iter()
+                .filter(|&e| split_edge(e))
+                .count();
+            if split_sides == 0 {
+                triangles += 1;
+            } else {
+                split_faces += 1;
+                triangles += 3 + split_sides;
+            }
+        }
+        Size {
+            midpoints,
+            split_faces,
+            triangles,
+        }
+    }
 }
 
 impl Retriangulated {
