@@ -735,12 +735,17 @@ impl BorderCache {
                 self.add_triple(f);
             }
         }
-        // Walk every border slot left without a cut.
+        // Walk every border slot left without a cut. Slot i joins corners i
+        // and i + 1: its tiles read from the face's corners, not its edge.
         for k in 0..self.faces.len() {
             let f = self.faces[k];
+            let l = conn.face(f).map(|v| label[v.idx()]);
             for i in 0..3 {
-                let e = conn.face_edges(f)[i];
-                if !edge_is_border(conn, label, e) {
+                debug_assert_eq!(
+                    l[i] != l[(i + 1) % 3],
+                    edge_is_border(conn, label, conn.face_edges(f)[i])
+                );
+                if l[i] == l[(i + 1) % 3] {
                     continue;
                 }
                 let assigned = match self.triple_entry(f) {

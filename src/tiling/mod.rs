@@ -415,6 +415,9 @@ struct Tiler<'a> {
     /// Faces with corners in more than one tile, and each face's slot in it.
     border_faces: Vec<FaceId>,
     border_slot: Vec<u32>,
+    /// A bit per face: whether it is in `border_faces` (what most updates
+    /// ask; 1/32 of `border_slot`'s size, so it mostly stays in cache).
+    is_border: Vec<u64>,
     /// Scratch for borders from scratch (the self-check only).
     #[cfg(test)]
     visited: Vec<u8>,
@@ -456,6 +459,7 @@ impl<'a> Tiler<'a> {
             options,
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
+            is_border: vec![0; conn.face_count().div_ceil(64)],
             #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
@@ -494,19 +498,38 @@ impl<'a> Tiler<'a> {
         self.growth.take_relabelled(&mut relabelled);
         let labels = self.growth.labels();
         for &v in &relabelled {
-            for &f in conn.ring_faces(v) {
+            // Face k of the ring has corners v, ring[k] and ring[k + 1]: its
+            // tiles read along the ring, not through each triangle.
+            let ring = conn.ring(v);
+            let lv = labels[v.idx()];
+            if ring.is_empty() {
+                continue;
+            }
+            let mut next = labels[ring[0].idx()];
+            for (k, &f) in conn.ring_faces(v).iter().enumerate() {
+                let here = next;
+                next = labels[ring.get(k + 1).unwrap_or(&ring[0]).idx()];
                 if !f.is_valid() {
                     continue;
                 }
-                let is = borders::is_border_face(conn, labels, f);
+                debug_assert_eq!(
+                    here != lv || next != lv,
+                    borders::is_border_face(conn, labels, f)
+                );
+                let is = here != lv || next != lv;
+                let (word, bit) = (f.idx() / 64, 1u64 << (f.idx() % 64));
+                if is == (self.is_border[word] & bit != 0) {
+                    continue;
+                }
+                self.is_border[word] ^= bit;
                 let slot = self.border_slot[f.idx()];
-                if is && slot == u32::MAX {
+                if is {
                     self.border_slot[f.idx()] = self.border_faces.len() as u32;
                     self.border_faces.push(f);
                     if let Some(log) = &mut self.border_log {
                         log.push((f, None));
                     }
-                } else if !is && slot != u32::MAX {
+                } else {
                     let last = *self.border_faces.last().expect("non-empty");
                     self.border_faces.swap_remove(slot as usize);
                     if last != f {
@@ -566,8 +589,10 @@ impl<'a> Tiler<'a> {
                 None => {
                     self.border_faces.pop();
                     self.border_slot[f.idx()] = u32::MAX;
+                    self.is_border[f.idx() / 64] &= !(1u64 << (f.idx() % 64));
                 }
                 Some(slot) => {
+                    self.is_border[f.idx() / 64] |= 1u64 << (f.idx() % 64);
                     let slot = slot as usize;
                     if slot == self.border_faces.len() {
                         self.border_faces.push(f);
