@@ -156,24 +156,32 @@ pub fn farthest_points(
     }
 }
 
+/// A vertex's growth state.
+#[derive(Clone, Copy)]
+struct Node {
+    /// Exact for settled vertices, tentative for the others.
+    dist: f64,
+    parent: VertexId,
+    settled: bool,
+    is_seed: bool,
+}
+
 /// The incrementally maintained growth state.
 #[derive(Clone)]
 pub struct Growth<'a> {
     conn: &'a Connectivity,
     /// Edge length per flat ring entry.
     weights: &'a [f64],
-    /// Exact for settled vertices, tentative for the others.
-    dist: Vec<f64>,
-    parent: Vec<VertexId>,
+    /// What growth reads of each vertex, side by side: one cache line for
+    /// a neighbour's distance, parent and state.
+    node: Vec<Node>,
     /// Tile of settled vertices (`INVALID` for the others).
     label: Vec<TileId>,
-    settled: Vec<bool>,
     /// Key of the last settled vertex: every vertex up to it is settled.
     frontier_key: Option<(u64, u32)>,
     /// Tentative keys of unsettled vertices (lazy: stale entries skipped).
     frontier: BinaryHeap<Reverse<(u64, u32)>>,
     seeds: Vec<VertexId>,
-    is_seed: Vec<bool>,
     /// Per tile: whether its seed lies on the mesh boundary.
     tile_on_boundary: Vec<bool>,
     violation: Vec<Option<Violation>>,
@@ -219,14 +227,19 @@ impl<'a> Growth<'a> {
         Growth {
             conn,
             weights,
-            dist: vec![f64::INFINITY; n],
-            parent: vec![VertexId::INVALID; n],
+            node: vec![
+                Node {
+                    dist: f64::INFINITY,
+                    parent: VertexId::INVALID,
+                    settled: false,
+                    is_seed: false,
+                };
+                n
+            ],
             label: vec![TileId::INVALID; n],
-            settled: vec![false; n],
             frontier_key: None,
             frontier: BinaryHeap::new(),
             seeds: Vec::new(),
-            is_seed: vec![false; n],
             tile_on_boundary: Vec::new(),
             violation: vec![None; n],
             violators: BTreeSet::new(),
@@ -245,16 +258,16 @@ impl<'a> Growth<'a> {
     #[inline]
     fn set_dist(&mut self, v: usize, d: f64) {
         if let Some(log) = &mut self.log {
-            log.dist.push((v as u32, self.dist[v]));
+            log.dist.push((v as u32, self.node[v].dist));
         }
-        self.dist[v] = d;
+        self.node[v].dist = d;
     }
     #[inline]
     fn set_parent(&mut self, v: usize, p: VertexId) {
         if let Some(log) = &mut self.log {
-            log.parent.push((v as u32, self.parent[v]));
+            log.parent.push((v as u32, self.node[v].parent));
         }
-        self.parent[v] = p;
+        self.node[v].parent = p;
     }
     #[inline]
     fn set_label(&mut self, v: usize, t: TileId) {
@@ -266,9 +279,9 @@ impl<'a> Growth<'a> {
     #[inline]
     fn set_settled(&mut self, v: usize, b: bool) {
         if let Some(log) = &mut self.log {
-            log.settled.push((v as u32, self.settled[v]));
+            log.settled.push((v as u32, self.node[v].settled));
         }
-        self.settled[v] = b;
+        self.node[v].settled = b;
     }
 
     /// Opens a trial: from now on every change is logged, so that
@@ -295,17 +308,17 @@ impl<'a> Growth<'a> {
         relabelled.clear();
         let Some(log) = self.log.take() else { return };
         for &(v, d) in log.dist.iter().rev() {
-            self.dist[v as usize] = d;
+            self.node[v as usize].dist = d;
         }
         for &(v, p) in log.parent.iter().rev() {
-            self.parent[v as usize] = p;
+            self.node[v as usize].parent = p;
         }
         for &(v, t) in log.label.iter().rev() {
             self.label[v as usize] = t;
             relabelled.push(VertexId(v));
         }
         for &(v, b) in log.settled.iter().rev() {
-            self.settled[v as usize] = b;
+            self.node[v as usize].settled = b;
         }
         for &(v, old, old_key) in log.violation.iter().rev() {
             let v = v as usize;
@@ -319,7 +332,7 @@ impl<'a> Growth<'a> {
             }
         }
         for &s in &self.seeds[log.seeds..] {
-            self.is_seed[s.idx()] = false;
+            self.node[s.idx()].is_seed = false;
         }
         // A vertex that settled or unsettled since changed whatever depends
         // on tiles too (labels of unsettled vertices are not read).
@@ -352,11 +365,11 @@ impl<'a> Growth<'a> {
     }
     /// Whether `v` is a seed.
     pub fn is_seed(&self, v: VertexId) -> bool {
-        self.is_seed[v.idx()]
+        self.node[v.idx()].is_seed
     }
     /// Distance of `v` to its tile's seed along mesh edges.
     pub fn dist(&self, v: VertexId) -> f64 {
-        self.dist[v.idx()]
+        self.node[v.idx()].dist
     }
     /// The vertices whose tile changed since the last call (to update
     /// whatever depends on tiles); clears the list.
@@ -402,29 +415,29 @@ impl<'a> Growth<'a> {
                 log.popped.push((db, u));
             }
             let ui = u as usize;
-            if self.settled[ui] || self.dist[ui].to_bits() != db {
+            if self.node[ui].settled || self.node[ui].dist.to_bits() != db {
                 continue;
             }
             self.set_settled(ui, true);
             self.frontier_key = Some((db, u));
-            if !self.is_seed[ui] {
-                self.set_label(ui, self.label[self.parent[ui].idx()]);
+            if !self.node[ui].is_seed {
+                self.set_label(ui, self.label[self.node[ui].parent.idx()]);
             }
             self.relabelled.push(VertexId(u));
             let d = f64::from_bits(db);
             let ku = (db, u);
             for k in offs[ui] as usize..offs[ui + 1] as usize {
                 let x = ring[k].idx();
-                if self.settled[x] {
+                if self.node[x].settled {
                     continue; // popped before u: u cannot improve it
                 }
                 let nd = relax(d, self.weights[k]);
-                if nd < self.dist[x] {
+                if nd < self.node[x].dist {
                     self.set_dist(x, nd);
                     self.set_parent(x, VertexId(u));
                     self.frontier.push(Reverse(key(nd, x as u32)));
-                } else if nd == self.dist[x]
-                    && ku < key(self.dist[self.parent[x].idx()], self.parent[x].0)
+                } else if nd == self.node[x].dist
+                    && ku < key(self.node[self.node[x].parent.idx()].dist, self.node[x].parent.0)
                 {
                     self.set_parent(x, VertexId(u));
                 }
@@ -460,11 +473,11 @@ impl<'a> Growth<'a> {
     /// [`Self::relax_from_new_seeds`].
     fn place_seeds(&mut self, new_seeds: &[VertexId]) {
         for &s in new_seeds {
-            debug_assert!(!self.is_seed[s.idx()]);
+            debug_assert!(!self.node[s.idx()].is_seed);
             let t = TileId::from(self.seeds.len());
             self.seeds.push(s);
             self.tile_on_boundary.push(self.conn.is_boundary_vertex(s));
-            self.is_seed[s.idx()] = true;
+            self.node[s.idx()].is_seed = true;
             self.set_dist(s.idx(), 0.0);
             self.set_parent(s.idx(), VertexId::INVALID);
             self.set_label(s.idx(), t);
@@ -489,7 +502,7 @@ impl<'a> Growth<'a> {
         while let Some(Reverse((db, u))) = self.heap.pop() {
             let d = f64::from_bits(db);
             let ui = u as usize;
-            if d > self.dist[ui] {
+            if d > self.node[ui].dist {
                 continue;
             }
             if !self.is_behind_frontier((db, u)) {
@@ -504,19 +517,19 @@ impl<'a> Growth<'a> {
             let ku = (db, u);
             for k in offs[ui] as usize..offs[ui + 1] as usize {
                 let x = ring[k].idx();
-                if self.is_seed[x] {
+                if self.node[x].is_seed {
                     continue;
                 }
                 let nd = relax(d, self.weights[k]);
-                if nd < self.dist[x] {
+                if nd < self.node[x].dist {
                     self.set_dist(x, nd);
                     self.set_parent(x, VertexId(u));
                     self.heap.push(Reverse(key(nd, x as u32)));
-                } else if nd == self.dist[x] && !self.marks.is_marked(x) {
-                    let p = self.parent[x];
-                    if p.0 == u || ku < key(self.dist[p.idx()], p.0) {
+                } else if nd == self.node[x].dist && !self.marks.is_marked(x) {
+                    let p = self.node[x].parent;
+                    if p.0 == u || ku < key(self.node[p.idx()].dist, p.0) {
                         self.set_parent(x, VertexId(u));
-                        if self.settled[x] {
+                        if self.node[x].settled {
                             ties.push(x as u32);
                         }
                     }
@@ -530,10 +543,10 @@ impl<'a> Growth<'a> {
     fn relabel_changed(&mut self, changed: usize) {
         for i in 0..changed {
             let v = self.touched[i] as usize;
-            let newly = !self.settled[v];
+            let newly = !self.node[v].settled;
             self.set_settled(v, true);
-            if !self.is_seed[v] {
-                let t = self.label[self.parent[v].idx()];
+            if !self.node[v].is_seed {
+                let t = self.label[self.node[v].parent.idx()];
                 if t != self.label[v] || newly {
                     self.set_label(v, t);
                     self.relabelled.push(VertexId(v as u32));
@@ -551,19 +564,19 @@ impl<'a> Growth<'a> {
         self.marks.new_pass();
         for &x in ties {
             if self.marks.mark(x as usize) {
-                self.heap.push(Reverse(key(self.dist[x as usize], x)));
+                self.heap.push(Reverse(key(self.node[x as usize].dist, x)));
             }
         }
         while let Some(Reverse((_, v))) = self.heap.pop() {
             let v = v as usize;
-            let t = self.label[self.parent[v].idx()];
+            let t = self.label[self.node[v].parent.idx()];
             if t != self.label[v] {
                 self.set_label(v, t);
                 self.relabelled.push(VertexId(v as u32));
                 for k in offs[v] as usize..offs[v + 1] as usize {
                     let x = ring[k].idx();
-                    if self.settled[x] && self.parent[x].idx() == v && self.marks.mark(x) {
-                        self.heap.push(Reverse(key(self.dist[x], x as u32)));
+                    if self.node[x].settled && self.node[x].parent.idx() == v && self.marks.mark(x) {
+                        self.heap.push(Reverse(key(self.node[x].dist, x as u32)));
                     }
                 }
             }
@@ -615,14 +628,14 @@ impl<'a> Growth<'a> {
         let new = self.compute_violation(v);
         self.violation[v] = new;
         if new.is_some() {
-            let k = self.dist[v].to_bits();
+            let k = self.node[v].dist.to_bits();
             self.violation_key[v] = k;
             self.violators.insert((k, v as u32));
         }
     }
 
     fn compute_violation(&self, v: usize) -> Option<Violation> {
-        if self.is_seed[v] || !self.settled[v] {
+        if self.node[v].is_seed || !self.node[v].settled {
             return None;
         }
         let vid = VertexId(v as u32);
@@ -630,11 +643,11 @@ impl<'a> Growth<'a> {
         if self.conn.is_boundary_vertex(vid) && !self.tile_on_boundary[t.idx()] {
             return Some(Violation::Boundary);
         }
-        let kv = key(self.dist[v], v as u32);
+        let kv = key(self.node[v].dist, v as u32);
         let ring = self.conn.ring(vid);
         let n = ring.len();
         let inside = |u: VertexId| {
-            self.settled[u.idx()] && self.label[u.idx()] == t && key(self.dist[u.idx()], u.0) < kv
+            self.node[u.idx()].settled && self.label[u.idx()] == t && key(self.node[u.idx()].dist, u.0) < kv
         };
         // Count runs of "inside" neighbours.
         let mut runs = 0usize;
