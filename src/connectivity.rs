@@ -452,6 +452,71 @@ impl Link {
     }
 }
 
+/// The rings of a range of vertices, with what their links showed.
+struct RingsPart {
+    /// Per vertex of the range, where its ring starts in `vertex`.
+    offset: Vec<u32>,
+    vertex: Vec<VertexId>,
+    face: Vec<FaceId>,
+    boundary_vertex: Vec<bool>,
+    crowded: Offenders<CrowdedEdge>,
+    bow_ties: Offenders<BowTie>,
+    may_repeat: bool,
+}
+
+impl RingsPart {
+    /// The rings of the vertices `range`; `first` makes room for every ring
+    /// of the mesh, so that the other parts are appended without growing.
+    fn build(
+        range: std::ops::Range<usize>,
+        triangles: &[[u32; 3]],
+        vertex_faces: &VertexFaces,
+        first: bool,
+    ) -> Self {
+        // A ring has a vertex per face at its centre, and one more if it is
+        // an open fan: at most the corners and one per vertex, so the arrays
+        // never grow (doubling would hold twice as much).
+        let room = if first {
+            3 * triangles.len() + vertex_faces.vertex_count()
+        } else {
+            (vertex_faces.offset[range.end] - vertex_faces.offset[range.start]) as usize
+                + range.len()
+        };
+        let mut part = RingsPart {
+            offset: Vec::with_capacity(range.len() + usize::from(first)),
+            vertex: Vec::with_capacity(room),
+            face: Vec::with_capacity(room),
+            boundary_vertex: Vec::with_capacity(range.len()),
+            crowded: Offenders::new(),
+            bow_ties: Offenders::new(),
+            may_repeat: false,
+        };
+        let mut link = Link::new(vertex_faces.vertex_count());
+        for v in range {
+            link.gather(v, vertex_faces.of(v), triangles);
+            part.may_repeat |= link.may_repeat_a_triangle();
+            part.offset.push(part.vertex.len() as u32);
+            let crowded_here = link.note_crowded_edges(v, &mut part.crowded);
+            let mut open = false;
+            // After a non-manifold edge no ring is needed: it is reported.
+            if !link.neighbours.is_empty() && !crowded_here && part.crowded.first.is_none() {
+                let fan = link.walk_fan(&mut part.vertex, &mut part.face);
+                if fan.walked < link.neighbours.len() {
+                    let fans = 1 + link.count_other_fans();
+                    part.bow_ties.note(BowTie {
+                        vertex: v as u32,
+                        fans,
+                    });
+                }
+                open = fan.open;
+            }
+            part.boundary_vertex.push(open);
+            link.clear_slots();
+        }
+        part
+    }
+}
+
 /// The ordered one-rings (CSR), as [`Connectivity`] keeps them.
 struct Rings {
     offset: Vec<u32>,
@@ -472,37 +537,38 @@ impl Rings {
         vertex_faces: &VertexFaces,
     ) -> (Result<Self, MeshError>, bool) {
         let nv = vertex_faces.vertex_count();
-        let mut rings = Rings {
-            offset: vec![0u32; nv + 1],
-            // A ring has a vertex per face at its centre, and one more if
-            // it is an open fan: 3 per triangle and at most one per vertex,
-            // so the arrays never grow (doubling would hold twice as much).
-            vertex: Vec::with_capacity(3 * triangles.len() + nv),
-            face: Vec::with_capacity(3 * triangles.len() + nv),
-            boundary_vertex: vec![false; nv],
-        };
-        let mut link = Link::new(nv);
-        let mut crowded = Offenders::new();
-        let mut bow_ties = Offenders::new();
-        let mut may_repeat = false;
-        for v in 0..nv {
-            link.gather(v, vertex_faces.of(v), triangles);
-            may_repeat |= link.may_repeat_a_triangle();
-            rings.offset[v] = rings.vertex.len() as u32;
-            let crowded_here = link.note_crowded_edges(v, &mut crowded);
-            // After a non-manifold edge no ring is needed: it is reported.
-            if !link.neighbours.is_empty() && !crowded_here && crowded.first.is_none() {
-                let fan = link.walk_fan(&mut rings.vertex, &mut rings.face);
-                if fan.walked < link.neighbours.len() {
-                    let fans = 1 + link.count_other_fans();
-                    bow_ties.note(BowTie {
-                        vertex: v as u32,
-                        fans,
-                    });
-                }
-                rings.boundary_vertex[v] = fan.open;
+        // Vertex ranges of about equal numbers of corners, one per thread:
+        // each link depends on its vertex's faces only.
+        let ranges = crate::parallel::balanced_ranges(
+            nv,
+            crate::parallel::parts(3 * triangles.len()),
+            |v| vertex_faces.offset[v] as u64,
+        );
+        let mut parts = crate::parallel::map(ranges.len(), |i| {
+            RingsPart::build(ranges[i].clone(), triangles, vertex_faces, i == 0)
+        })
+        .into_iter();
+        let mut rings = parts.next().expect("at least one part");
+        let mut crowded = std::mem::replace(&mut rings.crowded, Offenders::new());
+        let mut bow_ties = std::mem::replace(&mut rings.bow_ties, Offenders::new());
+        let mut may_repeat = rings.may_repeat;
+        for p in parts {
+            let base = rings.vertex.len() as u32;
+            rings.offset.extend(p.offset.iter().map(|&o| base + o));
+            rings.boundary_vertex.extend_from_slice(&p.boundary_vertex);
+            rings.vertex.extend_from_slice(&p.vertex);
+            rings.face.extend_from_slice(&p.face);
+            // As one pass over the vertices would: the smallest crowded
+            // edge, the first bow-tie in vertex order, every one counted.
+            if let Some(e) = p.crowded.first {
+                crowded.note_min(e, |e| (e.a, e.b));
+                crowded.count += p.crowded.count - 1;
             }
-            link.clear_slots();
+            if let Some(b) = p.bow_ties.first {
+                bow_ties.note(b);
+                bow_ties.count += p.bow_ties.count - 1;
+            }
+            may_repeat |= p.may_repeat;
         }
         if let Some(e) = crowded.first {
             let error = MeshError::NonManifoldEdge {
@@ -520,10 +586,25 @@ impl Rings {
             };
             return (Err(error), may_repeat);
         }
-        rings.offset[nv] = rings.vertex.len() as u32;
+        rings.offset.push(rings.vertex.len() as u32);
         rings.vertex.shrink_to_fit();
         rings.face.shrink_to_fit();
-        (Ok(rings), may_repeat)
+        let RingsPart {
+            offset,
+            vertex,
+            face,
+            boundary_vertex,
+            ..
+        } = rings;
+        (
+            Ok(Rings {
+                offset,
+                vertex,
+                face,
+                boundary_vertex,
+            }),
+            may_repeat,
+        )
     }
 
     fn vertex_count(&self) -> usize {
@@ -609,20 +690,34 @@ impl Edges {
 
     /// The other direction of each edge, through a face on it (every face
     /// knows its edges by now): constant time per entry whatever the valences.
+    /// In vertex ranges, one per thread: each writes its own ring entries.
     fn fill_larger_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
-        for v in 0..rings.vertex_count() {
-            let ring = rings.range(v);
-            for k in ring.clone() {
-                if self.ring_edge[k].is_valid() {
-                    continue;
+        let ranges = crate::parallel::balanced_ranges(
+            rings.vertex_count(),
+            crate::parallel::parts(rings.vertex.len()),
+            |v| rings.offset[v] as u64,
+        );
+        let ends: Vec<usize> = ranges[1..]
+            .iter()
+            .map(|r| rings.offset[r.start] as usize)
+            .collect();
+        let face_edges = &self.face_edges;
+        crate::parallel::for_each_part(&mut self.ring_edge, &ends, |i, ring_edge| {
+            let base = rings.offset[ranges[i].start] as usize;
+            for v in ranges[i].clone() {
+                let ring = rings.range(v);
+                for k in ring.clone() {
+                    if ring_edge[k - base].is_valid() {
+                        continue;
+                    }
+                    let [f, _] = rings.faces_on_edge(ring.clone(), k);
+                    assert!(f.is_valid(), "every ring edge lies in a face");
+                    let t = &triangles[f.idx()];
+                    ring_edge[k - base] =
+                        face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
                 }
-                let [f, _] = rings.faces_on_edge(ring.clone(), k);
-                assert!(f.is_valid(), "every ring edge lies in a face");
-                let t = &triangles[f.idx()];
-                self.ring_edge[k] =
-                    self.face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
             }
-        }
+        });
     }
 }
 
@@ -725,9 +820,23 @@ impl Connectivity {
         }
         let rings = rings?;
         drop(vertex_faces);
-        let edges = Edges::build(triangles, &rings);
-        let boundary_loops = boundary_loops(&rings);
-        let components = components(triangles, &rings);
+        // The edges, and beside them the loops and components (which need
+        // only the rings), on two threads where that pays.
+        let (edges, (boundary_loops, components)) =
+            if crate::parallel::parts(3 * triangles.len()) > 1 {
+                std::thread::scope(|s| {
+                    let rest = s.spawn(|| (boundary_loops(&rings), components(triangles, &rings)));
+                    let edges = Edges::build(triangles, &rings);
+                    let rest = rest.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+                    (edges, rest)
+                })
+            } else {
+                let edges = Edges::build(triangles, &rings);
+                (
+                    edges,
+                    (boundary_loops(&rings), components(triangles, &rings)),
+                )
+            };
         Ok(Connectivity {
             vertex_count,
             triangles: triangles.to_vec(),
@@ -876,6 +985,72 @@ mod tests {
     use super::*;
     use crate::rng::SplitMix64;
     use crate::shapes;
+
+    /// Built in several parts (one per thread), the connectivity is the one
+    /// built in one, and so is the error of a mesh that is not manifold.
+    #[test]
+    fn parts_build_what_one_pass_builds() {
+        let mut several = shapes::torus(10, 6, 1.0, 0.3);
+        several.append(&shapes::moebius(12, 2));
+        several.append(&shapes::disc_with_holes(3));
+        several.append(&shapes::single_triangle());
+        let mut crowded = shapes::disc(3, 8);
+        let n = crowded.vertex_count() as u32;
+        crowded.positions.push(glam::DVec3::Z);
+        let t0 = crowded.triangles[5];
+        crowded.triangles.push([t0[0], t0[1], n]);
+        let mut bow_ties = shapes::disc(2, 6);
+        bow_ties.append(&shapes::disc(2, 6));
+        // The second disc's centre glued to vertex 1 of the first, its last
+        // (outer) vertex to the first's centre: two bow-ties, no edge shared.
+        let half = bow_ties.vertex_count() as u32 / 2;
+        let last = 2 * half - 1;
+        for t in &mut bow_ties.triangles[..] {
+            for c in t.iter_mut() {
+                if *c == half {
+                    *c = 1;
+                } else if *c == last {
+                    *c = 0;
+                }
+            }
+        }
+        let meshes = [
+            shapes::subdivide_midpoint(&shapes::icosphere(2)),
+            shapes::strip(40, 1),
+            shapes::klein_bottle(12, 8),
+            shapes::triangle_soup(50, 1),
+            several,
+            crowded,
+            bow_ties,
+        ];
+        for (i, m) in meshes.iter().enumerate() {
+            let one = crate::parallel::with_parts(1, || {
+                Connectivity::build(m.vertex_count(), &m.triangles)
+            });
+            match i {
+                5 => assert!(
+                    matches!(one, Err(MeshError::NonManifoldEdge { .. })),
+                    "{one:?}"
+                ),
+                6 => assert!(
+                    matches!(one, Err(MeshError::NonManifoldVertex { count: 2, .. })),
+                    "{one:?}"
+                ),
+                _ => assert!(one.is_ok(), "mesh {i}: {one:?}"),
+            }
+
+            for parts in 2..5 {
+                let split = crate::parallel::with_parts(parts, || {
+                    Connectivity::build(m.vertex_count(), &m.triangles)
+                });
+                assert_eq!(
+                    format!("{split:?}"),
+                    format!("{one:?}"),
+                    "mesh {i} in {parts} parts"
+                );
+            }
+        }
+    }
 
     /// Components numbered by their smallest vertex, as a plain search over
     /// the triangles finds them, whatever the vertex numbering.

@@ -28,6 +28,7 @@ mod colors;
 mod connectivity;
 mod ids;
 mod mesh;
+mod parallel;
 pub mod param;
 mod retriangulate;
 mod rng;
