@@ -419,7 +419,7 @@ fn walk_from_start(
     f: FaceId,
     i: usize,
     start: Option<CutStart>,
-    mut segs: Vec<(FaceId, EdgeId)>,
+    segs: &mut Vec<(FaceId, EdgeId)>,
 ) -> CutRec {
     segs.clear();
     let (end, length) = match start {
@@ -430,9 +430,9 @@ fn walk_from_start(
             FaceId(s.face),
             s.slot as usize,
             s.from == StartAt::Boundary,
-            &mut segs,
+            segs,
         ),
-        None => walk_cut(conn, pos, label, f, i, false, &mut segs),
+        None => walk_cut(conn, pos, label, f, i, false, segs),
     };
     let (_, first_edge) = segs[0];
     let start_end = match start {
@@ -448,7 +448,7 @@ fn walk_from_start(
         tiles: tile_pair(conn, label, first_edge),
         ends: end.map(|e| [start_end, e]),
         length,
-        segs,
+        segs: Segs::new(segs),
         start,
     }
 }
@@ -477,10 +477,38 @@ struct CutRec {
     tiles: [TileId; 2],
     ends: Option<[CutEnd; 2]>,
     length: f64,
-    segs: Vec<(FaceId, EdgeId)>,
+    segs: Segs,
     /// Where `Borders::compute` starts it, which orders the cuts; closed
     /// cuts (`None`) come last, ordered by the border face list.
     start: Option<CutStart>,
+}
+
+/// A kept cut's segments: up to two in place (most cuts of a fine tiling,
+/// every cut of a triangle soup), more in a slice of exactly their number;
+/// so no cut holds an allocation it does not need, or room to grow.
+#[derive(Clone, Debug)]
+enum Segs {
+    Few(u8, [(FaceId, EdgeId); 2]),
+    Many(Box<[(FaceId, EdgeId)]>),
+}
+
+impl Segs {
+    fn new(segs: &[(FaceId, EdgeId)]) -> Self {
+        if segs.len() <= 2 {
+            let mut few = [(FaceId::INVALID, EdgeId::INVALID); 2];
+            few[..segs.len()].copy_from_slice(segs);
+            Segs::Few(segs.len() as u8, few)
+        } else {
+            Segs::Many(segs.into())
+        }
+    }
+
+    fn as_slice(&self) -> &[(FaceId, EdgeId)] {
+        match self {
+            Segs::Few(n, few) => &few[..*n as usize],
+            Segs::Many(many) => many,
+        }
+    }
 }
 
 /// A kept cut without its segments: what the kept checks read.
@@ -645,16 +673,20 @@ impl BorderCache {
             return Vec::new();
         }
         let order = self.closed_cuts_in_order(conn, label, border_slot);
-        order
+        let mut segs = std::mem::take(&mut self.scratch);
+        let ids = order
             .into_iter()
             .map(|(i, f, id)| {
                 let c = self.cuts[id as usize].as_mut().expect("listed cut");
-                c.segs.clear();
-                let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut c.segs);
+                segs.clear();
+                let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut segs);
+                c.segs = Segs::new(&segs);
                 c.length = len;
                 id
             })
-            .collect()
+            .collect();
+        self.scratch = segs;
+        ids
     }
 
     fn remove_cut(&mut self, c: u32) {
@@ -672,7 +704,7 @@ impl BorderCache {
                 start: rec.start,
             },
         ));
-        for &(g, _) in &rec.segs {
+        for &(g, _) in rec.segs.as_slice() {
             if self.face_cut[g.idx()] == c {
                 self.face_cut[g.idx()] = NONE;
             }
@@ -694,7 +726,6 @@ impl BorderCache {
             }
         }
         self.free.push(c);
-        self.scratch = rec.segs;
     }
 
     /// Brings the cuts up to date after the tiles of `changed` vertices (and
@@ -765,7 +796,7 @@ impl BorderCache {
     pub fn debug_check(&self, conn: &Connectivity, label: &[TileId], what: &str) {
         for (id, c) in self.cuts.iter().enumerate() {
             let Some(c) = c else { continue };
-            for &(g, e) in &c.segs {
+            for &(g, e) in c.segs.as_slice() {
                 let owned = match self.triple_entry(g) {
                     Some(t) => self.triples[t][slot_of(conn, g, e)] == id as u32,
                     None => self.face_cut[g.idx()] == id as u32,
@@ -792,7 +823,8 @@ impl BorderCache {
         let mut segs = std::mem::take(&mut self.scratch);
         let triple = self.triple_entry(f).is_some();
         let start = compute_start(conn, pos, label, f, i, triple, &mut segs);
-        let rec = walk_from_start(conn, pos, label, f, i, start, segs);
+        let rec = walk_from_start(conn, pos, label, f, i, start, &mut segs);
+        self.scratch = segs;
         self.record(conn, rec);
     }
 
@@ -808,7 +840,7 @@ impl BorderCache {
         // Fewer cuts than 2^31: three per face at most, and the memory check
         // refuses meshes of that size long before.
         assert!(id & TRIPLE == 0, "more than 2^31 cuts");
-        for &(g, e) in &rec.segs {
+        for &(g, e) in rec.segs.as_slice() {
             match self.triple_entry(g) {
                 Some(t) => self.triples[t][slot_of(conn, g, e)] = id,
                 None => self.face_cut[g.idx()] = id,
@@ -828,7 +860,9 @@ impl BorderCache {
 
     /// The segments of the cut with id `id` (see `Borders::ids`).
     pub fn segments(&self, id: u32) -> &[(FaceId, EdgeId)] {
-        self.cuts[id as usize].as_ref().map_or(&[], |c| &c.segs)
+        self.cuts[id as usize]
+            .as_ref()
+            .map_or(&[], |c| c.segs.as_slice())
     }
 
     /// The borders, as `Borders::compute` gives them but without segments
@@ -889,6 +923,7 @@ impl BorderCache {
                 let c = self.cuts[id as usize].as_ref().expect("listed cut");
                 let (slot, f) = c
                     .segs
+                    .as_slice()
                     .iter()
                     .map(|&(g, _)| (border_slot[g.idx()], g))
                     .min()
