@@ -437,7 +437,11 @@ impl<'a> Growth<'a> {
                     self.set_parent(x, VertexId(u));
                     self.frontier.push(Reverse(key(nd, x as u32)));
                 } else if nd == self.node[x].dist
-                    && ku < key(self.node[self.node[x].parent.idx()].dist, self.node[x].parent.0)
+                    && ku
+                        < key(
+                            self.node[self.node[x].parent.idx()].dist,
+                            self.node[x].parent.0,
+                        )
                 {
                     self.set_parent(x, VertexId(u));
                 }
@@ -575,7 +579,8 @@ impl<'a> Growth<'a> {
                 self.relabelled.push(VertexId(v as u32));
                 for k in offs[v] as usize..offs[v + 1] as usize {
                     let x = ring[k].idx();
-                    if self.node[x].settled && self.node[x].parent.idx() == v && self.marks.mark(x) {
+                    if self.node[x].settled && self.node[x].parent.idx() == v && self.marks.mark(x)
+                    {
                         self.heap.push(Reverse(key(self.node[x].dist, x as u32)));
                     }
                 }
@@ -647,7 +652,9 @@ impl<'a> Growth<'a> {
         let ring = self.conn.ring(vid);
         let n = ring.len();
         let inside = |u: VertexId| {
-            self.node[u.idx()].settled && self.label[u.idx()] == t && key(self.node[u.idx()].dist, u.0) < kv
+            self.node[u.idx()].settled
+                && self.label[u.idx()] == t
+                && key(self.node[u.idx()].dist, u.0) < kv
         };
         // Count runs of "inside" neighbours.
         let mut runs = 0usize;
