@@ -822,21 +822,11 @@ impl Connectivity {
         drop(vertex_faces);
         // The edges, and beside them the loops and components (which need
         // only the rings), on two threads where that pays.
-        let (edges, (boundary_loops, components)) =
-            if crate::parallel::parts(3 * triangles.len()) > 1 {
-                std::thread::scope(|s| {
-                    let rest = s.spawn(|| (boundary_loops(&rings), components(triangles, &rings)));
-                    let edges = Edges::build(triangles, &rings);
-                    let rest = rest.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
-                    (edges, rest)
-                })
-            } else {
-                let edges = Edges::build(triangles, &rings);
-                (
-                    edges,
-                    (boundary_loops(&rings), components(triangles, &rings)),
-                )
-            };
+        let (edges, (boundary_loops, components)) = crate::parallel::join(
+            crate::parallel::parts(3 * triangles.len()) > 1,
+            || Edges::build(triangles, &rings),
+            || (boundary_loops(&rings), components(triangles, &rings)),
+        );
         Ok(Connectivity {
             vertex_count,
             triangles: triangles.to_vec(),

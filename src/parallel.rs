@@ -36,19 +36,58 @@ pub fn parts(items: usize) -> usize {
 }
 
 /// `f(0), …, f(n - 1)`, in order, each on its own thread (the first on the
-/// calling one). A panic in any part is resumed on the calling thread.
+/// calling one; a part whose thread cannot be started runs there too). A
+/// panic in any part is resumed on the calling thread.
 pub fn map<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     if n <= 1 {
         return (0..n).map(&f).collect();
     }
     std::thread::scope(|s| {
         let f = &f;
-        let others: Vec<_> = (1..n).map(|i| s.spawn(move || f(i))).collect();
+        let others: Vec<_> = (1..n)
+            .map(|i| {
+                std::thread::Builder::new()
+                    .spawn_scoped(s, move || f(i))
+                    .ok()
+            })
+            .collect();
         let mut out = vec![f(0)];
-        for h in others {
-            out.push(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+        for (i, h) in (1..n).zip(others) {
+            out.push(match h {
+                Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                None => f(i),
+            });
         }
         out
+    })
+}
+
+/// `(a(), b())`, on two threads when `split` (and a thread can be started).
+pub fn join<A: Send, B: Send>(
+    split: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if !split {
+        return (a(), b());
+    }
+    // Taken by its thread, or here if that thread cannot be started.
+    let b = std::sync::Mutex::new(Some(b));
+    std::thread::scope(|s| {
+        let spawned = std::thread::Builder::new()
+            .spawn_scoped(s, || {
+                let b = b.lock().unwrap_or_else(|e| e.into_inner()).take();
+                b.map(|b| b())
+            })
+            .ok();
+        let ra = a();
+        let rb = spawned
+            .and_then(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .unwrap_or_else(|| {
+                let b = b.lock().unwrap_or_else(|e| e.into_inner()).take();
+                b.expect("b runs once")()
+            });
+        (ra, rb)
     })
 }
 
@@ -138,6 +177,14 @@ mod tests {
         assert_eq!(map(4, |i| i * 10), vec![0, 10, 20, 30]);
         assert!(map(0, |i| i).is_empty());
         let r = std::panic::catch_unwind(|| map(3, |i| assert!(i != 2, "part {i}")));
+        assert!(r.is_err());
+    }
+
+    #[test]
+    fn join_runs_both_either_way() {
+        assert_eq!(join(true, || 1, || "b"), (1, "b"));
+        assert_eq!(join(false, || 1, || "b"), (1, "b"));
+        let r = std::panic::catch_unwind(|| join(true, || 1, || panic!("b")));
         assert!(r.is_err());
     }
 }
