@@ -29,7 +29,7 @@ pub struct Connectivity {
     /// Edge from the centre to `ring_vertex[k]`.
     ring_edge: Vec<EdgeId>,
     boundary_vertex: Vec<bool>,
-    boundary_loops: Vec<Vec<VertexId>>,
+    boundary_loops: BoundaryLoops,
     vertex_component: Vec<ComponentId>,
     face_component: Vec<ComponentId>,
     component_count: usize,
@@ -721,31 +721,101 @@ impl Edges {
     }
 }
 
+/// The boundary loops, one after the other in one array (no allocation per
+/// loop: a triangle soup has one loop per triangle).
+#[derive(Clone, Debug, Default)]
+pub struct BoundaryLoops {
+    /// Where each loop starts in `vertex`, and one more.
+    start: Vec<u32>,
+    vertex: Vec<VertexId>,
+}
+
+impl BoundaryLoops {
+    /// Number of loops.
+    pub fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+    /// Whether there is no loop.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The loops, in order.
+    pub fn iter(&self) -> Loops<'_> {
+        Loops {
+            loops: self,
+            next: 0,
+        }
+    }
+}
+
+/// The loops of a [`BoundaryLoops`], in order.
+pub struct Loops<'a> {
+    loops: &'a BoundaryLoops,
+    next: usize,
+}
+
+impl<'a> Iterator for Loops<'a> {
+    type Item = &'a [VertexId];
+    fn next(&mut self) -> Option<&'a [VertexId]> {
+        let l = self.next;
+        (l < self.loops.len()).then(|| {
+            self.next += 1;
+            &self.loops[l]
+        })
+    }
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = self.loops.len() - self.next;
+        (n, Some(n))
+    }
+}
+
+impl ExactSizeIterator for Loops<'_> {}
+
+impl std::ops::Index<usize> for BoundaryLoops {
+    type Output = [VertexId];
+    /// The vertices of loop `l`, in order along it.
+    fn index(&self, l: usize) -> &[VertexId] {
+        &self.vertex[self.start[l] as usize..self.start[l + 1] as usize]
+    }
+}
+
+impl<'a> IntoIterator for &'a BoundaryLoops {
+    type Item = &'a [VertexId];
+    type IntoIter = Loops<'a>;
+    fn into_iter(self) -> Loops<'a> {
+        self.iter()
+    }
+}
+
 /// Boundary loops, each started at its smallest vertex and walked from the
 /// first neighbour of its open fan.
-fn boundary_loops(rings: &Rings) -> Vec<Vec<VertexId>> {
+fn boundary_loops(rings: &Rings) -> BoundaryLoops {
     let nv = rings.vertex_count();
-    let mut loops = Vec::new();
+    let mut loops = BoundaryLoops {
+        start: vec![0],
+        vertex: Vec::new(),
+    };
     let mut on_loop = vec![false; nv];
     for v in 0..nv {
         if !rings.boundary_vertex[v] || on_loop[v] {
             continue;
         }
-        let mut lp = vec![VertexId::from(v)];
+        loops.vertex.push(VertexId::from(v));
         on_loop[v] = true;
         let mut prev = VertexId::from(v);
         let mut cur = rings.vertex[rings.offset[v] as usize];
         while cur.idx() != v {
             on_loop[cur.idx()] = true;
-            lp.push(cur);
+            loops.vertex.push(cur);
             let ring = rings.range(cur.idx());
             let (first, last) = (rings.vertex[ring.start], rings.vertex[ring.end - 1]);
             let next = if first != prev { first } else { last };
             prev = cur;
             cur = next;
         }
-        loops.push(lp);
+        loops.start.push(loops.vertex.len() as u32);
     }
+    loops.vertex.shrink_to_fit();
     loops
 }
 
@@ -943,7 +1013,7 @@ impl Connectivity {
         self.ring_offset[v.idx()] == self.ring_offset[v.idx() + 1]
     }
     /// Boundary loops as cyclic vertex sequences.
-    pub fn boundary_loops(&self) -> &[Vec<VertexId>] {
+    pub fn boundary_loops(&self) -> &BoundaryLoops {
         &self.boundary_loops
     }
     /// Component of `v` (`INVALID` if unreferenced).
