@@ -968,12 +968,26 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
         r.fail("the base mesh's vertex sources are missing".into());
         return;
     }
-    let mut around: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
-    for (f, t) in mesh.triangles.iter().enumerate() {
+    // The tiles of the faces at each vertex (CSR: no list per vertex).
+    let nv = mesh.positions.len();
+    let mut start = vec![0u32; nv + 1];
+    for t in &mesh.triangles {
         for &v in t {
-            around[v as usize].push(tiling.face_tile[f].0);
+            start[v as usize + 1] += 1;
         }
     }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut around = vec![0u32; 3 * mesh.triangles.len()];
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        for &v in t {
+            around[fill[v as usize] as usize] = tiling.face_tile[f].0;
+            fill[v as usize] += 1;
+        }
+    }
+    drop(fill);
     for (i, (bt, v)) in tiling
         .base
         .triangles
@@ -981,17 +995,25 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
         .zip(tiling.triple_points.at_vertices())
         .enumerate()
     {
-        let Some(a) = around.get_mut(v.idx()) else {
+        if v.idx() >= nv {
             r.fail(format!(
                 "base triangle {i} comes from vertex {v}, which does not exist"
             ));
             continue;
-        };
+        }
+        let a = &mut around[start[v.idx()] as usize..start[v.idx() + 1] as usize];
         a.sort_unstable();
-        a.dedup();
-        let mut want = bt.to_vec();
+        // The distinct tiles, moved to the front.
+        let mut distinct = 0;
+        for k in 0..a.len() {
+            if distinct == 0 || a[k] != a[distinct - 1] {
+                a[distinct] = a[k];
+                distinct += 1;
+            }
+        }
+        let mut want = *bt;
         want.sort_unstable();
-        if *a != want {
+        if a[..distinct] != want[..] {
             r.fail(format!(
                 "base triangle {i} is not the triple point at vertex {v}"
             ));

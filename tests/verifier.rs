@@ -180,3 +180,33 @@ fn a_face_based_island_is_caught() {
         "{r}"
     );
 }
+
+#[test]
+fn a_face_based_base_triangle_off_its_triple_point_is_caught() {
+    let m = shapes::torus(32, 12, 1.0, 0.4);
+    let good = check(
+        "torus",
+        &m,
+        &Options::default().with_method(vtile::Method::FaceBased),
+    );
+    let says = |t: &vtile::Tiling, what: &str| {
+        let r = verify(&m, t);
+        assert!(
+            r.failures.iter().any(|f| f.contains(what)),
+            "expected '{what}': {r}"
+        );
+    };
+    // A base triangle on other tiles than meet at its vertex.
+    let mut t = good.clone();
+    let tiles = t.stats.tiles;
+    let bt = &mut t.base.triangles[0];
+    bt[0] = (0..tiles).find(|x| !bt.contains(x)).unwrap();
+    says(&t, "base triangle 0 is not the triple point at vertex");
+    // Its triple point at a vertex that does not exist.
+    let mut t = good.clone();
+    let vtile::TriplePoints::AtVertices(at) = &mut t.triple_points else {
+        panic!("a face-based tiling")
+    };
+    at[0] = vtile::VertexId(m.positions.len() as u32);
+    says(&t, "base triangle 0 comes from vertex");
+}
