@@ -28,5 +28,8 @@ pub fn build(
             source.push(f);
         }
     }
+    // Kept for the whole result: no room to grow (up to half of it).
+    mesh.triangles.shrink_to_fit();
+    source.shrink_to_fit();
     (mesh, source)
 }
