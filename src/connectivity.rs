@@ -735,6 +735,10 @@ impl BoundaryLoops {
     pub fn len(&self) -> usize {
         self.start.len() - 1
     }
+    /// Number of vertices on all loops (and of boundary edges).
+    pub fn vertex_count(&self) -> usize {
+        self.vertex.len()
+    }
     /// Whether there is no loop.
     pub fn is_empty(&self) -> bool {
         self.len() == 0

@@ -519,7 +519,8 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
         on_border: vec![false; around.corner_count()],
         perimeter: vec![0.0f64; tm.tiles],
         cut_edges: Vec::new(),
-        boundary_edges: Vec::new(),
+        // One boundary edge per boundary loop vertex: no room to grow.
+        boundary_edges: Vec::with_capacity(conn.boundary_loops().vertex_count()),
     };
     for e in 0..conn.edge_count() {
         let e = EdgeId::from(e);
