@@ -85,3 +85,20 @@ fn incremental_growth_equals_growth_from_scratch() {
         }
     }
 }
+
+/// The edge lengths computed in parts (one per thread) are those of one
+/// pass, to the bit.
+#[test]
+fn ring_weights_in_parts_are_those_of_one_pass() {
+    for (name, m) in meshes() {
+        let conn = validate(&m).unwrap();
+        let bits = |w: Vec<f64>| w.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        let one = bits(crate::parallel::with_parts(1, || {
+            ring_weights(&conn, &m.positions)
+        }));
+        for parts in 2..5 {
+            let split = crate::parallel::with_parts(parts, || ring_weights(&conn, &m.positions));
+            assert_eq!(bits(split), one, "{name} in {parts} parts");
+        }
+    }
+}

@@ -129,16 +129,26 @@ fn check_memory(mesh: &TriMesh) -> Result<(), Error> {
     }
 }
 
-/// Edge length of every flat ring entry of `conn`.
+/// Edge length of every flat ring entry of `conn` (in vertex ranges, one
+/// per thread where that pays: each entry is computed alone).
 pub fn ring_weights(conn: &Connectivity, pos: &[DVec3]) -> Vec<f64> {
     let offs = conn.ring_offsets();
     let ring = conn.ring_vertices_flat();
     let mut w = vec![0.0; ring.len()];
-    for v in 0..conn.vertex_count() {
-        for k in offs[v] as usize..offs[v + 1] as usize {
-            w[k] = (pos[v] - pos[ring[k].idx()]).length();
+    let ranges = crate::parallel::balanced_ranges(
+        conn.vertex_count(),
+        crate::parallel::parts(ring.len()),
+        |v| offs[v] as u64,
+    );
+    let ends: Vec<usize> = ranges[1..].iter().map(|r| offs[r.start] as usize).collect();
+    crate::parallel::for_each_part(&mut w, &ends, |i, part| {
+        let base = offs[ranges[i].start] as usize;
+        for v in ranges[i].clone() {
+            for k in offs[v] as usize..offs[v + 1] as usize {
+                part[k - base] = (pos[v] - pos[ring[k].idx()]).length();
+            }
         }
-    }
+    });
     w
 }
 
