@@ -119,31 +119,41 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
 /// Every check, in order: each relies on what the ones before it established.
 fn check_all(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Checked {
     let conn_in = validated(r, mesh, "the input is not valid")?;
-    check_method_kinds(r, tiling)?;
-    check_label_sizes(r, mesh, tiling)?;
-    match tiling.method {
-        Method::FaceBased => check_face_labels(r, mesh, tiling)?,
-        Method::VertexBased => check_vertex_labels(r, mesh, &conn_in, tiling)?,
-    }
-    stop_on_failure(r)?;
-    check_retriangulated_outputs(r, mesh, tiling)?;
-    // The input's invariants, then its connectivity is let go: the
-    // retriangulated mesh's is built next (the peak memory of the check).
-    let mut topo_in = topology::components(&conn_in);
+    // Each topology (a union-find over the faces) beside checks that do not
+    // need it, where that pays; the failures come in the same order.
+    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
+    let (mut topo_in, checked) = crate::parallel::join(
+        split,
+        || topology::components(&conn_in),
+        || -> Checked {
+            check_method_kinds(r, tiling)?;
+            check_label_sizes(r, mesh, tiling)?;
+            match tiling.method {
+                Method::FaceBased => check_face_labels(r, mesh, tiling)?,
+                Method::VertexBased => check_vertex_labels(r, mesh, &conn_in, tiling)?,
+            }
+            stop_on_failure(r)?;
+            check_retriangulated_outputs(r, mesh, tiling)
+        },
+    );
+    checked?;
+    // The input's connectivity is let go: the retriangulated mesh's is
+    // built next (the peak memory of the check).
     drop(conn_in);
     let retri = &tiling.retriangulated;
     let conn_r = validated(r, retri, "the retriangulated mesh is not valid")?;
-    if tiling.method == Method::VertexBased {
-        check_subdivision(r, mesh, tiling);
-        check_corner_tiles(r, mesh.positions.len(), tiling);
-    }
-    topo_in.sort_unstable();
-    check_topology(
-        r,
-        "the retriangulated mesh's",
-        topology::components(&conn_r),
-        &topo_in,
+    let (topo_r, ()) = crate::parallel::join(
+        split,
+        || topology::components(&conn_r),
+        || {
+            if tiling.method == Method::VertexBased {
+                check_subdivision(r, mesh, tiling);
+                check_corner_tiles(r, mesh.positions.len(), tiling);
+            }
+        },
     );
+    topo_in.sort_unstable();
+    check_topology(r, "the retriangulated mesh's", topo_r, &topo_in);
     let tiled = TiledMesh {
         mesh: retri,
         conn: &conn_r,
@@ -1134,5 +1144,45 @@ fn check_source_faces_covered(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
         r.fail(format!(
             "the retriangulated triangles of input face {f} do not cover it exactly once"
         ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use crate::tiling::Options;
+
+    /// With its checks side by side (as on large meshes), the verifier
+    /// reports what it reports in one thread, failures in the same order.
+    #[test]
+    fn reports_are_the_same_with_checks_side_by_side() {
+        let m = shapes::torus(24, 10, 1.0, 0.4);
+        let good = crate::tile(&m, &Options::default()).unwrap();
+        let mut moved = good.clone();
+        let v = (0..m.positions.len())
+            .find(|&v| !moved.seeds.vertices().contains(&VertexId::from(v)))
+            .unwrap();
+        moved.vertex_tile[v] = TileId((moved.vertex_tile[v].0 + 1) % moved.stats.tiles);
+        let mut merged = good.clone();
+        for x in merged.retriangulated_face_tile.iter_mut() {
+            if x.0 == 1 {
+                *x = TileId(0);
+            }
+        }
+        let mut torn = good.clone();
+        torn.retriangulated.triangles.pop();
+        for (name, t) in [
+            ("good", good),
+            ("moved", moved),
+            ("merged", merged),
+            ("torn", torn),
+        ] {
+            let one = crate::parallel::with_parts(1, || verify(&m, &t));
+            let two = crate::parallel::with_parts(2, || verify(&m, &t));
+            assert_eq!(one.failures, two.failures, "{name}");
+            assert_eq!((one.cuts, one.tiles), (two.cuts, two.tiles), "{name}");
+            assert_eq!(one.is_ok(), name == "good", "{name}: {one}");
+        }
     }
 }
