@@ -167,8 +167,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         tiling_ms: s.ms_tiling,
         first_check_ms: s.ms_first_check,
         later_restarts: s.restarts - s.restarts_first_check,
-        // Built side by side (on two threads where that pays): the longer.
-        rest_ms: s.ms_base_mesh.max(s.ms_retriangulate),
+        rest_ms: s.ms_base_mesh + s.ms_retriangulate,
         verify_ms: verify_s * 1e3,
         total_ms: total * 1e3,
         bare_bytes: bare_bytes + mesh_bytes,
