@@ -218,25 +218,14 @@ fn tile_vertex_based(
         .expect("the restart loop ends with the final borders");
     drop(tiler);
 
-    progress(0.9, "building the base mesh and retriangulating");
-    // Independent of each other: side by side where that pays.
-    let ((base, base_face_source, ms_base), (retri, ms_retri)) = crate::parallel::join(
-        crate::parallel::parts(conn.face_count()) > 1,
-        || {
-            let t = Instant::now();
-            let (base, source) = crate::base_mesh::build(conn, &mesh.positions, &labels, &seeds);
-            (base, source, ms(t))
-        },
-        || {
-            let t = Instant::now();
-            (
-                crate::retriangulate::build(conn, &mesh.positions, &labels),
-                ms(t),
-            )
-        },
-    );
-    stats.ms_base_mesh = ms_base;
-    stats.ms_retriangulate = ms_retri;
+    progress(0.9, "building the base mesh");
+    let t2 = Instant::now();
+    let (base, base_face_source) = crate::base_mesh::build(conn, &mesh.positions, &labels, &seeds);
+    stats.ms_base_mesh = ms(t2);
+    progress(0.95, "retriangulating");
+    let t3 = Instant::now();
+    let retri = crate::retriangulate::build(conn, &mesh.positions, &labels);
+    stats.ms_retriangulate = ms(t3);
 
     let mut tile_stats = tile_statistics(
         seeds.len(),
