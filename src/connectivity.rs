@@ -119,14 +119,15 @@ fn check_repeated_corners(triangles: &[[u32; 3]]) -> Result<(), MeshError> {
 }
 
 /// The faces at each vertex, in increasing order (CSR).
-struct VertexFaces {
+pub(crate) struct VertexFaces {
     offset: Vec<u32>,
     faces: Vec<FaceId>,
 }
 
 impl VertexFaces {
     /// By counting sort, so the faces of each vertex stay in increasing order.
-    fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Self {
+    /// Indices must be in range.
+    pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Self {
         let mut offset = vec![0u32; vertex_count + 1];
         for t in triangles {
             for &i in t {
@@ -151,7 +152,7 @@ impl VertexFaces {
         self.offset.len() - 1
     }
 
-    fn of(&self, v: usize) -> &[FaceId] {
+    pub(crate) fn of(&self, v: usize) -> &[FaceId] {
         &self.faces[self.offset[v] as usize..self.offset[v + 1] as usize]
     }
 }

@@ -979,26 +979,11 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
         r.fail("the base mesh's vertex sources are missing".into());
         return;
     }
-    // The tiles of the faces at each vertex (CSR: no list per vertex).
+    // The faces at each vertex (one array for all), their tiles gathered
+    // into one scratch list reused for every base triangle.
     let nv = mesh.positions.len();
-    let mut start = vec![0u32; nv + 1];
-    for t in &mesh.triangles {
-        for &v in t {
-            start[v as usize + 1] += 1;
-        }
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut around = vec![0u32; 3 * mesh.triangles.len()];
-    for (f, t) in mesh.triangles.iter().enumerate() {
-        for &v in t {
-            around[fill[v as usize] as usize] = tiling.face_tile[f].0;
-            fill[v as usize] += 1;
-        }
-    }
-    drop(fill);
+    let faces = crate::connectivity::VertexFaces::build(nv, &mesh.triangles);
+    let mut tiles: Vec<u32> = Vec::new();
     for (i, (bt, v)) in tiling
         .base
         .triangles
@@ -1012,19 +997,18 @@ fn check_face_based_base(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
             ));
             continue;
         }
-        let a = &mut around[start[v.idx()] as usize..start[v.idx() + 1] as usize];
-        a.sort_unstable();
-        // The distinct tiles, moved to the front.
-        let mut distinct = 0;
-        for k in 0..a.len() {
-            if distinct == 0 || a[k] != a[distinct - 1] {
-                a[distinct] = a[k];
-                distinct += 1;
-            }
-        }
+        tiles.clear();
+        tiles.extend(
+            faces
+                .of(v.idx())
+                .iter()
+                .map(|f| tiling.face_tile[f.idx()].0),
+        );
+        tiles.sort_unstable();
+        tiles.dedup();
         let mut want = *bt;
         want.sort_unstable();
-        if a[..distinct] != want[..] {
+        if tiles[..] != want[..] {
             r.fail(format!(
                 "base triangle {i} is not the triple point at vertex {v}"
             ));
