@@ -15,6 +15,7 @@
 
 use super::borders::{BorderCache, CacheEvent, CutEnd, CutStart, CutSummary};
 use super::checks::Seeder;
+use super::marks::Bits;
 use super::tile_lists::TileLists;
 use super::{Error, Repair};
 use crate::connectivity::Connectivity;
@@ -444,7 +445,7 @@ struct KeptBoundary {
     label: Vec<TileId>,
     /// Positions whose label differs from the one before in their loop (a
     /// bit each: the next one is found a word at a time).
-    changes: Vec<u64>,
+    changes: Bits,
     changes_per_loop: Vec<u32>,
     /// Run starts per tile, as positions, unordered; a whole loop's run
     /// starts at its first position.
@@ -481,22 +482,15 @@ impl KeptBoundary {
         b.loop_start.push(b.vertex.len() as u32);
         b.label = vec![TileId::INVALID; b.vertex.len()];
         b.changes_per_loop = vec![0; conn.boundary_loops().len()];
-        b.changes = vec![0; b.vertex.len().div_ceil(64)];
+        b.changes = Bits::new(b.vertex.len());
         b
     }
 
     /// The first change point in positions `from..to`.
     fn next_change(&self, from: u32, to: u32) -> Option<u32> {
-        let mut p = from;
-        while p < to {
-            let w = self.changes[(p / 64) as usize] >> (p % 64);
-            if w != 0 {
-                let q = p + w.trailing_zeros();
-                return (q < to).then_some(q);
-            }
-            p = (p / 64 + 1) * 64;
-        }
-        None
+        self.changes
+            .next(from as usize, to as usize)
+            .map(|q| q as u32)
     }
 
     fn grow_tiles(&mut self, n: usize) {
@@ -543,11 +537,10 @@ impl KeptBoundary {
             return;
         }
         let l = self.loop_of[p as usize] as usize;
+        self.changes.set(p as usize, on);
         if on {
-            self.changes[(p / 64) as usize] |= 1 << (p % 64);
             self.changes_per_loop[l] += 1;
         } else {
-            self.changes[(p / 64) as usize] &= !(1 << (p % 64));
             self.changes_per_loop[l] -= 1;
         }
         self.file_run(self.label[p as usize], p, on, false);

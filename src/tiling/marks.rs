@@ -42,3 +42,66 @@ impl Marks {
         self.stamp[i] == self.pass
     }
 }
+
+/// A bit per element, a word per 64 (small enough to stay in cache where a
+/// flag per element would not); the next set bit is found a word at a time.
+#[derive(Clone, Debug, Default)]
+pub struct Bits(Vec<u64>);
+
+impl Bits {
+    /// `n` bits, all clear.
+    pub fn new(n: usize) -> Self {
+        Bits(vec![0; n.div_ceil(64)])
+    }
+
+    /// Whether bit `i` is set.
+    #[inline]
+    pub fn get(&self, i: usize) -> bool {
+        self.0[i / 64] >> (i % 64) & 1 != 0
+    }
+
+    /// Sets bit `i` (`on`) or clears it.
+    #[inline]
+    pub fn set(&mut self, i: usize, on: bool) {
+        let bit = 1u64 << (i % 64);
+        if on {
+            self.0[i / 64] |= bit;
+        } else {
+            self.0[i / 64] &= !bit;
+        }
+    }
+
+    /// The first set bit in `from..to`.
+    pub fn next(&self, from: usize, to: usize) -> Option<usize> {
+        let mut p = from;
+        while p < to {
+            let w = self.0[p / 64] >> (p % 64);
+            if w != 0 {
+                let q = p + w.trailing_zeros() as usize;
+                return (q < to).then_some(q);
+            }
+            p = (p / 64 + 1) * 64;
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Bits;
+
+    #[test]
+    fn bits_set_clear_and_find_the_next_across_words() {
+        let mut b = Bits::new(200);
+        for i in [0, 63, 64, 130, 199] {
+            b.set(i, true);
+        }
+        b.set(130, false);
+        assert!(b.get(63) && b.get(64) && !b.get(130) && !b.get(1));
+        assert_eq!(b.next(0, 200), Some(0));
+        assert_eq!(b.next(1, 200), Some(63));
+        assert_eq!(b.next(65, 200), Some(199));
+        assert_eq!(b.next(65, 199), None);
+        assert_eq!(b.next(200, 200), None);
+    }
+}

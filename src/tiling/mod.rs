@@ -70,6 +70,7 @@ use checks::Seeder;
 use glam::DVec3;
 use growth::{Growth, Violation};
 use kept_checks::KeptChecks;
+use marks::Bits;
 use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
 
@@ -427,7 +428,7 @@ struct Tiler<'a> {
     border_slot: Vec<u32>,
     /// A bit per face: whether it is in `border_faces` (what most updates
     /// ask; 1/32 of `border_slot`'s size, so it mostly stays in cache).
-    is_border: Vec<u64>,
+    is_border: Bits,
     /// Scratch for borders from scratch (the self-check only).
     #[cfg(test)]
     visited: Vec<u8>,
@@ -469,7 +470,7 @@ impl<'a> Tiler<'a> {
             options,
             border_faces: Vec::new(),
             border_slot: vec![u32::MAX; conn.face_count()],
-            is_border: vec![0; conn.face_count().div_ceil(64)],
+            is_border: Bits::new(conn.face_count()),
             #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
@@ -527,11 +528,10 @@ impl<'a> Tiler<'a> {
                     borders::is_border_face(conn, labels, f)
                 );
                 let is = here != lv || next != lv;
-                let (word, bit) = (f.idx() / 64, 1u64 << (f.idx() % 64));
-                if is == (self.is_border[word] & bit != 0) {
+                if is == self.is_border.get(f.idx()) {
                     continue;
                 }
-                self.is_border[word] ^= bit;
+                self.is_border.set(f.idx(), is);
                 let slot = self.border_slot[f.idx()];
                 if is {
                     self.border_slot[f.idx()] = self.border_faces.len() as u32;
@@ -599,10 +599,10 @@ impl<'a> Tiler<'a> {
                 None => {
                     self.border_faces.pop();
                     self.border_slot[f.idx()] = u32::MAX;
-                    self.is_border[f.idx() / 64] &= !(1u64 << (f.idx() % 64));
+                    self.is_border.set(f.idx(), false);
                 }
                 Some(slot) => {
-                    self.is_border[f.idx() / 64] |= 1u64 << (f.idx() % 64);
+                    self.is_border.set(f.idx(), true);
                     let slot = slot as usize;
                     if slot == self.border_faces.len() {
                         self.border_faces.push(f);
