@@ -693,32 +693,26 @@ impl Edges {
     /// knows its edges by now): constant time per entry whatever the valences.
     /// In vertex ranges, one per thread: each writes its own ring entries.
     fn fill_larger_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
-        let ranges = crate::parallel::balanced_ranges(
-            rings.vertex_count(),
-            crate::parallel::parts(rings.vertex.len()),
-            |v| rings.offset[v] as u64,
-        );
-        let ends: Vec<usize> = ranges[1..]
-            .iter()
-            .map(|r| rings.offset[r.start] as usize)
-            .collect();
         let face_edges = &self.face_edges;
-        crate::parallel::for_each_part(&mut self.ring_edge, &ends, |i, ring_edge| {
-            let base = rings.offset[ranges[i].start] as usize;
-            for v in ranges[i].clone() {
-                let ring = rings.range(v);
-                for k in ring.clone() {
-                    if ring_edge[k - base].is_valid() {
-                        continue;
+        crate::parallel::for_each_rows(
+            &rings.offset,
+            &mut self.ring_edge,
+            |vertices, base, ring_edge| {
+                for v in vertices {
+                    let ring = rings.range(v);
+                    for k in ring.clone() {
+                        if ring_edge[k - base].is_valid() {
+                            continue;
+                        }
+                        let [f, _] = rings.faces_on_edge(ring.clone(), k);
+                        assert!(f.is_valid(), "every ring edge lies in a face");
+                        let t = &triangles[f.idx()];
+                        ring_edge[k - base] =
+                            face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
                     }
-                    let [f, _] = rings.faces_on_edge(ring.clone(), k);
-                    assert!(f.is_valid(), "every ring edge lies in a face");
-                    let t = &triangles[f.idx()];
-                    ring_edge[k - base] =
-                        face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
                 }
-            }
-        });
+            },
+        );
     }
 }
 
@@ -740,55 +734,19 @@ impl BoundaryLoops {
     pub fn vertex_count(&self) -> usize {
         self.vertex.len()
     }
-    /// Whether there is no loop.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
     /// The loops, in order.
-    pub fn iter(&self) -> Loops<'_> {
-        Loops {
-            loops: self,
-            next: 0,
-        }
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &[VertexId]> + '_ {
+        self.start
+            .windows(2)
+            .map(|w| &self.vertex[w[0] as usize..w[1] as usize])
     }
 }
-
-/// The loops of a [`BoundaryLoops`], in order.
-pub struct Loops<'a> {
-    loops: &'a BoundaryLoops,
-    next: usize,
-}
-
-impl<'a> Iterator for Loops<'a> {
-    type Item = &'a [VertexId];
-    fn next(&mut self) -> Option<&'a [VertexId]> {
-        let l = self.next;
-        (l < self.loops.len()).then(|| {
-            self.next += 1;
-            &self.loops[l]
-        })
-    }
-    fn size_hint(&self) -> (usize, Option<usize>) {
-        let n = self.loops.len() - self.next;
-        (n, Some(n))
-    }
-}
-
-impl ExactSizeIterator for Loops<'_> {}
 
 impl std::ops::Index<usize> for BoundaryLoops {
     type Output = [VertexId];
     /// The vertices of loop `l`, in order along it.
     fn index(&self, l: usize) -> &[VertexId] {
         &self.vertex[self.start[l] as usize..self.start[l + 1] as usize]
-    }
-}
-
-impl<'a> IntoIterator for &'a BoundaryLoops {
-    type Item = &'a [VertexId];
-    type IntoIter = Loops<'a>;
-    fn into_iter(self) -> Loops<'a> {
-        self.iter()
     }
 }
 

@@ -118,6 +118,27 @@ pub fn for_each_part<T: Send>(data: &mut [T], ends: &[usize], f: impl Fn(usize, 
     });
 }
 
+/// For a CSR layout (`offsets`: where each row starts in `data`, and one
+/// more), `f(rows, base, part)` for row ranges of about equal numbers of
+/// entries, each on its own thread where that pays: `part` is
+/// `data[base..]` up to the range's end, so entry `k` of those rows is
+/// `part[k - base]`.
+pub fn for_each_rows<T: Send>(
+    offsets: &[u32],
+    data: &mut [T],
+    f: impl Fn(Range<usize>, usize, &mut [T]) + Sync,
+) {
+    let ranges = balanced_ranges(offsets.len() - 1, parts(data.len()), |v| offsets[v] as u64);
+    let ends: Vec<usize> = ranges[1..]
+        .iter()
+        .map(|r| offsets[r.start] as usize)
+        .collect();
+    for_each_part(data, &ends, |i, part| {
+        let rows = ranges[i].clone();
+        f(rows.clone(), offsets[rows.start] as usize, part)
+    });
+}
+
 /// `0..len` cut into `n` consecutive ranges of about equal `weight`, where
 /// `cumulative(i)` is the weight of `0..i` (non-decreasing, from 0).
 pub fn balanced_ranges(

@@ -34,7 +34,7 @@ pub fn components(conn: &Connectivity) -> Vec<ComponentTopology> {
         euler[conn.face_component(FaceId::from(f)).idx()] += 1;
     }
     let mut loops = vec![0usize; nc];
-    for lp in conn.boundary_loops() {
+    for lp in conn.boundary_loops().iter() {
         loops[conn.vertex_component(lp[0]).idx()] += 1;
     }
     let orientable = orientability(conn);

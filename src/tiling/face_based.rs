@@ -373,7 +373,7 @@ impl<'a> FaceTiler<'a> {
         let ntiles = self.seeds.len();
         let mut arcs: Vec<Vec<ArcView<FaceId>>> = vec![Vec::new(); ntiles];
         let mut boundary_length = vec![0.0; ntiles];
-        for lp in conn.boundary_loops() {
+        for lp in conn.boundary_loops().iter() {
             let n = lp.len();
             let face_of = |k: usize| {
                 let e = conn.find_edge(lp[k], lp[(k + 1) % n]).expect("loop edge");
@@ -536,7 +536,7 @@ impl<'a> FaceTiler<'a> {
         let nf = conn.face_count();
         let mut rng = SplitMix64(self.options.seed);
         let mut has_boundary = vec![false; conn.component_count()];
-        for lp in conn.boundary_loops() {
+        for lp in conn.boundary_loops().iter() {
             has_boundary[conn.vertex_component(lp[0]).idx()] = true;
             let n = lp.len();
             for k in super::loop_thirds(lp, self.pos, &mut rng) {

@@ -136,15 +136,8 @@ pub fn ring_weights(conn: &Connectivity, pos: &[DVec3]) -> Vec<f64> {
     let offs = conn.ring_offsets();
     let ring = conn.ring_vertices_flat();
     let mut w = vec![0.0; ring.len()];
-    let ranges = crate::parallel::balanced_ranges(
-        conn.vertex_count(),
-        crate::parallel::parts(ring.len()),
-        |v| offs[v] as u64,
-    );
-    let ends: Vec<usize> = ranges[1..].iter().map(|r| offs[r.start] as usize).collect();
-    crate::parallel::for_each_part(&mut w, &ends, |i, part| {
-        let base = offs[ranges[i].start] as usize;
-        for v in ranges[i].clone() {
+    crate::parallel::for_each_rows(offs, &mut w, |vertices, base, part| {
+        for v in vertices {
             for k in offs[v] as usize..offs[v + 1] as usize {
                 part[k - base] = (pos[v] - pos[ring[k].idx()]).length();
             }
@@ -626,7 +619,7 @@ impl<'a> Tiler<'a> {
         let nc = conn.component_count();
         let mut has_boundary = vec![false; nc];
         let mut seeds = Vec::new();
-        for lp in conn.boundary_loops() {
+        for lp in conn.boundary_loops().iter() {
             has_boundary[conn.vertex_component(lp[0]).idx()] = true;
             seeds.extend(loop_thirds(lp, self.pos, &mut rng).map(|k| lp[k]));
         }
