@@ -464,13 +464,28 @@ impl<'a> Growth<'a> {
         self.place_seeds(new_seeds);
         let mut ties = std::mem::take(&mut self.ties);
         ties.clear();
-        self.relax_from_new_seeds(&mut ties);
+        // One new seed (every restart): every vertex it takes joins its tile,
+        // so each one's violation is known when it is popped.
+        let one = new_seeds.len() == 1;
+        let mut outside = std::mem::take(&mut self.recheck);
+        outside.clear();
+        self.relax_from_new_seeds(&mut ties, one.then_some(&mut outside));
         let changed = self.touched.len();
         self.relabel_changed(changed);
         let tie_relabels = self.relabelled.len();
         self.pass_ties_down(&ties);
         self.ties = ties;
-        self.recheck_violations(changed, tie_relabels);
+        if one {
+            self.recheck_outside(outside, tie_relabels);
+        } else {
+            self.recheck = outside;
+            self.recheck_violations(changed, tie_relabels);
+        }
+        #[cfg(debug_assertions)]
+        for &v in &self.touched {
+            let v = v as usize;
+            debug_assert_eq!(self.violation[v], self.compute_violation(v), "vertex {v}");
+        }
     }
 
     /// Makes `new_seeds` seeds of new tiles, at distance 0, queued for
@@ -500,9 +515,16 @@ impl<'a> Growth<'a> {
     /// an unchanged neighbour cannot tie, since the old distance was larger).
     /// A settled vertex whose distance stays but whose parent may now be
     /// another (a tie) or has a new tile goes to `ties`.
-    fn relax_from_new_seeds(&mut self, ties: &mut Vec<u32>) {
+    ///
+    /// With `outside` (one new seed), each popped vertex's violation is filed
+    /// as it is popped: in the new seed's tile, its neighbours inside it
+    /// (in the tile and popped before it) are exactly those popped before it
+    /// in this pass, but for the ties' relabels, which are rechecked after.
+    /// Neighbours not taken when seen go to `outside`, to be rechecked.
+    fn relax_from_new_seeds(&mut self, ties: &mut Vec<u32>, mut outside: Option<&mut Vec<u32>>) {
         let offs = self.conn.ring_offsets();
         let ring = self.conn.ring_vertices_flat();
+        let tile_on_boundary = self.tile_on_boundary.last().copied().unwrap_or(false);
         while let Some(Reverse((db, u))) = self.heap.pop() {
             let d = f64::from_bits(db);
             let ui = u as usize;
@@ -519,8 +541,18 @@ impl<'a> Growth<'a> {
                 self.touched.push(u);
             }
             let ku = (db, u);
-            for k in offs[ui] as usize..offs[ui + 1] as usize {
+            let (start, end) = (offs[ui] as usize, offs[ui + 1] as usize);
+            let closed = !self.conn.is_boundary_vertex(VertexId(u));
+            // Runs of inside neighbours around the ring, as in
+            // `compute_violation`.
+            let mut prev = closed && end > start && self.marks.is_marked(ring[end - 1].idx());
+            let (mut runs, mut all) = (0usize, true);
+            for k in start..end {
                 let x = ring[k].idx();
+                let inside = self.marks.is_marked(x);
+                all &= inside;
+                runs += (inside && !prev) as usize;
+                prev = inside;
                 if self.node[x].is_seed {
                     continue;
                 }
@@ -529,7 +561,15 @@ impl<'a> Growth<'a> {
                     self.set_dist(x, nd);
                     self.set_parent(x, VertexId(u));
                     self.heap.push(Reverse(key(nd, x as u32)));
-                } else if nd == self.node[x].dist && !self.marks.is_marked(x) {
+                    continue;
+                }
+                if inside {
+                    continue;
+                }
+                if let Some(out) = outside.as_deref_mut() {
+                    out.push(x as u32);
+                }
+                if nd == self.node[x].dist {
                     let p = self.node[x].parent;
                     if p.0 == u || ku < key(self.node[p.idx()].dist, p.0) {
                         self.set_parent(x, VertexId(u));
@@ -538,6 +578,16 @@ impl<'a> Growth<'a> {
                         }
                     }
                 }
+            }
+            if outside.is_some() {
+                let found = if self.node[ui].is_seed {
+                    None
+                } else if !closed && !tile_on_boundary {
+                    Some(Violation::Boundary)
+                } else {
+                    ring_violation(runs, all, closed)
+                };
+                self.file_violation(ui, found);
             }
         }
     }
@@ -620,9 +670,42 @@ impl<'a> Growth<'a> {
         self.recheck = recheck;
     }
 
+    /// After one new seed, whose taken vertices filed their violations when
+    /// popped: violations of the neighbours `outside` it (those it did not
+    /// take), and around the ties' relabels from `tie_relabels` on.
+    fn recheck_outside(&mut self, outside: Vec<u32>, tie_relabels: usize) {
+        let offs = self.conn.ring_offsets();
+        let ring = self.conn.ring_vertices_flat();
+        let t = TileId::from(self.seeds.len() - 1);
+        self.marks.new_pass();
+        for &v in &outside {
+            let vi = v as usize;
+            if self.label[vi] != t && self.marks.mark(vi) {
+                self.update_violation(vi);
+            }
+        }
+        self.recheck = outside;
+        for i in tie_relabels..self.relabelled.len() {
+            let u = self.relabelled[i].0 as usize;
+            for v in std::iter::once(u)
+                .chain((offs[u] as usize..offs[u + 1] as usize).map(|k| ring[k].idx()))
+            {
+                if self.marks.mark(v) {
+                    self.update_violation(v);
+                }
+            }
+        }
+    }
+
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it
     /// under its current key (its distance may have just changed).
     fn update_violation(&mut self, v: usize) {
+        let new = self.compute_violation(v);
+        self.file_violation(v, new);
+    }
+
+    /// Files `new` as `v`'s violation, under its current key.
+    fn file_violation(&mut self, v: usize, new: Option<Violation>) {
         if let Some(log) = &mut self.log {
             log.violation
                 .push((v as u32, self.violation[v], self.violation_key[v]));
@@ -630,7 +713,6 @@ impl<'a> Growth<'a> {
         if self.violation[v].is_some() {
             self.violators.remove(&(self.violation_key[v], v as u32));
         }
-        let new = self.compute_violation(v);
         self.violation[v] = new;
         if new.is_some() {
             let k = self.node[v].dist.to_bits();
@@ -672,12 +754,18 @@ impl<'a> Growth<'a> {
             }
             prev = i;
         }
-        let closed = !self.conn.is_boundary_vertex(vid);
-        if runs > 1 || (closed && all) || runs == 0 && !all {
-            Some(Violation::Ring)
-        } else {
-            None
-        }
+        ring_violation(runs, all, !self.conn.is_boundary_vertex(vid))
+    }
+}
+
+/// Criterion (*) from the runs of inside neighbours around a one-ring: more
+/// than one arc, the whole closed ring, or none at all.
+#[inline]
+fn ring_violation(runs: usize, all: bool, closed: bool) -> Option<Violation> {
+    if runs > 1 || (closed && all) || runs == 0 && !all {
+        Some(Violation::Ring)
+    } else {
+        None
     }
 }
 
