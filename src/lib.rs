@@ -46,7 +46,7 @@ pub use tiling::{
     Tiling, TriplePoints,
 };
 pub use topology::{summarize, Summary};
-pub use verify::{verify, verify_at_cut_ratio, Report};
+pub use verify::{tile_verified, verify, verify_at_cut_ratio, Report};
 
 /// The crate version, as in `Cargo.toml`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

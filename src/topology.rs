@@ -132,7 +132,11 @@ pub struct Summary {
 
 /// Invariants of the whole mesh.
 pub fn summary(conn: &Connectivity) -> Summary {
-    let comps = components(conn);
+    summary_of(conn, &components(conn))
+}
+
+/// Invariants of the whole mesh, from those of its components.
+pub fn summary_of(conn: &Connectivity, comps: &[ComponentTopology]) -> Summary {
     Summary {
         vertices: (0..conn.vertex_count())
             .filter(|&v| !conn.is_unreferenced(VertexId::from(v)))

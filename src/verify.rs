@@ -20,7 +20,7 @@ use crate::ids::{CutId, EdgeId, FaceId, TileId, VertexId};
 use crate::mesh::{midpoint, TriMesh};
 use crate::retriangulate::NewVertex;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
-use crate::topology::{self, ComponentTopology};
+use crate::topology::{self, ComponentTopology, Summary};
 use crate::validate::validate;
 
 /// What [`verify`] found.
@@ -36,6 +36,12 @@ pub struct Report {
     pub cut_ratio_violations: usize,
     /// Condition (5) cases within rounding of the threshold.
     pub cut_ratio_borderline: usize,
+    /// The input's invariants, as the verifier found them (`None` when the
+    /// input is not a valid mesh): what the command line reports, without
+    /// building the input's connectivity a third time.
+    pub input: Option<Summary>,
+    /// Milliseconds the checks took.
+    pub ms: f64,
 }
 
 impl Report {
@@ -107,18 +113,51 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling) -> Report {
 /// reports (`stats.cut_ratio_violations`: the repairs could not remove them);
 /// at another ratio every failure found is a failure of the check.
 pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
+    checked_report(tiling, |r| {
+        let conn_in = validated(r, mesh, "the input is not valid")?;
+        check_all(r, mesh, conn_in, tiling, cut_ratio)
+    })
+}
+
+/// Tiles `mesh` ([`crate::tile_with_progress`]) and checks the tiling
+/// ([`verify`]): what every command-line run does. The input's connectivity
+/// is built once for both: it depends on the input alone, and building it
+/// again would build the very same (the verifier's own checks all run).
+pub fn tile_verified(
+    mesh: &TriMesh,
+    options: &crate::Options,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<(Tiling, Report), crate::Error> {
+    let (tiling, conn_in) = crate::tiling::tile_keeping_connectivity(mesh, options, progress)?;
+    progress(1.0, "verifying");
+    let report = checked_report(&tiling, |r| {
+        check_all(r, mesh, conn_in, &tiling, tiling.options.cut_ratio)
+    });
+    Ok((tiling, report))
+}
+
+/// The report of `checks` on `tiling`, timed.
+fn checked_report(tiling: &Tiling, checks: impl FnOnce(&mut Report) -> Checked) -> Report {
+    let t = std::time::Instant::now();
     let mut r = Report {
         tiles: tiling.tile_count(),
         ..Default::default()
     };
     // A stop is already a failure in the report.
-    let _ = check_all(&mut r, mesh, tiling, cut_ratio);
+    let _ = checks(&mut r);
+    r.ms = t.elapsed().as_secs_f64() * 1e3;
     r
 }
 
-/// Every check, in order: each relies on what the ones before it established.
-fn check_all(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Checked {
-    let conn_in = validated(r, mesh, "the input is not valid")?;
+/// Every check, in order: each relies on what the ones before it
+/// established. `conn_in`: the input's connectivity (let go half-way).
+fn check_all(
+    r: &mut Report,
+    mesh: &TriMesh,
+    conn_in: Connectivity,
+    tiling: &Tiling,
+    cut_ratio: f64,
+) -> Checked {
     // Each topology (a union-find over the faces) beside checks that do not
     // need it, where that pays; the failures come in the same order.
     let split = crate::parallel::parts(mesh.triangles.len()) > 1;
@@ -136,6 +175,7 @@ fn check_all(r: &mut Report, mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) ->
             check_retriangulated_outputs(r, mesh, tiling)
         },
     );
+    r.input = Some(topology::summary_of(&conn_in, &topo_in));
     checked?;
     // The input's connectivity is let go: the retriangulated mesh's is
     // built next (the peak memory of the check).

@@ -210,3 +210,14 @@ fn a_face_based_base_triangle_off_its_triple_point_is_caught() {
     at[0] = vtile::VertexId(m.positions.len() as u32);
     says(&t, "base triangle 0 comes from vertex");
 }
+
+/// The input's invariants the report carries (what the command line writes
+/// to report.json) are those `summarize` counts, on every family.
+#[test]
+fn the_report_carries_the_input_summary() {
+    for (name, m) in common::families() {
+        let t = check(name, &m, &Options::default());
+        let r = verify(&m, &t);
+        assert_eq!(r.input, Some(vtile::summarize(&m).unwrap()), "{name}");
+    }
+}

@@ -21,7 +21,7 @@ use vtile_cli::meshio;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
-use vtile::{tile, verify, Options, TriMesh};
+use vtile::{tile, tile_verified, Options, TriMesh};
 use vtile_shapes::{self as shapes, dijkstra::Graph};
 
 /// Counts live heap bytes and their peak.
@@ -126,23 +126,17 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         value: (tiling, report),
         seconds: total,
         peak_bytes: bytes,
-    } = measure(|| {
-        let tiling = tile(m, opts).expect("tiling failed");
-        let report = verify(m, &tiling);
-        (tiling, report)
-    });
+    } = measure(|| tile_verified(m, opts, &mut |_, _| {}).expect("tiling failed"));
     let s = tiling.stats.clone();
     drop(tiling);
+    let verify_s = report.ms / 1e3;
     // Again, apart: the tiler's own peak (the stage times are the first
-    // run's), then the verifier's time.
+    // run's).
     let Measured {
         value: tiling,
         peak_bytes: tile_bytes,
         ..
     } = measure(|| tile(m, opts).expect("tiling failed"));
-    let t = Instant::now();
-    let _ = verify(m, &tiling);
-    let verify_s = t.elapsed().as_secs_f64();
     let seeds: Vec<u32> = tiling.seeds.vertices().iter().map(|v| v.0).collect();
     drop(tiling);
     // The yardstick, best of three.

@@ -290,11 +290,13 @@ fn run(args: &Args) -> ExitCode {
 fn run_passes(args: &Args) -> Result<(), ExitCode> {
     prepare_output_folder(args)?;
     let mut input = read_input(args)?;
-    let tiling = tile(args, &input)?;
-    let t_verify = Instant::now();
-    let verdict = vtile::verify(&input.mesh, &tiling);
-    let ms_verify = ms_since(t_verify);
-    let summary = vtile::summarize(&input.mesh).expect("validated by tile()");
+    let (tiling, verdict) = tile(args, &input)?;
+    let ms_verify = verdict.ms;
+    // The input's invariants as the verifier counted them.
+    let summary = match &verdict.input {
+        Some(s) => s.clone(),
+        None => vtile::summarize(&input.mesh).expect("validated by tile()"),
+    };
     warn_fewer_tiles(args, &mut input, &summary, &tiling);
     let remesh = if args.remesh_level > 0 && verdict.is_ok() {
         Some(remesh_checked(
@@ -478,15 +480,15 @@ fn read_input(args: &Args) -> Result<Input, ExitCode> {
     Ok(input)
 }
 
-/// Tiles the input, with a progress bar on a terminal.
-fn tile(args: &Args, input: &Input) -> Result<vtile::Tiling, ExitCode> {
+/// Tiles the input and verifies the tiling (the input's connectivity built
+/// once for both), with a progress bar on a terminal.
+fn tile(args: &Args, input: &Input) -> Result<(vtile::Tiling, vtile::Report), ExitCode> {
     let mut bar = Progress {
         on: !args.quiet && std::io::stderr().is_terminal(),
         start: Instant::now(),
         drawn: false,
     };
-    let result =
-        vtile::tile_with_progress(&input.mesh, &args.options, &mut |f, s| bar.update(f, s));
+    let result = vtile::tile_verified(&input.mesh, &args.options, &mut |f, s| bar.update(f, s));
     bar.clear();
     result.map_err(|e| {
         let name = &input.name;

@@ -156,6 +156,16 @@ pub fn tile_with_progress(
     options: &Options,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
+    tile_keeping_connectivity(mesh, options, progress).map(|(tiling, _)| tiling)
+}
+
+/// [`tile_with_progress`], giving back the input's connectivity too (for
+/// the verifier, which would build the very same again).
+pub(crate) fn tile_keeping_connectivity(
+    mesh: &TriMesh,
+    options: &Options,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<(Tiling, Connectivity), Error> {
     options.check()?;
     check_memory(mesh)?;
     progress(0.0, "validating");
@@ -168,7 +178,7 @@ pub fn tile_with_progress(
         Method::FaceBased => tile_face_based(mesh, &conn, options, stats, progress),
     }?;
     progress(1.0, "done");
-    Ok(tiling)
+    Ok((tiling, conn))
 }
 
 /// The run's statistics of the input, its connectivity built since `t0`.
