@@ -28,7 +28,8 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{self, AssertUnwindSafe};
 use std::ptr;
 use vtile_core::{
-    Error, MeshError, Method, NewVertex, Options, RunStats, TileId, TileStats, Tiling, TriMesh,
+    Error, MeshError, Method, NewVertex, Options, Report, RunStats, TileId, TileStats, Tiling,
+    TriMesh,
 };
 
 /// Major version of the library this header belongs to (as in Cargo.toml).
@@ -795,21 +796,20 @@ unsafe fn tile_impl<T: Coordinate>(
     // SAFETY: `progress` is NULL or of its declared type, by the caller's
     // contract, and `userdata` is the caller's for the whole call.
     let mut to_c = unsafe { ProgressToC::new(progress, userdata) };
-    let tiling = vtile_core::tile_with_progress(&input, &options, &mut |fraction, name| {
+    let (tiling, report) = vtile_core::tile_verified(&input, &options, &mut |fraction, name| {
         to_c.report(fraction, name)
     })
     .map_err(|e| (error_status(&e), e.to_string()))?;
     // SAFETY: `out` is not NULL (checked above) and writable by the caller's
     // contract.
-    unsafe { hand_out(verified_result(input, tiling)?, out) };
+    unsafe { hand_out(verified_result(input, tiling, &report)?, out) };
     Ok(())
 }
 
 /// The handle of a result the verifier accepts. Every layer fails the same
 /// way on a result it rejects (the command line exits 1, the plugin refuses):
 /// no handle then.
-fn verified_result(input: TriMesh, tiling: Tiling) -> Result<vt_result, Failure> {
-    let report = vtile_core::verify(&input, &tiling);
+fn verified_result(input: TriMesh, tiling: Tiling, report: &Report) -> Result<vt_result, Failure> {
     if !report.is_ok() {
         return fail(
             vt_status::VT_ERR_VERIFICATION_FAILED,
@@ -1966,7 +1966,8 @@ mod tests {
         // command line and the plugin do.
         // SAFETY: `out` is a live handle, read only here.
         let broken = unsafe { &*out };
-        let gate = verified_result(broken.input.clone(), broken.tiling.clone());
+        let report = vtile_core::verify(&broken.input, &broken.tiling);
+        let gate = verified_result(broken.input.clone(), broken.tiling.clone(), &report);
         assert!(
             matches!(gate, Err((vt_status::VT_ERR_VERIFICATION_FAILED, ref m))
             if m.starts_with("the result fails verification (a bug in vtile"))
