@@ -221,3 +221,22 @@ fn the_report_carries_the_input_summary() {
         assert_eq!(r.input, Some(vtile::summarize(&m).unwrap()), "{name}");
     }
 }
+
+/// `tile_verified` (one connectivity for the tiler and the verifier) gives
+/// the tiling `tile` gives and the report `verify` gives, on every family.
+#[test]
+fn tile_verified_is_tile_then_verify() {
+    for (name, m) in common::families() {
+        let opts = Options::default().with_seed(3);
+        let (t, r) = vtile::tile_verified(&m, &opts, &mut |_, _| {}).unwrap();
+        let alone = vtile::tile(&m, &opts).unwrap();
+        assert!(common::same_output(&t, &alone), "{name}");
+        let v = verify(&m, &alone);
+        assert!(r.is_ok() && v.is_ok(), "{name}: {r} / {v}");
+        assert_eq!(
+            (r.tiles, r.cuts, r.input),
+            (v.tiles, v.cuts, v.input),
+            "{name}"
+        );
+    }
+}
