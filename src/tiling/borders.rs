@@ -18,7 +18,7 @@
 //! lists the kept ones exactly as `compute` does: both are the self-check's
 //! reference (tests only).
 
-use super::marks::Marks;
+use super::marks::{Bits, Marks};
 use crate::connectivity::Connectivity;
 #[cfg(test)]
 use crate::ids::{CutId, LoopId};
@@ -729,19 +729,27 @@ impl BorderCache {
     }
 
     /// Brings the cuts up to date after the tiles of `changed` vertices (and
-    /// only theirs) changed; `label` is the new labelling.
+    /// only theirs) changed; `label` is the new labelling, `is_border` says
+    /// which faces have corners in more than one tile under it.
     pub fn update(
         &mut self,
         conn: &Connectivity,
         pos: &[DVec3],
         label: &[TileId],
         changed: &[VertexId],
+        is_border: &Bits,
     ) {
         self.marks.new_pass();
         self.faces.clear();
         for &v in changed {
             for &f in conn.ring_faces(v) {
-                if f.is_valid() && self.marks.mark(f.idx()) {
+                // A face inside one tile with no cut filed has nothing to
+                // update: it is left out (a bit and one look, not its three
+                // corners' tiles, twice), the others keep their order.
+                if f.is_valid()
+                    && (is_border.get(f.idx()) || self.face_cut[f.idx()] != NONE)
+                    && self.marks.mark(f.idx())
+                {
                     self.faces.push(f);
                 }
             }

@@ -682,7 +682,7 @@ impl<'a> Tiler<'a> {
     fn refresh(&mut self) {
         let labels = self.growth.labels();
         self.cache
-            .update(self.conn, self.pos, labels, &self.pending);
+            .update(self.conn, self.pos, labels, &self.pending, &self.is_border);
         self.kept.update(
             self.conn,
             &mut self.cache,
