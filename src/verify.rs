@@ -182,25 +182,36 @@ fn check_all(
     drop(conn_in);
     let retri = &tiling.retriangulated;
     let conn_r = validated(r, retri, "the retriangulated mesh is not valid")?;
-    let (topo_r, ()) = crate::parallel::join(
-        split,
-        || topology::components(&conn_r),
-        || {
-            if tiling.method == Method::VertexBased {
-                check_subdivision(r, mesh, tiling);
-                check_corner_tiles(r, mesh.positions.len(), tiling);
-            }
-        },
-    );
-    topo_in.sort_unstable();
-    check_topology(r, "the retriangulated mesh's", topo_r, &topo_in);
     let tiled = TiledMesh {
         mesh: retri,
         conn: &conn_r,
         face_tile: &tiling.retriangulated_face_tile,
         tiles: tiling.tile_count(),
     };
-    check_tiles(r, &tiled, tiling, cut_ratio);
+    // The tiles (the longest check) beside the retriangulated mesh's
+    // topology and the subdivision, into a report of their own that is
+    // appended after: the failures in the same order either way.
+    let mut of_tiles = Report::default();
+    let (topo_r, ()) = crate::parallel::join(
+        split,
+        || {
+            let topo_r = topology::components(&conn_r);
+            if tiling.method == Method::VertexBased {
+                check_subdivision(r, mesh, tiling);
+                check_corner_tiles(r, mesh.positions.len(), tiling);
+            }
+            topo_r
+        },
+        || check_tiles(&mut of_tiles, &tiled, tiling, cut_ratio),
+    );
+    topo_in.sort_unstable();
+    check_topology(r, "the retriangulated mesh's", topo_r, &topo_in);
+    for f in of_tiles.failures {
+        r.fail(f);
+    }
+    r.cuts = of_tiles.cuts;
+    r.cut_ratio_violations = of_tiles.cut_ratio_violations;
+    r.cut_ratio_borderline = of_tiles.cut_ratio_borderline;
     check_base(r, mesh, tiling, &topo_in)
 }
 
@@ -1196,16 +1207,35 @@ mod tests {
         }
         let mut torn = good.clone();
         torn.retriangulated.triangles.pop();
+        // Failures of the subdivision (one thread) and of the tiles' (5)
+        // count (the other) together: the order is the one-thread order.
+        let mut shifted = good.clone();
+        shifted.retriangulated.positions[m.positions.len()].x += 1e-3;
+        shifted.stats.cut_ratio_violations += 1;
         for (name, t) in [
             ("good", good),
             ("moved", moved),
             ("merged", merged),
             ("torn", torn),
+            ("shifted, (5) miscounted", shifted),
         ] {
             let one = crate::parallel::with_parts(1, || verify(&m, &t));
             let two = crate::parallel::with_parts(2, || verify(&m, &t));
             assert_eq!(one.failures, two.failures, "{name}");
             assert_eq!((one.cuts, one.tiles), (two.cuts, two.tiles), "{name}");
+            assert_eq!(
+                (
+                    one.cut_ratio_violations,
+                    one.cut_ratio_borderline,
+                    &one.input
+                ),
+                (
+                    two.cut_ratio_violations,
+                    two.cut_ratio_borderline,
+                    &two.input
+                ),
+                "{name}"
+            );
             assert_eq!(one.is_ok(), name == "good", "{name}: {one}");
         }
     }
