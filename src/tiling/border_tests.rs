@@ -55,3 +55,37 @@ fn kept_borders_equal_borders_from_scratch() {
     }
     SELF_CHECK.with(|c| c.set(false));
 }
+
+/// The tiler with every split made in parts on threads (the connectivity,
+/// the edge lengths, the border face changes of large batches) tiles as it
+/// does in one thread.
+#[test]
+fn tilings_in_parts_are_those_of_one_thread() {
+    let cases = [
+        ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
+        ("scan_like(60,20,12,7)", shapes::scan_like(60, 20, 12, 7)),
+        ("moebius(50,3)", shapes::moebius(50, 3)),
+        ("eck_failure", shapes::eck_failure()),
+    ];
+    for (name, m) in cases {
+        let o = Options::default().with_seed(5);
+        let run = |parts| crate::parallel::with_parts(parts, || tile(&m, &o).unwrap());
+        let one = run(1);
+        for parts in 2..4 {
+            let split = run(parts);
+            assert_eq!(
+                split.vertex_tile, one.vertex_tile,
+                "{name} in {parts} parts"
+            );
+            assert_eq!(split.seeds, one.seeds, "{name} in {parts} parts");
+            assert_eq!(
+                split.base.triangles, one.base.triangles,
+                "{name} in {parts} parts"
+            );
+            assert_eq!(
+                split.retriangulated.triangles, one.retriangulated.triangles,
+                "{name} in {parts} parts"
+            );
+        }
+    }
+}

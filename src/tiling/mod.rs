@@ -436,6 +436,8 @@ struct Tiler<'a> {
     #[cfg(test)]
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
+    /// Scratch of `update_border_faces`: faces and their new status.
+    border_changes: Vec<(FaceId, bool)>,
     /// Changes to `border_faces` since the open trial began: a face pushed
     /// (`None`), or removed from a slot.
     border_log: Option<Vec<(FaceId, Option<u32>)>>,
@@ -459,6 +461,43 @@ struct Tiler<'a> {
     first_check: Option<(f64, u32)>,
 }
 
+/// Appends to `changes` the faces at each of `vertices`, in ring order,
+/// whose border status under `labels` differs from their bit in
+/// `is_border`, with the new status.
+fn border_changes(
+    conn: &Connectivity,
+    labels: &[TileId],
+    is_border: &Bits,
+    vertices: &[VertexId],
+    changes: &mut Vec<(FaceId, bool)>,
+) {
+    for &v in vertices {
+        // Face k of the ring has corners v, ring[k] and ring[k + 1]: its
+        // tiles read along the ring, not through each triangle.
+        let ring = conn.ring(v);
+        let lv = labels[v.idx()];
+        if ring.is_empty() {
+            continue;
+        }
+        let mut next = labels[ring[0].idx()];
+        for (k, &f) in conn.ring_faces(v).iter().enumerate() {
+            let here = next;
+            next = labels[ring.get(k + 1).unwrap_or(&ring[0]).idx()];
+            if !f.is_valid() {
+                continue;
+            }
+            debug_assert_eq!(
+                here != lv || next != lv,
+                borders::is_border_face(conn, labels, f)
+            );
+            let is = here != lv || next != lv;
+            if is != is_border.get(f.idx()) {
+                changes.push((f, is));
+            }
+        }
+    }
+}
+
 impl<'a> Tiler<'a> {
     fn new(
         conn: &'a Connectivity,
@@ -477,6 +516,7 @@ impl<'a> Tiler<'a> {
             #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
+            border_changes: Vec::new(),
             border_log: None,
             cache: BorderCache::new(conn),
             kept: KeptChecks::new(conn),
@@ -511,50 +551,55 @@ impl<'a> Tiler<'a> {
         let mut relabelled = std::mem::take(&mut self.relabelled);
         self.growth.take_relabelled(&mut relabelled);
         let labels = self.growth.labels();
-        for &v in &relabelled {
-            // Face k of the ring has corners v, ring[k] and ring[k + 1]: its
-            // tiles read along the ring, not through each triangle.
-            let ring = conn.ring(v);
-            let lv = labels[v.idx()];
-            if ring.is_empty() {
+        // First the faces whose status differs from their bit, at each
+        // relabelled corner in order: reads only, each vertex on its own, so
+        // that the misses overlap (vertices come in growth order, all over
+        // the mesh when many tiles grow at once), in parts on threads for
+        // large batches, put together in order.
+        let mut changes = std::mem::take(&mut self.border_changes);
+        changes.clear();
+        let is_border = &self.is_border;
+        // (A vertex is a ring of about six faces' work.)
+        let parts = crate::parallel::parts(6 * relabelled.len());
+        if parts == 1 {
+            border_changes(conn, labels, is_border, &relabelled, &mut changes);
+        } else {
+            let chunk = relabelled.len().div_ceil(parts).max(1);
+            let lists = crate::parallel::map(parts, |i| {
+                let mut part = Vec::new();
+                let vs = relabelled.chunks(chunk).nth(i).unwrap_or(&[]);
+                border_changes(conn, labels, is_border, vs, &mut part);
+                part
+            });
+            lists.iter().for_each(|l| changes.extend_from_slice(l));
+        }
+        // Then the list, in that order, as if face by face: a face seen at
+        // two corners changes at the first (its status is the same at both).
+        for &(f, is) in &changes {
+            if is == self.is_border.get(f.idx()) {
                 continue;
             }
-            let mut next = labels[ring[0].idx()];
-            for (k, &f) in conn.ring_faces(v).iter().enumerate() {
-                let here = next;
-                next = labels[ring.get(k + 1).unwrap_or(&ring[0]).idx()];
-                if !f.is_valid() {
-                    continue;
+            self.is_border.set(f.idx(), is);
+            let slot = self.border_slot[f.idx()];
+            if is {
+                self.border_slot[f.idx()] = self.border_faces.len() as u32;
+                self.border_faces.push(f);
+                if let Some(log) = &mut self.border_log {
+                    log.push((f, None));
                 }
-                debug_assert_eq!(
-                    here != lv || next != lv,
-                    borders::is_border_face(conn, labels, f)
-                );
-                let is = here != lv || next != lv;
-                if is == self.is_border.get(f.idx()) {
-                    continue;
+            } else {
+                let last = *self.border_faces.last().expect("non-empty");
+                self.border_faces.swap_remove(slot as usize);
+                if last != f {
+                    self.border_slot[last.idx()] = slot;
                 }
-                self.is_border.set(f.idx(), is);
-                let slot = self.border_slot[f.idx()];
-                if is {
-                    self.border_slot[f.idx()] = self.border_faces.len() as u32;
-                    self.border_faces.push(f);
-                    if let Some(log) = &mut self.border_log {
-                        log.push((f, None));
-                    }
-                } else {
-                    let last = *self.border_faces.last().expect("non-empty");
-                    self.border_faces.swap_remove(slot as usize);
-                    if last != f {
-                        self.border_slot[last.idx()] = slot;
-                    }
-                    self.border_slot[f.idx()] = u32::MAX;
-                    if let Some(log) = &mut self.border_log {
-                        log.push((f, Some(slot)));
-                    }
+                self.border_slot[f.idx()] = u32::MAX;
+                if let Some(log) = &mut self.border_log {
+                    log.push((f, Some(slot)));
                 }
             }
         }
+        self.border_changes = changes;
         // The border face list stays as it always was (its order decides
         // where closed cuts start); the cuts also hear of early labels.
         let n = relabelled.len();
