@@ -31,7 +31,15 @@ pub fn parts(items: usize) -> usize {
     if let Some(n) = FORCED_PARTS.with(|c| c.get()) {
         return n;
     }
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if items < 2 * MIN_PER_PART {
+        return 1;
+    }
+    // Asked once: the answer reads the process's affinity and cgroup
+    // limits, tens of microseconds, which a pass over a small batch (a
+    // restart of a long strip) would pay each time.
+    static THREADS: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    let threads =
+        *THREADS.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     threads.min(MAX_PARTS).min(items / MIN_PER_PART).max(1)
 }
 
