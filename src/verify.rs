@@ -129,10 +129,11 @@ pub fn tile_verified(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<(Tiling, Report), crate::Error> {
     let (tiling, conn_in) = crate::tiling::tile_keeping_connectivity(mesh, options, progress)?;
-    progress(1.0, "verifying");
+    progress(0.97, "verifying");
     let report = checked_report(&tiling, |r| {
         check_all(r, mesh, conn_in, &tiling, tiling.options.cut_ratio)
     });
+    progress(1.0, "done");
     Ok((tiling, report))
 }
 

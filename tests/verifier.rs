@@ -240,3 +240,21 @@ fn tile_verified_is_tile_then_verify() {
         );
     }
 }
+
+/// `tile_verified` reports progress that never goes back, says it is
+/// verifying, and ends with "done" once the report is made.
+#[test]
+fn tile_verified_reports_verifying_then_done() {
+    let m = vtile_shapes::torus(32, 12, 1.0, 0.4);
+    let mut seen: Vec<(f32, String)> = Vec::new();
+    let (_, r) = vtile::tile_verified(&m, &Options::default(), &mut |f, s| {
+        seen.push((f, s.to_string()))
+    })
+    .unwrap();
+    assert!(r.is_ok(), "{r}");
+    assert!(seen.windows(2).all(|w| w[0].0 <= w[1].0), "{seen:?}");
+    let last = seen.len() - 1;
+    assert_eq!(seen[last], (1.0, "done".to_string()), "{seen:?}");
+    assert_eq!(seen[last - 1].1, "verifying", "{seen:?}");
+    assert_eq!(seen.iter().filter(|(_, s)| s == "done").count(), 1);
+}

@@ -156,11 +156,14 @@ pub fn tile_with_progress(
     options: &Options,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
-    tile_keeping_connectivity(mesh, options, progress).map(|(tiling, _)| tiling)
+    let (tiling, _) = tile_keeping_connectivity(mesh, options, progress)?;
+    progress(1.0, "done");
+    Ok(tiling)
 }
 
-/// [`tile_with_progress`], giving back the input's connectivity too (for
-/// the verifier, which would build the very same again).
+/// [`tile_with_progress`] but its last report ("done"), giving back the
+/// input's connectivity too (for the verifier, which would build the very
+/// same again).
 pub(crate) fn tile_keeping_connectivity(
     mesh: &TriMesh,
     options: &Options,
@@ -177,7 +180,6 @@ pub(crate) fn tile_keeping_connectivity(
         Method::VertexBased => tile_vertex_based(mesh, &conn, options, stats, progress),
         Method::FaceBased => tile_face_based(mesh, &conn, options, stats, progress),
     }?;
-    progress(1.0, "done");
     Ok((tiling, conn))
 }
 
