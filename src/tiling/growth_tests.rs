@@ -58,6 +58,45 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
     }
 }
 
+/// The violations filed while a new seed's pass pops its vertices (and
+/// while vertices settle) are, after every restart, those recomputed from
+/// the state for every vertex; so is the violators' set.
+#[test]
+fn filed_violations_are_those_recomputed() {
+    for (name, m) in meshes() {
+        let conn = validate(&m).unwrap();
+        let w = ring_weights(&conn, &m.positions);
+        let n = conn.vertex_count();
+        for first in [0, n / 3, 2 * n / 3] {
+            let mut g = Growth::new(&conn, &w);
+            g.add_seeds(&[VertexId::from(first)]);
+            let mut restarts = 0;
+            while let Some((v, _)) = g.first_violation() {
+                g.add_seeds(&[v]);
+                restarts += 1;
+                for u in 0..conn.vertex_count() {
+                    assert_eq!(
+                        g.violation[u],
+                        g.compute_violation(u),
+                        "{name} from {first}: vertex {u} after restart {restarts}"
+                    );
+                }
+                let filed: Vec<u32> = g.violators.iter().map(|&(_, u)| u).collect();
+                let mut want: Vec<u32> = (0..conn.vertex_count() as u32)
+                    .filter(|&u| g.violation[u as usize].is_some())
+                    .collect();
+                let mut got = filed.clone();
+                got.sort_unstable();
+                want.sort_unstable();
+                assert_eq!(
+                    got, want,
+                    "{name} from {first}: violators after restart {restarts}"
+                );
+            }
+        }
+    }
+}
+
 /// The whole tiler's incremental restarts (with the repairs and the
 /// farthest-point seeds) leave exactly the labelling that one growth from
 /// scratch with the final seeds gives.
