@@ -200,6 +200,7 @@ pub struct Growth<'a> {
     touched: Vec<u32>,
     ties: Vec<u32>,
     recheck: Vec<u32>,
+    outside: Vec<u32>,
     /// The undo log of a trial, while one is open ([`Growth::checkpoint`]).
     log: Option<Box<Log>>,
 }
@@ -251,6 +252,7 @@ impl<'a> Growth<'a> {
             touched: Vec::new(),
             ties: Vec::new(),
             recheck: Vec::new(),
+            outside: Vec::new(),
             log: None,
         }
     }
@@ -467,7 +469,7 @@ impl<'a> Growth<'a> {
         // One new seed (every restart): every vertex it takes joins its tile,
         // so each one's violation is known when it is popped.
         let one = new_seeds.len() == 1;
-        let mut outside = std::mem::take(&mut self.recheck);
+        let mut outside = std::mem::take(&mut self.outside);
         outside.clear();
         self.relax_from_new_seeds(&mut ties, one.then_some(&mut outside));
         let changed = self.touched.len();
@@ -475,12 +477,8 @@ impl<'a> Growth<'a> {
         let tie_relabels = self.relabelled.len();
         self.pass_ties_down(&ties);
         self.ties = ties;
-        if one {
-            self.recheck_outside(outside, tie_relabels);
-        } else {
-            self.recheck = outside;
-            self.recheck_violations(changed, tie_relabels);
-        }
+        self.recheck_violations(changed, tie_relabels, one.then_some(&outside[..]));
+        self.outside = outside;
         #[cfg(debug_assertions)]
         for &v in &self.touched {
             let v = v as usize;
@@ -638,16 +636,18 @@ impl<'a> Growth<'a> {
         }
     }
 
-    /// Violations wherever a vertex's or a neighbour's key or tile moved: the
-    /// first `changed` touched vertices, those relabelled from
-    /// `tie_relabels` on, and their neighbours.
-    fn recheck_violations(&mut self, changed: usize, tie_relabels: usize) {
+    /// Violations wherever a vertex's or a neighbour's key or tile moved:
+    /// the first `changed` touched vertices and their neighbours, or, with
+    /// `outside` (one new seed, whose taken vertices filed theirs when
+    /// popped), the neighbours it did not take; and around the vertices
+    /// relabelled from `tie_relabels` on.
+    fn recheck_violations(&mut self, changed: usize, tie_relabels: usize, outside: Option<&[u32]>) {
         let offs = self.conn.ring_offsets();
         let ring = self.conn.ring_vertices_flat();
         self.marks.new_pass();
         let mut recheck = std::mem::take(&mut self.recheck);
         recheck.clear();
-        let mut mark_around = |u: u32, marks: &mut Marks| {
+        let mark_around = |u: u32, marks: &mut Marks, recheck: &mut Vec<u32>| {
             for v in std::iter::once(u).chain(
                 (offs[u as usize] as usize..offs[u as usize + 1] as usize).map(|k| ring[k].0),
             ) {
@@ -656,45 +656,31 @@ impl<'a> Growth<'a> {
                 }
             }
         };
-        for i in 0..changed {
-            mark_around(self.touched[i], &mut self.marks);
+        match outside {
+            Some(outside) => {
+                // Those it took later are in its tile, filed already.
+                let t = TileId::from(self.seeds.len() - 1);
+                for &v in outside {
+                    if self.label[v as usize] != t && self.marks.mark(v as usize) {
+                        recheck.push(v);
+                    }
+                }
+            }
+            None => {
+                for i in 0..changed {
+                    mark_around(self.touched[i], &mut self.marks, &mut recheck);
+                }
+            }
         }
         // (Vertices relabelled by `relabel_changed` are changed ones, marked
-        // above.)
+        // above or filed when popped.)
         for i in tie_relabels..self.relabelled.len() {
-            mark_around(self.relabelled[i].0, &mut self.marks);
+            mark_around(self.relabelled[i].0, &mut self.marks, &mut recheck);
         }
         for &v in &recheck {
             self.update_violation(v as usize);
         }
         self.recheck = recheck;
-    }
-
-    /// After one new seed, whose taken vertices filed their violations when
-    /// popped: violations of the neighbours `outside` it (those it did not
-    /// take), and around the ties' relabels from `tie_relabels` on.
-    fn recheck_outside(&mut self, outside: Vec<u32>, tie_relabels: usize) {
-        let offs = self.conn.ring_offsets();
-        let ring = self.conn.ring_vertices_flat();
-        let t = TileId::from(self.seeds.len() - 1);
-        self.marks.new_pass();
-        for &v in &outside {
-            let vi = v as usize;
-            if self.label[vi] != t && self.marks.mark(vi) {
-                self.update_violation(vi);
-            }
-        }
-        self.recheck = outside;
-        for i in tie_relabels..self.relabelled.len() {
-            let u = self.relabelled[i].0 as usize;
-            for v in std::iter::once(u)
-                .chain((offs[u] as usize..offs[u + 1] as usize).map(|k| ring[k].idx()))
-            {
-                if self.marks.mark(v) {
-                    self.update_violation(v);
-                }
-            }
-        }
     }
 
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it
