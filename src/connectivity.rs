@@ -961,6 +961,10 @@ impl Connectivity {
     pub fn ring_offsets(&self) -> &[u32] {
         &self.ring_offset
     }
+    /// All ring faces, flat (see [`Self::ring_offsets`]).
+    pub fn ring_faces_flat(&self) -> &[FaceId] {
+        &self.ring_face
+    }
     /// All ring neighbours, flat (see [`Self::ring_offsets`]).
     pub fn ring_vertices_flat(&self) -> &[VertexId] {
         &self.ring_vertex

@@ -24,6 +24,7 @@ use crate::connectivity::Connectivity;
 use crate::ids::{CutId, LoopId};
 use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 use glam::DVec3;
+use vtile_prefetch::prefetch;
 
 /// Where a cut ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -741,7 +742,21 @@ impl BorderCache {
     ) {
         self.marks.new_pass();
         self.faces.clear();
-        for &v in changed {
+        let offs = conn.ring_offsets();
+        for (i, &v) in changed.iter().enumerate() {
+            // The vertices come in growth order, all over the mesh: their
+            // faces are asked for ahead, in two steps.
+            if let Some(&w) = changed.get(i + 16) {
+                prefetch(offs, w.idx());
+            }
+            if let Some(&w) = changed.get(i + 8) {
+                prefetch(conn.ring_faces_flat(), offs[w.idx()] as usize);
+            }
+            if let Some(&w) = changed.get(i + 4) {
+                for &f in conn.ring_faces(w) {
+                    prefetch(&self.face_cut, f.idx());
+                }
+            }
             for &f in conn.ring_faces(v) {
                 // A face inside one tile with no cut filed has nothing to
                 // update: it is left out (a bit and one look, not its three

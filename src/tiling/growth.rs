@@ -29,6 +29,7 @@ use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
 use std::cmp::Reverse;
 use std::collections::{BTreeSet, BinaryHeap};
+use vtile_prefetch::prefetch;
 
 /// `d + w`, but always strictly greater than `d`, so that zero-length edges
 /// and rounding never give a child the same key as its parent. Monotone in `d`.
@@ -47,6 +48,32 @@ pub fn relax(d: f64, w: f64) -> f64 {
 #[inline]
 fn key(dist: f64, v: u32) -> (u64, u32) {
     (dist.to_bits(), v)
+}
+
+/// Asks for what the next pops of `heap` will read first (a hint: they are
+/// known before they are popped): the next one's node and ring, and the
+/// node and ring offset of the two that may follow it.
+#[inline(always)]
+fn prefetch_next(
+    heap: &BinaryHeap<Reverse<(u64, u32)>>,
+    node: &[Node],
+    offs: &[u32],
+    ring: &[VertexId],
+    weights: &[f64],
+) {
+    let next = heap.as_slice();
+    if let Some(&Reverse((_, v))) = next.first() {
+        let v = v as usize;
+        prefetch(node, v);
+        if let Some(&o) = offs.get(v) {
+            prefetch(ring, o as usize);
+            prefetch(weights, o as usize);
+        }
+    }
+    for &Reverse((_, v)) in next.iter().skip(1).take(2) {
+        prefetch(node, v as usize);
+        prefetch(offs, v as usize);
+    }
 }
 
 /// Why a vertex cannot join its nearest tile.
@@ -413,6 +440,7 @@ impl<'a> Growth<'a> {
             let Some(Reverse((db, u))) = self.frontier.pop() else {
                 return false;
             };
+            prefetch_next(&self.frontier, &self.node, offs, ring, self.weights);
             if let Some(log) = &mut self.log {
                 log.popped.push((db, u));
             }
@@ -524,6 +552,7 @@ impl<'a> Growth<'a> {
         let ring = self.conn.ring_vertices_flat();
         let tile_on_boundary = self.tile_on_boundary.last().copied().unwrap_or(false);
         while let Some(Reverse((db, u))) = self.heap.pop() {
+            prefetch_next(&self.heap, &self.node, offs, ring, self.weights);
             let d = f64::from_bits(db);
             let ui = u as usize;
             if d > self.node[ui].dist {
@@ -594,6 +623,11 @@ impl<'a> Growth<'a> {
     /// come first.
     fn relabel_changed(&mut self, changed: usize) {
         for i in 0..changed {
+            // In pop order, all over the cell: asked for ahead.
+            if let Some(&w) = self.touched.get(i + 8) {
+                prefetch(&self.node, w as usize);
+                prefetch(&self.label, w as usize);
+            }
             let v = self.touched[i] as usize;
             let newly = !self.node[v].settled;
             self.set_settled(v, true);

@@ -73,6 +73,7 @@ use kept_checks::KeptChecks;
 use marks::Bits;
 use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
+use vtile_prefetch::prefetch;
 
 // Unit tests only: the tiler compares the borders it keeps up to date with
 // borders computed from scratch at every check, panicking on any difference
@@ -473,7 +474,25 @@ fn border_changes(
     vertices: &[VertexId],
     changes: &mut Vec<(FaceId, bool)>,
 ) {
-    for &v in vertices {
+    let offs = conn.ring_offsets();
+    let flat = conn.ring_vertices_flat();
+    for (i, &v) in vertices.iter().enumerate() {
+        // The vertices come all over the mesh: their rings are asked for
+        // ahead, in two steps (where a ring starts, then its tiles).
+        if let Some(&w) = vertices.get(i + 16) {
+            prefetch(offs, w.idx());
+        }
+        if let Some(&w) = vertices.get(i + 8) {
+            let o = offs[w.idx()] as usize;
+            prefetch(flat, o);
+            prefetch(conn.ring_faces_flat(), o);
+            prefetch(labels, w.idx());
+        }
+        if let Some(&w) = vertices.get(i + 4) {
+            for &x in conn.ring(w) {
+                prefetch(labels, x.idx());
+            }
+        }
         // Face k of the ring has corners v, ring[k] and ring[k + 1]: its
         // tiles read along the ring, not through each triangle.
         let ring = conn.ring(v);
