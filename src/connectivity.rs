@@ -7,6 +7,7 @@
 
 use crate::ids::{ComponentId, EdgeId, FaceId, VertexId};
 use crate::mesh::MeshError;
+use vtile_prefetch::prefetch;
 
 /// Connectivity of a validated manifold triangle mesh.
 #[derive(Clone, Debug)]
@@ -493,7 +494,15 @@ impl RingsPart {
             may_repeat: false,
         };
         let mut link = Link::new(vertex_faces.vertex_count());
+        let end = range.end;
         for v in range {
+            // A vertex's faces are anywhere in the triangle list: asked for
+            // a few vertices ahead.
+            if v + 4 < end {
+                for &f in vertex_faces.of(v + 4) {
+                    prefetch(triangles, f.idx());
+                }
+            }
             link.gather(v, vertex_faces.of(v), triangles);
             part.may_repeat |= link.may_repeat_a_triangle();
             part.offset.push(part.vertex.len() as u32);
@@ -645,6 +654,18 @@ fn edge_slot_of(t: &[u32; 3], a: u32, b: u32) -> usize {
         .expect("a face on a ring edge has that edge")
 }
 
+/// Asks for the triangles and face edges of the faces around `v`, which the
+/// edge passes read next (the faces of a ring are anywhere in the list).
+#[inline(always)]
+fn prefetch_faces(face_edges: &[[EdgeId; 3]], triangles: &[[u32; 3]], rings: &Rings, v: usize) {
+    if v < rings.vertex_count() {
+        for &f in &rings.face[rings.range(v)] {
+            prefetch(triangles, f.idx());
+            prefetch(face_edges, f.idx());
+        }
+    }
+}
+
 /// The undirected edges, as [`Connectivity`] keeps them.
 struct Edges {
     edges: Vec<[VertexId; 2]>,
@@ -670,6 +691,7 @@ impl Edges {
 
     fn number_from_smaller_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
         for v in 0..rings.vertex_count() {
+            prefetch_faces(&self.face_edges, triangles, rings, v + 4);
             let ring = rings.range(v);
             for k in ring.clone() {
                 let a = rings.vertex[k];
@@ -698,7 +720,11 @@ impl Edges {
             &rings.offset,
             &mut self.ring_edge,
             |vertices, base, ring_edge| {
+                let end = vertices.end;
                 for v in vertices {
+                    if v + 4 < end {
+                        prefetch_faces(face_edges, triangles, rings, v + 4);
+                    }
                     let ring = rings.range(v);
                     for k in ring.clone() {
                         if ring_edge[k - base].is_valid() {
@@ -804,7 +830,12 @@ fn components(triangles: &[[u32; 3]], rings: &Rings) -> Components {
         }
         x
     };
-    for t in triangles {
+    for (i, t) in triangles.iter().enumerate() {
+        if let Some(ahead) = triangles.get(i + 8) {
+            for &c in ahead {
+                prefetch(&parent, c as usize);
+            }
+        }
         let r0 = find(&mut parent, t[0]);
         for &c in &t[1..] {
             let (r0, rc) = (find(&mut parent, r0), find(&mut parent, c));
@@ -889,6 +920,10 @@ impl Connectivity {
     /// Number of undirected edges.
     pub fn edge_count(&self) -> usize {
         self.edges.len()
+    }
+    /// Every face's corners, in face order.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
     }
     /// Corners of face `f`.
     #[inline]

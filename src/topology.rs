@@ -4,6 +4,7 @@
 
 use crate::connectivity::Connectivity;
 use crate::ids::{EdgeId, FaceId, VertexId};
+use vtile_prefetch::prefetch;
 
 /// Invariants of one connected component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -85,7 +86,18 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
         let t = conn.face(f);
         (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b)
     };
-    for e in 0..conn.edge_count() {
+    let n = conn.edge_count();
+    for e in 0..n {
+        // The faces of the edges a few places on, asked for ahead (an
+        // edge's faces are anywhere in the list).
+        if e + 8 < n {
+            for h in conn.edge_faces(EdgeId::from(e + 8)) {
+                if h.is_valid() {
+                    prefetch(&parent, h.idx());
+                    prefetch(conn.triangles(), h.idx());
+                }
+            }
+        }
         let e = EdgeId::from(e);
         let [f, g] = conn.edge_faces(e);
         if !f.is_valid() || !g.is_valid() {
