@@ -22,6 +22,7 @@ use crate::retriangulate::NewVertex;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
 use crate::topology::{self, ComponentTopology, Summary};
 use crate::validate::validate;
+use vtile_prefetch::prefetch;
 
 /// What [`verify`] found.
 #[derive(Debug, Default, Clone)]
@@ -469,6 +470,13 @@ fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
     let mut fans: Vec<TileFans> = Vec::new();
     let mut ring_tiles: Vec<TileId> = Vec::new();
     for v in 0..nv {
+        // The faces around a vertex are anywhere in the list: their tiles
+        // are asked for a few vertices ahead.
+        if v + 4 < nv {
+            for f in tm.conn.ring_faces(VertexId::from(v + 4)) {
+                prefetch(tm.face_tile, f.idx());
+            }
+        }
         let vid = VertexId::from(v);
         around.offset[v] = around.tile.len() as u32;
         tile_fans_at(tm, vid, &mut ring_tiles, &mut fans);
@@ -584,13 +592,23 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
         // One boundary edge per boundary loop vertex: no room to grow.
         boundary_edges: Vec::with_capacity(conn.boundary_loops().vertex_count()),
     };
-    for e in 0..conn.edge_count() {
+    let n = conn.edge_count();
+    for e in 0..n {
+        // An edge's faces are anywhere in the list: their tiles are asked
+        // for a few edges ahead.
+        if e + 8 < n {
+            for f in conn.edge_faces(EdgeId::from(e + 8)) {
+                prefetch(ftile, f.idx());
+            }
+        }
         let e = EdgeId::from(e);
         let [a, b] = conn.edge(e);
         let [f1, f2] = conn.edge_faces(e);
-        let len = edge_len(tm.mesh, a, b);
+        // Only a border edge's length counts (most edges are inside a tile).
+        let len = || edge_len(tm.mesh, a, b);
         if !f2.is_valid() {
             let tile = ftile[f1.idx()];
+            let len = len();
             borders.add_border_edge(r, around, tile, [a, b], len);
             borders.boundary_edges.push(BoundaryEdge { tile, a, b });
         } else if ftile[f1.idx()] == ftile[f2.idx()] {
@@ -598,6 +616,7 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
             borders.faces.union(f1.0, f2.0);
         } else {
             let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
+            let len = len();
             borders.add_border_edge(r, around, t1, [a, b], len);
             borders.add_border_edge(r, around, t2, [a, b], len);
             borders.cut_edges.push(CutEdge {
