@@ -54,9 +54,9 @@ fn key(dist: f64, v: u32) -> (u64, u32) {
 /// known before they are popped): the next one's node and ring, and the
 /// node and ring offset of the two that may follow it.
 #[inline(always)]
-fn prefetch_next(
+fn prefetch_next<N>(
     heap: &BinaryHeap<Reverse<(u64, u32)>>,
-    node: &[Node],
+    node: &[N],
     offs: &[u32],
     ring: &[VertexId],
     weights: &[f64],
@@ -103,6 +103,7 @@ fn dijkstra_from(
         heap.push(Reverse(key(0.0, s.0)));
     }
     while let Some(Reverse((db, u))) = heap.pop() {
+        prefetch_next(heap, dist, offs, ring, weights);
         let d = f64::from_bits(db);
         if d > dist[u as usize] {
             continue;
@@ -149,7 +150,17 @@ pub fn farthest_points(
                 improved.push(x);
             }
         });
-        for &x in batch.iter().map(|s| &s.0).chain(improved.iter()) {
+        for (i, &x) in batch
+            .iter()
+            .map(|s| &s.0)
+            .chain(improved.iter())
+            .enumerate()
+        {
+            // Leaves all over the tree: asked for a few updates ahead.
+            if let Some(&w) = improved.get((i + 8).saturating_sub(batch.len())) {
+                prefetch(&tree, size + w as usize);
+                prefetch(&dist, w as usize);
+            }
             marked[x as usize] = false;
             let d = dist[x as usize];
             let mut i = size + x as usize;
