@@ -130,7 +130,15 @@ impl VertexFaces {
     /// Indices must be in range.
     pub(crate) fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Self {
         let mut offset = vec![0u32; vertex_count + 1];
-        for t in triangles {
+        // The corners of a triangle are anywhere among the vertices: their
+        // counters (then where their faces go) are asked for a few
+        // triangles ahead.
+        for (f, t) in triangles.iter().enumerate() {
+            if let Some(ahead) = triangles.get(f + 16) {
+                for &i in ahead {
+                    prefetch(&offset, i as usize + 1);
+                }
+            }
             for &i in t {
                 offset[i as usize + 1] += 1;
             }
@@ -141,6 +149,16 @@ impl VertexFaces {
         let mut fill = offset.clone();
         let mut faces = vec![FaceId::INVALID; 3 * triangles.len()];
         for (f, t) in triangles.iter().enumerate() {
+            if let Some(ahead) = triangles.get(f + 16) {
+                for &i in ahead {
+                    prefetch(&fill, i as usize);
+                }
+            }
+            if let Some(ahead) = triangles.get(f + 8) {
+                for &i in ahead {
+                    prefetch(&faces, fill[i as usize] as usize);
+                }
+            }
             for &i in t {
                 faces[fill[i as usize] as usize] = FaceId::from(f);
                 fill[i as usize] += 1;
