@@ -45,7 +45,7 @@ struct TileAt {
 }
 
 /// Two different tiles that meet at a vertex.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
 struct Adjacent {
     tile: TileId,
     other: TileId,
@@ -54,9 +54,30 @@ struct Adjacent {
 /// Every pair of adjacent tiles, both ways, sorted and once each.
 fn tile_adjacency(tiling: &Tiling) -> Vec<Adjacent> {
     let r = &tiling.retriangulated;
-    let mut at: Vec<TileAt> = Vec::with_capacity(3 * r.triangles.len());
-    for (tri, &tile) in r.triangles.iter().zip(&tiling.retriangulated_face_tile) {
-        for &vertex in tri {
+    let faces = || r.triangles.iter().zip(&tiling.retriangulated_face_tile);
+    // Only the vertices where faces of two tiles meet make pairs, and they
+    // are few (those on the borders): found first, so that only their
+    // corners are sorted, not every corner of the mesh.
+    let nv = r
+        .triangles
+        .iter()
+        .flatten()
+        .max()
+        .map_or(0, |&v| v as usize + 1);
+    let mut first: Vec<Option<TileId>> = vec![None; nv];
+    let mut mixed = vec![false; nv];
+    for (tri, &tile) in faces() {
+        for &v in tri {
+            match first[v as usize] {
+                None => first[v as usize] = Some(tile),
+                Some(t) if t != tile => mixed[v as usize] = true,
+                Some(_) => {}
+            }
+        }
+    }
+    let mut at: Vec<TileAt> = Vec::new();
+    for (tri, &tile) in faces() {
+        for &vertex in tri.iter().filter(|&&v| mixed[v as usize]) {
             at.push(TileAt { vertex, tile });
         }
     }
@@ -120,4 +141,78 @@ fn color_of(i: usize) -> [u8; 3] {
         _ => [hi, lo, x],
     };
     rgb.map(|c| c as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+
+    /// The pairs as first written: every corner of the mesh sorted.
+    fn adjacency_of_all_corners(tiling: &Tiling) -> Vec<Adjacent> {
+        let r = &tiling.retriangulated;
+        let mut at: Vec<TileAt> = Vec::new();
+        for (tri, &tile) in r.triangles.iter().zip(&tiling.retriangulated_face_tile) {
+            for &vertex in tri {
+                at.push(TileAt { vertex, tile });
+            }
+        }
+        at.sort_unstable();
+        at.dedup();
+        let mut adjacent = Vec::new();
+        for group in at.chunk_by(|a, b| a.vertex == b.vertex) {
+            for a in group {
+                for b in group.iter().filter(|b| b.tile != a.tile) {
+                    adjacent.push(Adjacent {
+                        tile: a.tile,
+                        other: b.tile,
+                    });
+                }
+            }
+        }
+        adjacent.sort_unstable();
+        adjacent.dedup();
+        adjacent
+    }
+
+    /// The pairs found from the border vertices alone are those of every
+    /// corner, and tiles meeting at a vertex get different colours.
+    #[test]
+    fn adjacency_and_colours() {
+        let mut several = shapes::torus(12, 8, 1.0, 0.3);
+        several.append(&shapes::disc(3, 12));
+        let meshes = [
+            shapes::icosphere(3),
+            shapes::genus(2, 2),
+            shapes::strip(40, 2),
+            shapes::moebius(30, 3),
+            shapes::triangle_soup(30, 1),
+            several,
+        ];
+        for (i, m) in meshes.iter().enumerate() {
+            for method in [crate::Method::VertexBased, crate::Method::FaceBased] {
+                let o = crate::Options::default().with_method(method);
+                // The face-based method refuses some meshes (condition (3)).
+                let t = match crate::tile(m, &o) {
+                    Ok(t) => t,
+                    Err(e) if method == crate::Method::FaceBased => {
+                        assert!(matches!(e, crate::Error::MethodFailed(_)), "{e:?}");
+                        continue;
+                    }
+                    Err(e) => panic!("mesh {i}: {e:?}"),
+                };
+                let adjacent = tile_adjacency(&t);
+                assert_eq!(
+                    adjacent,
+                    adjacency_of_all_corners(&t),
+                    "mesh {i}, {method:?}"
+                );
+                let colors = tile_colors(&t);
+                assert_eq!(colors.len(), t.tile_count());
+                for a in &adjacent {
+                    assert_ne!(colors[a.tile.idx()], colors[a.other.idx()], "mesh {i}");
+                }
+            }
+        }
+    }
 }
