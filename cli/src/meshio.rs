@@ -630,7 +630,7 @@ fn parse_index(tok: &str, line: u64, face: u64) -> Result<u32, Fail> {
     }
 }
 
-fn too_few_corners<T>(at: &str, n: usize) -> Result<T, Fail> {
+fn too_few_corners<T>(at: &dyn fmt::Display, n: usize) -> Result<T, Fail> {
     parse_fail(format!(
         "{at} has {}, a face needs at least 3",
         plural(n, "corner")
@@ -1827,6 +1827,35 @@ fn ascii_value(tok: &str, s: Scalar) -> Option<Val> {
 struct Rec {
     p: [f64; 3],
     corners: Vec<i64>,
+    /// The corners as the builder takes them (reused: no allocation per face).
+    corners32: Vec<u32>,
+}
+
+impl Rec {
+    fn new() -> Self {
+        Rec {
+            p: [0.0; 3],
+            corners: Vec::with_capacity(16),
+            corners32: Vec::with_capacity(16),
+        }
+    }
+}
+
+/// Where an element is, for messages ("line 12: face 3", or "face 3" in a
+/// binary body): formatted only when a message needs it, not per element.
+struct At<'a> {
+    line: Option<u64>,
+    element: &'a str,
+    index: u64,
+}
+
+impl fmt::Display for At<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(line) = self.line {
+            write!(f, "line {line}: ")?;
+        }
+        write!(f, "{} {}", self.element, self.index)
+    }
 }
 
 /// Adds the element read into `rec`: a vertex, a face (its corners
@@ -1834,7 +1863,7 @@ struct Rec {
 fn finish_element(
     e: &Element,
     rec: &mut Rec,
-    at: &str,
+    at: &At,
     line: Option<u64>,
     b: &mut Builder,
 ) -> Result<(), Fail> {
@@ -1850,8 +1879,9 @@ fn finish_element(
             if rec.corners.len() < 3 {
                 return too_few_corners(at, rec.corners.len());
             }
-            let c: Vec<u32> = rec.corners.iter().map(|&c| c as u32).collect();
-            b.face(&c, line)
+            rec.corners32.clear();
+            rec.corners32.extend(rec.corners.iter().map(|&c| c as u32));
+            b.face(&rec.corners32, line)
         }
         _ => Ok(()),
     }
@@ -1862,10 +1892,7 @@ fn ply_ascii_body<R: BufRead>(
     elements: &[Element],
     b: &mut Builder,
 ) -> Result<(), Fail> {
-    let mut rec = Rec {
-        p: [0.0; 3],
-        corners: Vec::with_capacity(16),
-    };
+    let mut rec = Rec::new();
     for e in elements {
         for i in 0..e.count {
             // Blank lines between elements are skipped.
@@ -1883,7 +1910,11 @@ fn ply_ascii_body<R: BufRead>(
                     Some(_) => {}
                 }
             };
-            let at = format!("line {line}: {} {i}", e.name);
+            let at = At {
+                line: Some(line),
+                element: &e.name,
+                index: i,
+            };
             ply_ascii_record(&text, e, &at, &mut rec)?;
             drop(text);
             finish_element(e, &mut rec, &at, Some(line), b)?;
@@ -1894,7 +1925,7 @@ fn ply_ascii_body<R: BufRead>(
 
 /// Reads one element's line, `text`, into `rec`: every property in order,
 /// and nothing after the last.
-fn ply_ascii_record(text: &str, e: &Element, at: &str, rec: &mut Rec) -> Result<(), Fail> {
+fn ply_ascii_record(text: &str, e: &Element, at: &At, rec: &mut Rec) -> Result<(), Fail> {
     let mut toks = text.split_ascii_whitespace();
     rec.corners.clear();
     for p in &e.props {
@@ -1942,7 +1973,7 @@ fn ascii_property_value(
     tok: Option<&str>,
     s: Scalar,
     what: &str,
-    at: &str,
+    at: &At,
     p: &Prop,
 ) -> Result<Val, Fail> {
     let Some(tok) = tok else {
@@ -1987,10 +2018,7 @@ fn ply_binary_body<R: BufRead>(
     elements: &[Element],
     b: &mut Builder,
 ) -> Result<(), Fail> {
-    let mut rec = Rec {
-        p: [0.0; 3],
-        corners: Vec::with_capacity(16),
-    };
+    let mut rec = Rec::new();
     for e in elements {
         for i in 0..e.count {
             let eof = |e2: io::Error| -> Fail {
@@ -2039,7 +2067,11 @@ fn ply_binary_body<R: BufRead>(
                     }
                 }
             }
-            let at = format!("{} {i}", e.name);
+            let at = At {
+                line: None,
+                element: &e.name,
+                index: i,
+            };
             finish_element(e, &mut rec, &at, None, b)?;
         }
     }
