@@ -691,12 +691,29 @@ fn write_outputs(
         ),
         tile_color: vtile::tile_colors(t),
     };
-    write_tiles(&files, mesh, t, remesh)?;
-    if let Some(r) = remesh {
-        write_remesh(&files, r)?;
-    }
-    write_retriangulated(&files, t)?;
-    write_base(&files, t)
+    // The input's files and the tiling's on two threads (each file is
+    // written and synced apart); a failure is the first in this order, and
+    // the caller removes every output after one.
+    let inputs = || -> Result<(), meshio::IoError> {
+        write_tiles(&files, mesh, t, remesh)?;
+        if let Some(r) = remesh {
+            write_remesh(&files, r)?;
+        }
+        Ok(())
+    };
+    let outputs = || -> Result<(), meshio::IoError> {
+        write_retriangulated(&files, t)?;
+        write_base(&files, t)
+    };
+    std::thread::scope(|s| {
+        let beside = std::thread::Builder::new().spawn_scoped(s, outputs).ok();
+        let first = inputs();
+        let second = match beside {
+            Some(h) => h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            None => outputs(),
+        };
+        first.and(second)
+    })
 }
 
 /// tiles.ply: the input with its tiles (and, with a remesh, every vertex's
