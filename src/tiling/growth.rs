@@ -156,8 +156,10 @@ pub fn farthest_points(
             .chain(improved.iter())
             .enumerate()
         {
-            // Leaves all over the tree: asked for a few updates ahead.
-            if let Some(&w) = improved.get((i + 8).saturating_sub(batch.len())) {
+            // Leaves all over the tree: asked for a few updates ahead (of
+            // the improved vertices, which follow the batch's seeds).
+            let ahead = (i + 8).checked_sub(batch.len());
+            if let Some(&w) = ahead.and_then(|j| improved.get(j)) {
                 prefetch(&tree, size + w as usize);
                 prefetch(&dist, w as usize);
             }
