@@ -81,6 +81,12 @@ fn tile_adjacency(tiling: &Tiling) -> Vec<Adjacent> {
             at.push(TileAt { vertex, tile });
         }
     }
+    pairs_at_vertices(at)
+}
+
+/// The pairs of different tiles among `at` at each vertex, both ways,
+/// sorted and once each.
+fn pairs_at_vertices(mut at: Vec<TileAt>) -> Vec<Adjacent> {
     at.sort_unstable();
     at.dedup();
     let mut adjacent: Vec<Adjacent> = Vec::new();
@@ -148,7 +154,7 @@ mod tests {
     use super::*;
     use crate::shapes;
 
-    /// The pairs as first written: every corner of the mesh sorted.
+    /// The pairs as first written: from every corner of the mesh.
     fn adjacency_of_all_corners(tiling: &Tiling) -> Vec<Adjacent> {
         let r = &tiling.retriangulated;
         let mut at: Vec<TileAt> = Vec::new();
@@ -157,22 +163,7 @@ mod tests {
                 at.push(TileAt { vertex, tile });
             }
         }
-        at.sort_unstable();
-        at.dedup();
-        let mut adjacent = Vec::new();
-        for group in at.chunk_by(|a, b| a.vertex == b.vertex) {
-            for a in group {
-                for b in group.iter().filter(|b| b.tile != a.tile) {
-                    adjacent.push(Adjacent {
-                        tile: a.tile,
-                        other: b.tile,
-                    });
-                }
-            }
-        }
-        adjacent.sort_unstable();
-        adjacent.dedup();
-        adjacent
+        pairs_at_vertices(at)
     }
 
     /// The pairs found from the border vertices alone are those of every
