@@ -1859,14 +1859,10 @@ impl fmt::Display for At<'_> {
 }
 
 /// Adds the element read into `rec`: a vertex, a face (its corners
-/// checked), nothing for the other elements.
-fn finish_element(
-    e: &Element,
-    rec: &mut Rec,
-    at: &At,
-    line: Option<u64>,
-    b: &mut Builder,
-) -> Result<(), Fail> {
+/// checked), nothing for the other elements. `at` is where it is, its line
+/// too in a text body.
+fn finish_element(e: &Element, rec: &mut Rec, at: &At, b: &mut Builder) -> Result<(), Fail> {
+    let line = at.line;
     match e.name.as_str() {
         "vertex" => b.vertex(DVec3::from_array(rec.p), line),
         "face" => {
@@ -1917,7 +1913,7 @@ fn ply_ascii_body<R: BufRead>(
             };
             ply_ascii_record(&text, e, &at, &mut rec)?;
             drop(text);
-            finish_element(e, &mut rec, &at, Some(line), b)?;
+            finish_element(e, &mut rec, &at, b)?;
         }
     }
     Ok(())
@@ -2072,7 +2068,7 @@ fn ply_binary_body<R: BufRead>(
                 element: &e.name,
                 index: i,
             };
-            finish_element(e, &mut rec, &at, None, b)?;
+            finish_element(e, &mut rec, &at, b)?;
         }
     }
     Ok(())
