@@ -122,13 +122,23 @@ struct Row {
 
 fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let mesh_bytes = m.positions.len() * 24 + m.triangles.len() * 12;
-    let Measured {
-        value: (tiling, report),
-        seconds: total,
-        peak_bytes: bytes,
-    } = measure(|| tile_verified(m, opts, &mut |_, _| {}).expect("tiling failed"));
-    let s = tiling.stats.clone();
-    drop(tiling);
+    // Best of three, as the bare pass below: the stage times are the
+    // fastest run's (a process's first run also pays for first touching
+    // fresh memory, the yardstick's too), the peak memory the largest.
+    let mut best: Option<(f64, vtile::RunStats, vtile::Report)> = None;
+    let mut bytes = 0;
+    for _ in 0..3 {
+        let Measured {
+            value: (tiling, report),
+            seconds,
+            peak_bytes,
+        } = measure(|| tile_verified(m, opts, &mut |_, _| {}).expect("tiling failed"));
+        bytes = bytes.max(peak_bytes);
+        if best.as_ref().is_none_or(|b| seconds < b.0) {
+            best = Some((seconds, tiling.stats.clone(), report));
+        }
+    }
+    let (total, s, report) = best.expect("three runs");
     let verify_s = report.ms / 1e3;
     // Again, apart: the tiler's own peak (the stage times are the first
     // run's).
