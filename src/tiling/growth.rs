@@ -7,16 +7,20 @@
 //! Dijkstra labelling of `S`. So instead of regrowing from scratch after each
 //! new seed, this module keeps that labelling up to date and, for every vertex,
 //! whether it would violate (*) or (2) at the moment it is popped. The pass's
-//! first violation is then the violating vertex that is popped first. Adding a
-//! seed only touches the vertices whose distance, parent or tile it changes and
-//! their neighbours, so a restart costs the size of the new seed's cell, not
-//! the mesh.
+//! first violation is then the violating vertex that is popped first.
 //!
-//! The labelling is also lazy, as the paper's pass is: vertices are *settled*
-//! in pop order only as far as needed to find the first violation. Settled
-//! vertices are exactly those with a key up to the frontier key; the rest wait
-//! in the frontier heap with tentative distances. A vertex's check looks only
-//! at neighbours popped before it, all settled, so it is final once it settles.
+//! Both are lazy, as the paper's pass is: one heap of events, in key order,
+//! is processed only as far as needed to find the first violation. An event
+//! is a vertex at its key: one with a new distance settles (its tile from its
+//! parent, its neighbours relaxed); one already settled is looked at again,
+//! because its parent's tile or a neighbour before it changed. A new seed is
+//! one more event, at distance 0: a restart does not first retake the whole
+//! of the new seed's cell (the old labelling stands until events reach it),
+//! so where the next violation comes before the cell is done, the rest is
+//! done once, for the seeds after it, not once for each. A vertex is final,
+//! with its violation, once every event before its key is processed: its
+//! check looks only at neighbours before it, and every change to one of
+//! those queues it again. A restart costs what it changes, never the mesh.
 //!
 //! Determinism: the pop order is the order of keys `(distance, vertex index)`;
 //! distances are strictly increasing along a shortest path (see [`relax`]), so
@@ -24,7 +28,6 @@
 //! distance the earliest popped is the parent, as in a full Dijkstra with a
 //! strict-less relaxation. The result depends on the seed set only.
 
-use super::marks::Marks;
 use crate::connectivity::Connectivity;
 use crate::ids::{TileId, VertexId};
 use std::cmp::Reverse;
@@ -215,11 +218,10 @@ pub struct Growth<'a> {
     /// What growth reads of each vertex, side by side: one cache line for
     /// a neighbour's distance, parent and state.
     node: Vec<Node>,
-    /// Tile of settled vertices (`INVALID` for the others).
+    /// Tile of settled vertices (`INVALID` for those never settled).
     label: Vec<TileId>,
-    /// Key of the last settled vertex: every vertex up to it is settled.
-    frontier_key: Option<(u64, u32)>,
-    /// Tentative keys of unsettled vertices (lazy: stale entries skipped).
+    /// Events: vertices at their keys, to settle (tentative distances) or
+    /// to look at again (lazy: stale entries skipped).
     frontier: BinaryHeap<Reverse<(u64, u32)>>,
     seeds: Vec<VertexId>,
     /// Per tile: whether its seed lies on the mesh boundary.
@@ -234,13 +236,6 @@ pub struct Growth<'a> {
     /// Seeds whose tile was set before they settled, since the caller last
     /// took them with [`Growth::take_labelled_early`].
     labelled_early: Vec<VertexId>,
-    // Scratch, reused across updates (no allocation per vertex).
-    heap: BinaryHeap<Reverse<(u64, u32)>>,
-    marks: Marks,
-    touched: Vec<u32>,
-    ties: Vec<u32>,
-    recheck: Vec<u32>,
-    outside: Vec<u32>,
     /// The undo log of a trial, while one is open ([`Growth::checkpoint`]).
     log: Option<Box<Log>>,
 }
@@ -249,7 +244,6 @@ pub struct Growth<'a> {
 #[derive(Clone, Default)]
 struct Log {
     seeds: usize,
-    frontier_key: Option<(u64, u32)>,
     dist: Vec<(u32, f64)>,
     parent: Vec<(u32, VertexId)>,
     label: Vec<(u32, TileId)>,
@@ -257,7 +251,8 @@ struct Log {
     violation: Vec<(u32, Option<Violation>, u64)>,
     /// Frontier entries popped since: pushed back on undo (stale ones are
     /// skipped as always; entries pushed since are stale once undone, as
-    /// distances only decrease).
+    /// distances only decrease, or look again at a vertex that is up to
+    /// date, which changes nothing).
     popped: Vec<(u64, u32)>,
 }
 
@@ -278,7 +273,6 @@ impl<'a> Growth<'a> {
                 n
             ],
             label: vec![TileId::INVALID; n],
-            frontier_key: None,
             frontier: BinaryHeap::new(),
             seeds: Vec::new(),
             tile_on_boundary: Vec::new(),
@@ -287,12 +281,6 @@ impl<'a> Growth<'a> {
             violation_key: vec![0; n],
             relabelled: Vec::new(),
             labelled_early: Vec::new(),
-            heap: BinaryHeap::new(),
-            marks: Marks::new(n),
-            touched: Vec::new(),
-            ties: Vec::new(),
-            recheck: Vec::new(),
-            outside: Vec::new(),
             log: None,
         }
     }
@@ -332,7 +320,6 @@ impl<'a> Growth<'a> {
     pub fn checkpoint(&mut self) {
         self.log = Some(Box::new(Log {
             seeds: self.seeds.len(),
-            frontier_key: self.frontier_key,
             ..Default::default()
         }));
     }
@@ -382,7 +369,6 @@ impl<'a> Growth<'a> {
         relabelled.extend_from_slice(&self.seeds[log.seeds..]);
         self.seeds.truncate(log.seeds);
         self.tile_on_boundary.truncate(log.seeds);
-        self.frontier_key = log.frontier_key;
         for &k in &log.popped {
             self.frontier.push(Reverse(k));
         }
@@ -428,16 +414,19 @@ impl<'a> Growth<'a> {
     }
 
     /// The first vertex, in pop order, that violates (1) or (2): where the
-    /// paper's growth pass stops. Settles vertices as far as needed; `None`
-    /// when the pass completes (every reachable vertex settled).
+    /// paper's growth pass stops. Processes events as far as needed: a
+    /// filed violation is final once every event before it is processed;
+    /// `None` when the pass completes (every reachable vertex settled).
     pub fn first_violation(&mut self) -> Option<(VertexId, Violation)> {
         loop {
-            if let Some(&(_, v)) = self.violators.first() {
-                let v = VertexId(v);
-                return Some((
-                    v,
-                    self.violation[v.idx()].expect("violator without violation"),
-                ));
+            if let Some(&(k, v)) = self.violators.first() {
+                if self.next_event().is_none_or(|e| (k, v) < e) {
+                    let v = VertexId(v);
+                    return Some((
+                        v,
+                        self.violation[v.idx()].expect("violator without violation"),
+                    ));
+                }
             }
             if !self.settle_next() {
                 return None;
@@ -445,7 +434,29 @@ impl<'a> Growth<'a> {
         }
     }
 
-    /// Settles the next vertex of the frontier; false when there is none.
+    /// The key of the next valid event, stale entries dropped on the way.
+    fn next_event(&mut self) -> Option<(u64, u32)> {
+        while let Some(&Reverse((db, u))) = self.frontier.peek() {
+            if self.node[u as usize].dist.to_bits() == db {
+                return Some((db, u));
+            }
+            self.frontier.pop();
+            if let Some(log) = &mut self.log {
+                log.popped.push((db, u));
+            }
+        }
+        None
+    }
+
+    /// Processes the next valid event of the frontier; false when there is
+    /// none. An event is a vertex at its current key: one whose distance is
+    /// new settles (its tile from its parent, its neighbours relaxed), one
+    /// already settled is brought up to date (its tile, if its parent's
+    /// changed; its violation, if a neighbour before it changed). Either
+    /// way every change it makes to a later settled neighbour queues that
+    /// neighbour at its own key, so a vertex is final when its key is
+    /// reached, and a restart costs what it changes up to the next
+    /// violation, not the whole of the new cell first.
     fn settle_next(&mut self) -> bool {
         let offs = self.conn.ring_offsets();
         let ring = self.conn.ring_vertices_flat();
@@ -458,35 +469,57 @@ impl<'a> Growth<'a> {
                 log.popped.push((db, u));
             }
             let ui = u as usize;
-            if self.node[ui].settled || self.node[ui].dist.to_bits() != db {
+            if self.node[ui].dist.to_bits() != db {
                 continue;
             }
-            self.set_settled(ui, true);
-            self.frontier_key = Some((db, u));
-            if !self.node[ui].is_seed {
-                self.set_label(ui, self.label[self.node[ui].parent.idx()]);
+            let fresh = !self.node[ui].settled;
+            let t = if self.node[ui].is_seed {
+                self.label[ui]
+            } else {
+                self.label[self.node[ui].parent.idx()]
+            };
+            if !fresh && t == self.label[ui] {
+                // Only a neighbour before it changed.
+                self.update_violation(ui);
+                return true;
+            }
+            if fresh {
+                self.set_settled(ui, true);
+            }
+            if t != self.label[ui] {
+                self.set_label(ui, t);
             }
             self.relabelled.push(VertexId(u));
             let d = f64::from_bits(db);
             let ku = (db, u);
             for k in offs[ui] as usize..offs[ui + 1] as usize {
                 let x = ring[k].idx();
-                if self.node[x].settled {
-                    continue; // popped before u: u cannot improve it
+                let kx = key(self.node[x].dist, x as u32);
+                if kx < ku {
+                    continue; // before u: final, and not depending on u
                 }
-                let nd = relax(d, self.weights[k]);
-                if nd < self.node[x].dist {
-                    self.set_dist(x, nd);
-                    self.set_parent(x, VertexId(u));
-                    self.frontier.push(Reverse(key(nd, x as u32)));
-                } else if nd == self.node[x].dist
-                    && ku
-                        < key(
-                            self.node[self.node[x].parent.idx()].dist,
-                            self.node[x].parent.0,
-                        )
-                {
-                    self.set_parent(x, VertexId(u));
+                if fresh {
+                    let nd = relax(d, self.weights[k]);
+                    if nd < self.node[x].dist {
+                        if self.node[x].settled {
+                            self.unsettle(x);
+                        }
+                        self.set_dist(x, nd);
+                        self.set_parent(x, VertexId(u));
+                        self.frontier.push(Reverse(key(nd, x as u32)));
+                        continue;
+                    }
+                    if nd == self.node[x].dist {
+                        let p = self.node[x].parent;
+                        if p.0 != u && ku < key(self.node[p.idx()].dist, p.0) {
+                            self.set_parent(x, VertexId(u));
+                        }
+                    }
+                }
+                // Its tile (if u is its parent) or its violation (u is
+                // before it) may change: it is looked at again at its key.
+                if self.node[x].settled {
+                    self.frontier.push(Reverse(kx));
                 }
             }
             self.update_violation(ui);
@@ -494,240 +527,35 @@ impl<'a> Growth<'a> {
         }
     }
 
-    #[inline]
-    fn is_behind_frontier(&self, k: (u64, u32)) -> bool {
-        self.frontier_key.is_some_and(|f| k <= f)
-    }
-
-    /// Adds `new_seeds` (each becomes a tile, ids in order) and brings the
-    /// settled labelling and the violation set up to date.
-    pub fn add_seeds(&mut self, new_seeds: &[VertexId]) {
-        self.marks.new_pass();
-        self.touched.clear();
-        self.place_seeds(new_seeds);
-        let mut ties = std::mem::take(&mut self.ties);
-        ties.clear();
-        // One new seed (every restart): every vertex it takes joins its tile,
-        // so each one's violation is known when it is popped.
-        let one = new_seeds.len() == 1;
-        let mut outside = std::mem::take(&mut self.outside);
-        outside.clear();
-        self.relax_from_new_seeds(&mut ties, one.then_some(&mut outside));
-        let changed = self.touched.len();
-        self.relabel_changed(changed);
-        let tie_relabels = self.relabelled.len();
-        self.pass_ties_down(&ties);
-        self.ties = ties;
-        self.recheck_violations(changed, tie_relabels, one.then_some(&outside[..]));
-        self.outside = outside;
-        #[cfg(debug_assertions)]
-        for &v in &self.touched {
-            let v = v as usize;
-            debug_assert_eq!(self.violation[v], self.compute_violation(v), "vertex {v}");
+    /// `x`'s distance is about to drop: it settles again at its new key,
+    /// and violates nothing until then.
+    fn unsettle(&mut self, x: usize) {
+        self.set_settled(x, false);
+        if self.violation[x].is_some() {
+            self.file_violation(x, None);
         }
     }
 
-    /// Makes `new_seeds` seeds of new tiles, at distance 0, queued for
-    /// [`Self::relax_from_new_seeds`].
-    fn place_seeds(&mut self, new_seeds: &[VertexId]) {
+    /// Adds `new_seeds` (each becomes a tile, ids in order): each is queued
+    /// at distance 0, and [`Self::first_violation`] brings the labelling and
+    /// the violations up to date as far as it needs.
+    pub fn add_seeds(&mut self, new_seeds: &[VertexId]) {
         for &s in new_seeds {
             debug_assert!(!self.node[s.idx()].is_seed);
             let t = TileId::from(self.seeds.len());
             self.seeds.push(s);
             self.tile_on_boundary.push(self.conn.is_boundary_vertex(s));
             self.node[s.idx()].is_seed = true;
+            if self.node[s.idx()].settled {
+                self.unsettle(s.idx());
+            }
             self.set_dist(s.idx(), 0.0);
             self.set_parent(s.idx(), VertexId::INVALID);
             self.set_label(s.idx(), t);
             // Its tile changed even if it settles only later.
             self.labelled_early.push(s);
-            self.heap.push(Reverse(key(0.0, s.0)));
+            self.frontier.push(Reverse(key(0.0, s.0)));
         }
-    }
-
-    /// Distances: Dijkstra from the new seeds over the settled vertices they
-    /// improve (listed in `touched`, in pop order); improved vertices beyond
-    /// the frontier wait there.
-    ///
-    /// The parent is tracked while relaxing: a vertex whose distance drops
-    /// takes the first popped neighbour giving it (as a full Dijkstra would;
-    /// an unchanged neighbour cannot tie, since the old distance was larger).
-    /// A settled vertex whose distance stays but whose parent may now be
-    /// another (a tie) or has a new tile goes to `ties`.
-    ///
-    /// With `outside` (one new seed), each popped vertex's violation is filed
-    /// as it is popped: in the new seed's tile, its neighbours inside it
-    /// (in the tile and popped before it) are exactly those popped before it
-    /// in this pass, but for the ties' relabels, which are rechecked after.
-    /// Neighbours not taken when seen go to `outside`, to be rechecked.
-    fn relax_from_new_seeds(&mut self, ties: &mut Vec<u32>, mut outside: Option<&mut Vec<u32>>) {
-        let offs = self.conn.ring_offsets();
-        let ring = self.conn.ring_vertices_flat();
-        let tile_on_boundary = self.tile_on_boundary.last().copied().unwrap_or(false);
-        while let Some(Reverse((db, u))) = self.heap.pop() {
-            prefetch_next(&self.heap, &self.node, offs, ring, self.weights);
-            let d = f64::from_bits(db);
-            let ui = u as usize;
-            if d > self.node[ui].dist {
-                continue;
-            }
-            if !self.is_behind_frontier((db, u)) {
-                // Beyond the frontier: it settles in its turn.
-                self.set_settled(ui, false);
-                self.frontier.push(Reverse((db, u)));
-                continue;
-            }
-            if self.marks.mark(ui) {
-                self.touched.push(u);
-            }
-            let ku = (db, u);
-            let (start, end) = (offs[ui] as usize, offs[ui + 1] as usize);
-            let closed = !self.conn.is_boundary_vertex(VertexId(u));
-            // Runs of inside neighbours around the ring, as in
-            // `compute_violation`.
-            let mut prev = closed && end > start && self.marks.is_marked(ring[end - 1].idx());
-            let (mut runs, mut all) = (0usize, true);
-            for k in start..end {
-                let x = ring[k].idx();
-                let inside = self.marks.is_marked(x);
-                all &= inside;
-                runs += (inside && !prev) as usize;
-                prev = inside;
-                if self.node[x].is_seed {
-                    continue;
-                }
-                let nd = relax(d, self.weights[k]);
-                if nd < self.node[x].dist {
-                    self.set_dist(x, nd);
-                    self.set_parent(x, VertexId(u));
-                    self.heap.push(Reverse(key(nd, x as u32)));
-                    continue;
-                }
-                if inside {
-                    continue;
-                }
-                if let Some(out) = outside.as_deref_mut() {
-                    out.push(x as u32);
-                }
-                if nd == self.node[x].dist {
-                    let p = self.node[x].parent;
-                    if p.0 == u || ku < key(self.node[p.idx()].dist, p.0) {
-                        self.set_parent(x, VertexId(u));
-                        if self.node[x].settled {
-                            ties.push(x as u32);
-                        }
-                    }
-                }
-            }
-            if outside.is_some() {
-                let found = if self.node[ui].is_seed {
-                    None
-                } else if !closed && !tile_on_boundary {
-                    Some(Violation::Boundary)
-                } else {
-                    ring_violation(runs, all, closed)
-                };
-                self.file_violation(ui, found);
-            }
-        }
-    }
-
-    /// Tiles of the first `changed` touched vertices, in pop order: parents
-    /// come first.
-    fn relabel_changed(&mut self, changed: usize) {
-        for i in 0..changed {
-            // In pop order, all over the cell: asked for ahead.
-            if let Some(&w) = self.touched.get(i + 8) {
-                prefetch(&self.node, w as usize);
-                prefetch(&self.label, w as usize);
-            }
-            let v = self.touched[i] as usize;
-            let newly = !self.node[v].settled;
-            self.set_settled(v, true);
-            if !self.node[v].is_seed {
-                let t = self.label[self.node[v].parent.idx()];
-                if t != self.label[v] || newly {
-                    self.set_label(v, t);
-                    self.relabelled.push(VertexId(v as u32));
-                }
-            } else {
-                self.relabelled.push(VertexId(v as u32));
-            }
-        }
-    }
-
-    /// Ties: the new tile passes down to settled children, in pop order.
-    fn pass_ties_down(&mut self, ties: &[u32]) {
-        let offs = self.conn.ring_offsets();
-        let ring = self.conn.ring_vertices_flat();
-        self.marks.new_pass();
-        for &x in ties {
-            if self.marks.mark(x as usize) {
-                self.heap.push(Reverse(key(self.node[x as usize].dist, x)));
-            }
-        }
-        while let Some(Reverse((_, v))) = self.heap.pop() {
-            let v = v as usize;
-            let t = self.label[self.node[v].parent.idx()];
-            if t != self.label[v] {
-                self.set_label(v, t);
-                self.relabelled.push(VertexId(v as u32));
-                for k in offs[v] as usize..offs[v + 1] as usize {
-                    let x = ring[k].idx();
-                    if self.node[x].settled && self.node[x].parent.idx() == v && self.marks.mark(x)
-                    {
-                        self.heap.push(Reverse(key(self.node[x].dist, x as u32)));
-                    }
-                }
-            }
-        }
-    }
-
-    /// Violations wherever a vertex's or a neighbour's key or tile moved:
-    /// the first `changed` touched vertices and their neighbours, or, with
-    /// `outside` (one new seed, whose taken vertices filed theirs when
-    /// popped), the neighbours it did not take; and around the vertices
-    /// relabelled from `tie_relabels` on.
-    fn recheck_violations(&mut self, changed: usize, tie_relabels: usize, outside: Option<&[u32]>) {
-        let offs = self.conn.ring_offsets();
-        let ring = self.conn.ring_vertices_flat();
-        self.marks.new_pass();
-        let mut recheck = std::mem::take(&mut self.recheck);
-        recheck.clear();
-        let mark_around = |u: u32, marks: &mut Marks, recheck: &mut Vec<u32>| {
-            for v in std::iter::once(u).chain(
-                (offs[u as usize] as usize..offs[u as usize + 1] as usize).map(|k| ring[k].0),
-            ) {
-                if marks.mark(v as usize) {
-                    recheck.push(v);
-                }
-            }
-        };
-        match outside {
-            Some(outside) => {
-                // Those it took later are in its tile, filed already.
-                let t = TileId::from(self.seeds.len() - 1);
-                for &v in outside {
-                    if self.label[v as usize] != t && self.marks.mark(v as usize) {
-                        recheck.push(v);
-                    }
-                }
-            }
-            None => {
-                for i in 0..changed {
-                    mark_around(self.touched[i], &mut self.marks, &mut recheck);
-                }
-            }
-        }
-        // (Vertices relabelled by `relabel_changed` are changed ones, marked
-        // above or filed when popped.)
-        for i in tie_relabels..self.relabelled.len() {
-            mark_around(self.relabelled[i].0, &mut self.marks, &mut recheck);
-        }
-        for &v in &recheck {
-            self.update_violation(v as usize);
-        }
-        self.recheck = recheck;
     }
 
     /// Recomputes whether `v` violates (1) or (2) when popped, and files it

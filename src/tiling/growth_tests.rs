@@ -58,9 +58,10 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
     }
 }
 
-/// The violations filed while a new seed's pass pops its vertices (and
-/// while vertices settle) are, after every restart, those recomputed from
-/// the state for every vertex; so is the violators' set.
+/// Where growth stops, the violations filed are those recomputed from the
+/// state for every vertex the events have reached (its key before the next
+/// event's), the violators' set is the filed violations, and the violation
+/// found is the first of them in pop order.
 #[test]
 fn filed_violations_are_those_recomputed() {
     for (name, m) in meshes() {
@@ -71,27 +72,42 @@ fn filed_violations_are_those_recomputed() {
             let mut g = Growth::new(&conn, &w);
             g.add_seeds(&[VertexId::from(first)]);
             let mut restarts = 0;
-            while let Some((v, _)) = g.first_violation() {
-                g.add_seeds(&[v]);
-                restarts += 1;
-                for u in 0..conn.vertex_count() {
+            loop {
+                let found = g.first_violation();
+                let next = g.next_event();
+                let reached = |g: &Growth, u: usize| {
+                    next.is_none_or(|e| super::key(g.node[u].dist, u as u32) < e)
+                };
+                for u in (0..n).filter(|&u| reached(&g, u)) {
                     assert_eq!(
                         g.violation[u],
                         g.compute_violation(u),
                         "{name} from {first}: vertex {u} after restart {restarts}"
                     );
                 }
-                let filed: Vec<u32> = g.violators.iter().map(|&(_, u)| u).collect();
-                let mut want: Vec<u32> = (0..conn.vertex_count() as u32)
+                let first_found = (0..n)
+                    .filter(|&u| reached(&g, u) && g.violation[u].is_some())
+                    .min_by_key(|&u| super::key(g.node[u].dist, u as u32));
+                assert_eq!(
+                    found.map(|(v, _)| v.idx()),
+                    first_found,
+                    "{name} from {first}: the violation found after restart {restarts}"
+                );
+                let mut got: Vec<u32> = g.violators.iter().map(|&(_, u)| u).collect();
+                let mut want: Vec<u32> = (0..n as u32)
                     .filter(|&u| g.violation[u as usize].is_some())
                     .collect();
-                let mut got = filed.clone();
                 got.sort_unstable();
                 want.sort_unstable();
                 assert_eq!(
                     got, want,
                     "{name} from {first}: violators after restart {restarts}"
                 );
+                match found {
+                    Some((v, _)) => g.add_seeds(&[v]),
+                    None => break,
+                }
+                restarts += 1;
             }
         }
     }

@@ -35,12 +35,6 @@ impl Marks {
         self.stamp[i] = self.pass;
         fresh
     }
-
-    /// Whether `i` is marked in this pass.
-    #[inline]
-    pub fn is_marked(&self, i: usize) -> bool {
-        self.stamp[i] == self.pass
-    }
 }
 
 /// A bit per element, a word per 64 (small enough to stay in cache where a
