@@ -207,6 +207,10 @@ struct Node {
     parent: VertexId,
     settled: bool,
     is_seed: bool,
+    /// Settled, and queued to be looked at again at its key: queued once,
+    /// however many neighbours before it change (a pole of valence 100 k
+    /// would otherwise be looked at, around its whole ring, once for each).
+    queued: bool,
 }
 
 /// The incrementally maintained growth state.
@@ -269,6 +273,7 @@ impl<'a> Growth<'a> {
                     parent: VertexId::INVALID,
                     settled: false,
                     is_seed: false,
+                    queued: false,
                 };
                 n
             ],
@@ -369,6 +374,11 @@ impl<'a> Growth<'a> {
         relabelled.extend_from_slice(&self.seeds[log.seeds..]);
         self.seeds.truncate(log.seeds);
         self.tile_on_boundary.truncate(log.seeds);
+        // A queued flag stands for an entry at the vertex's key: with keys
+        // put back, none is sure to, and a duplicate entry costs only a look.
+        for &Reverse((_, v)) in self.frontier.iter() {
+            self.node[v as usize].queued = false;
+        }
         for &k in &log.popped {
             self.frontier.push(Reverse(k));
         }
@@ -472,6 +482,7 @@ impl<'a> Growth<'a> {
             if self.node[ui].dist.to_bits() != db {
                 continue;
             }
+            self.node[ui].queued = false;
             let fresh = !self.node[ui].settled;
             let t = if self.node[ui].is_seed {
                 self.label[ui]
@@ -518,7 +529,8 @@ impl<'a> Growth<'a> {
                 }
                 // Its tile (if u is its parent) or its violation (u is
                 // before it) may change: it is looked at again at its key.
-                if self.node[x].settled {
+                if self.node[x].settled && !self.node[x].queued {
+                    self.node[x].queued = true;
                     self.frontier.push(Reverse(kx));
                 }
             }
@@ -531,6 +543,7 @@ impl<'a> Growth<'a> {
     /// and violates nothing until then.
     fn unsettle(&mut self, x: usize) {
         self.set_settled(x, false);
+        self.node[x].queued = false;
         if self.violation[x].is_some() {
             self.file_violation(x, None);
         }
