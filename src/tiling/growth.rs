@@ -79,6 +79,10 @@ fn prefetch_next<N>(
     }
 }
 
+/// Rings up to this long are looked at again at once when a neighbour
+/// before them changes, longer ones once at their key (a heap entry).
+const LOOK_AT_ONCE: u32 = 16;
+
 /// Why a vertex cannot join its nearest tile.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Violation {
@@ -528,10 +532,20 @@ impl<'a> Growth<'a> {
                     }
                 }
                 // Its tile (if u is its parent) or its violation (u is
-                // before it) may change: it is looked at again at its key.
+                // before it) may change: it is looked at again at its key,
+                // or at once where its ring is short and its tile stays
+                // (a look is its ring; any later change before it looks
+                // again).
                 if self.node[x].settled && !self.node[x].queued {
-                    self.node[x].queued = true;
-                    self.frontier.push(Reverse(kx));
+                    let short = offs[x + 1] - offs[x] <= LOOK_AT_ONCE;
+                    let p = self.node[x].parent;
+                    let stays = self.node[x].is_seed || self.label[p.idx()] == self.label[x];
+                    if short && stays {
+                        self.update_violation(x);
+                    } else {
+                        self.node[x].queued = true;
+                        self.frontier.push(Reverse(kx));
+                    }
                 }
             }
             self.update_violation(ui);
