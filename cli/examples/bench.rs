@@ -122,10 +122,11 @@ struct Row {
 
 fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let mesh_bytes = m.positions.len() * 24 + m.triangles.len() * 12;
-    // Best of three, as the bare pass below: the stage times are the
-    // fastest run's (a process's first run also pays for first touching
-    // fresh memory, the yardstick's too), the peak memory the largest.
-    let mut best: Option<(f64, vtile::RunStats, vtile::Report)> = None;
+    // Best of three, as the bare pass below (a process's first run also
+    // pays for first touching fresh memory, the yardstick's too): each
+    // stage's time and the total are their best over the runs, the peak
+    // memory the largest.
+    let mut runs = Vec::new();
     let mut bytes = 0;
     for _ in 0..3 {
         let Measured {
@@ -134,12 +135,19 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
             peak_bytes,
         } = measure(|| tile_verified(m, opts, &mut |_, _| {}).expect("tiling failed"));
         bytes = bytes.max(peak_bytes);
-        if best.as_ref().is_none_or(|b| seconds < b.0) {
-            best = Some((seconds, tiling.stats.clone(), report));
-        }
+        runs.push((seconds, tiling.stats.clone(), report));
     }
-    let (total, s, report) = best.expect("three runs");
-    let verify_s = report.ms / 1e3;
+    let best = |f: &dyn Fn(&(f64, vtile::RunStats, vtile::Report)) -> f64| {
+        runs.iter().map(f).fold(f64::INFINITY, f64::min)
+    };
+    let total = best(&|r| r.0);
+    let verify_s = best(&|r| r.2.ms) / 1e3;
+    let mut s = runs[0].1.clone();
+    s.ms_connectivity = best(&|r| r.1.ms_connectivity);
+    s.ms_tiling = best(&|r| r.1.ms_tiling);
+    s.ms_first_check = best(&|r| r.1.ms_first_check);
+    let rest_ms = best(&|r| r.1.ms_base_mesh + r.1.ms_retriangulate);
+    let report = runs.swap_remove(0).2;
     // Again, apart: the tiler's own peak (the stage times are the first
     // run's).
     let Measured {
@@ -171,7 +179,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         tiling_ms: s.ms_tiling,
         first_check_ms: s.ms_first_check,
         later_restarts: s.restarts - s.restarts_first_check,
-        rest_ms: s.ms_base_mesh + s.ms_retriangulate,
+        rest_ms,
         verify_ms: verify_s * 1e3,
         total_ms: total * 1e3,
         bare_bytes: bare_bytes + mesh_bytes,
