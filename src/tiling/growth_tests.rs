@@ -113,6 +113,112 @@ fn filed_violations_are_those_recomputed() {
     }
 }
 
+/// Restarts from every violation until there is none.
+fn grow_valid(g: &mut Growth) {
+    while let Some((v, _)) = g.first_violation() {
+        g.add_seeds(&[v]);
+    }
+}
+
+/// What a growth state is: tiles, distances (bits), parents, settled
+/// flags, violations and seeds.
+type Snapshot = (
+    Vec<crate::ids::TileId>,
+    Vec<u64>,
+    Vec<VertexId>,
+    Vec<bool>,
+    Vec<Option<super::Violation>>,
+    Vec<VertexId>,
+);
+
+fn snapshot(g: &Growth) -> Snapshot {
+    (
+        g.label.clone(),
+        g.node.iter().map(|n| n.dist.to_bits()).collect(),
+        g.node.iter().map(|n| n.parent).collect(),
+        g.node.iter().map(|n| n.settled).collect(),
+        g.violation.clone(),
+        g.seeds.clone(),
+    )
+}
+
+/// A trial undone from its log (seeds added anywhere, each followed by its
+/// restarts) leaves exactly the state of its checkpoint, and growth goes on
+/// from there as from scratch: three trials on every mesh from a complete
+/// growth, three from the middle of one.
+#[test]
+fn undo_returns_to_the_checkpoint() {
+    for (name, m) in meshes() {
+        let conn = validate(&m).unwrap();
+        let w = ring_weights(&conn, &m.positions);
+        let n = conn.vertex_count();
+        let mut rng = crate::rng::SplitMix64(7);
+        let mut pick = |g: &Growth| loop {
+            let v = VertexId::from(rng.below(n));
+            if !g.is_seed(v) {
+                return v;
+            }
+        };
+        let mut g = Growth::new(&conn, &w);
+        g.add_seeds(&[VertexId(0)]);
+        grow_valid(&mut g);
+        for trial in 0..3 {
+            let before = snapshot(&g);
+            g.checkpoint();
+            for _ in 0..3 {
+                let v = pick(&g);
+                g.add_seeds(&[v]);
+                grow_valid(&mut g);
+            }
+            let mut relabelled = Vec::new();
+            g.undo(&mut relabelled);
+            assert!(g.first_violation().is_none(), "{name}: trial {trial}");
+            assert!(snapshot(&g) == before, "{name}: trial {trial} not undone");
+            let v = pick(&g);
+            g.add_seeds(&[v]);
+            grow_valid(&mut g);
+            let mut scratch = Growth::new(&conn, &w);
+            scratch.add_seeds(g.seeds());
+            assert!(scratch.first_violation().is_none(), "{name}: trial {trial}");
+            assert_eq!(scratch.labels(), g.labels(), "{name}: after trial {trial}");
+        }
+        // A checkpoint in the middle of growth, with events pending (a new
+        // seed's, vertices queued to be looked at again): undone, growth
+        // finishes as from scratch with the seeds of then.
+        for trial in 0..3 {
+            let v = pick(&g);
+            g.add_seeds(&[v]);
+            let _ = g.first_violation();
+            g.checkpoint();
+            let seeds = g.seeds().to_vec();
+            for _ in 0..2 {
+                let v = pick(&g);
+                g.add_seeds(&[v]);
+                grow_valid(&mut g);
+            }
+            let mut relabelled = Vec::new();
+            g.undo(&mut relabelled);
+            assert_eq!(g.seeds(), &seeds[..], "{name}: mid-growth trial {trial}");
+            let mut scratch = Growth::new(&conn, &w);
+            scratch.add_seeds(&seeds);
+            let (a, b) = (g.first_violation(), scratch.first_violation());
+            assert_eq!(a, b, "{name}: mid-growth trial {trial}: first violation");
+            grow_valid(&mut g);
+            grow_valid(&mut scratch);
+            assert_eq!(
+                g.seeds(),
+                scratch.seeds(),
+                "{name}: mid-growth trial {trial}"
+            );
+            assert_eq!(
+                g.labels(),
+                scratch.labels(),
+                "{name}: mid-growth trial {trial}"
+            );
+        }
+    }
+}
+
 /// The whole tiler's incremental restarts (with the repairs and the
 /// farthest-point seeds) leave exactly the labelling that one growth from
 /// scratch with the final seeds gives.
