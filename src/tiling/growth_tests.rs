@@ -120,6 +120,19 @@ fn grow_valid(g: &mut Growth) {
     }
 }
 
+/// Opens a trial, adds `count` seeds where `pick` says (each followed by
+/// its restarts) and undoes it.
+fn undone_trial(g: &mut Growth, count: usize, pick: &mut impl FnMut(&Growth) -> VertexId) {
+    g.checkpoint();
+    for _ in 0..count {
+        let v = pick(g);
+        g.add_seeds(&[v]);
+        grow_valid(g);
+    }
+    let mut relabelled = Vec::new();
+    g.undo(&mut relabelled);
+}
+
 /// What a growth state is: tiles, distances (bits), parents, settled
 /// flags, violations and seeds.
 type Snapshot = (
@@ -164,14 +177,7 @@ fn undo_returns_to_the_checkpoint() {
         grow_valid(&mut g);
         for trial in 0..3 {
             let before = snapshot(&g);
-            g.checkpoint();
-            for _ in 0..3 {
-                let v = pick(&g);
-                g.add_seeds(&[v]);
-                grow_valid(&mut g);
-            }
-            let mut relabelled = Vec::new();
-            g.undo(&mut relabelled);
+            undone_trial(&mut g, 3, &mut pick);
             assert!(g.first_violation().is_none(), "{name}: trial {trial}");
             assert!(snapshot(&g) == before, "{name}: trial {trial} not undone");
             let v = pick(&g);
@@ -189,15 +195,8 @@ fn undo_returns_to_the_checkpoint() {
             let v = pick(&g);
             g.add_seeds(&[v]);
             let _ = g.first_violation();
-            g.checkpoint();
             let seeds = g.seeds().to_vec();
-            for _ in 0..2 {
-                let v = pick(&g);
-                g.add_seeds(&[v]);
-                grow_valid(&mut g);
-            }
-            let mut relabelled = Vec::new();
-            g.undo(&mut relabelled);
+            undone_trial(&mut g, 2, &mut pick);
             assert_eq!(g.seeds(), &seeds[..], "{name}: mid-growth trial {trial}");
             let mut scratch = Growth::new(&conn, &w);
             scratch.add_seeds(&seeds);
