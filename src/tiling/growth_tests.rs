@@ -21,40 +21,50 @@ fn meshes() -> Vec<(&'static str, TriMesh)> {
         ("moebius(40,3)", shapes::moebius(40, 3)),
         ("cylinder(24,10)", shapes::cylinder(24, 10)),
         ("eck_failure", shapes::eck_failure()),
+        // Every vertex on the boundary; two poles of high valence; holes
+        // and floating parts; separate triangles.
+        ("strip(60,1)", shapes::strip(60, 1)),
+        ("double_cone(300)", shapes::double_cone(300)),
+        ("scan_like(40,8,4)", shapes::scan_like(40, 8, 4, 1)),
+        ("triangle_soup(30)", shapes::triangle_soup(30, 1)),
     ]
 }
 
 /// The incremental, lazy growth chooses the very same seeds in the same
 /// order as regrowing from scratch after every new seed and stopping at the
-/// first violation, so its tile counts are the paper's.
+/// first violation, so its tile counts are the paper's: from three first
+/// seeds on every mesh.
 #[test]
 fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
     for (name, m) in meshes() {
         let conn = validate(&m).unwrap();
         let w = ring_weights(&conn, &m.positions);
-        let first = vec![VertexId(0)];
-        let mut inc = Growth::new(&conn, &w);
-        inc.add_seeds(&first);
-        while let Some((v, _)) = inc.first_violation() {
-            inc.add_seeds(&[v]);
-        }
-        let mut seeds = first.clone();
-        loop {
-            let mut g = Growth::new(&conn, &w);
-            g.add_seeds(&seeds);
-            match g.first_violation() {
-                Some((v, _)) => seeds.push(v),
-                None => {
-                    assert_eq!(g.labels(), inc.labels(), "{name}");
-                    break;
+        let n = conn.vertex_count();
+        for first in [0, n / 3, 2 * n / 3] {
+            let first = vec![VertexId::from(first)];
+            let mut inc = Growth::new(&conn, &w);
+            inc.add_seeds(&first);
+            while let Some((v, _)) = inc.first_violation() {
+                inc.add_seeds(&[v]);
+            }
+            let mut seeds = first.clone();
+            loop {
+                let mut g = Growth::new(&conn, &w);
+                g.add_seeds(&seeds);
+                match g.first_violation() {
+                    Some((v, _)) => seeds.push(v),
+                    None => {
+                        assert_eq!(g.labels(), inc.labels(), "{name}");
+                        break;
+                    }
                 }
             }
+            assert_eq!(
+                inc.seeds(),
+                &seeds[..],
+                "{name}: the restarts chose other seeds"
+            );
         }
-        assert_eq!(
-            inc.seeds(),
-            &seeds[..],
-            "{name}: the restarts chose other seeds"
-        );
     }
 }
 
