@@ -27,8 +27,6 @@ pub struct Connectivity {
     /// `ring_face[k]` lies between `ring_vertex[k]` and `ring_vertex[k + 1]`
     /// (cyclically); `INVALID` after the last neighbour of an open fan.
     ring_face: Vec<FaceId>,
-    /// Edge from the centre to `ring_vertex[k]`.
-    ring_edge: Vec<EdgeId>,
     boundary_vertex: Vec<bool>,
     boundary_loops: BoundaryLoops,
     vertex_component: Vec<ComponentId>,
@@ -689,21 +687,20 @@ struct Edges {
     edges: Vec<[VertexId; 2]>,
     edge_faces: Vec<[FaceId; 2]>,
     face_edges: Vec<[EdgeId; 3]>,
-    ring_edge: Vec<EdgeId>,
 }
 
 impl Edges {
-    /// Edges numbered from their smaller endpoint, in ring order; then the
-    /// other direction of each.
+    /// Edges numbered from their smaller endpoint, in ring order. The edge
+    /// of a ring entry is not kept: it is read through a face on it
+    /// ([`Connectivity::ring_edges`]), in constant time whatever the
+    /// valences.
     fn build(triangles: &[[u32; 3]], rings: &Rings) -> Self {
         let mut edges = Edges {
             edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
             edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
             face_edges: vec![[EdgeId::INVALID; 3]; triangles.len()],
-            ring_edge: vec![EdgeId::INVALID; rings.vertex.len()],
         };
         edges.number_from_smaller_ends(triangles, rings);
-        edges.fill_larger_ends(triangles, rings);
         edges
     }
 
@@ -724,39 +721,8 @@ impl Edges {
                     let t = &triangles[f.idx()];
                     self.face_edges[f.idx()][edge_slot_of(t, v as u32, a.0)] = e;
                 }
-                self.ring_edge[k] = e;
             }
         }
-    }
-
-    /// The other direction of each edge, through a face on it (every face
-    /// knows its edges by now): constant time per entry whatever the valences.
-    /// In vertex ranges, one per thread: each writes its own ring entries.
-    fn fill_larger_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
-        let face_edges = &self.face_edges;
-        crate::parallel::for_each_rows(
-            &rings.offset,
-            &mut self.ring_edge,
-            |vertices, base, ring_edge| {
-                let end = vertices.end;
-                for v in vertices {
-                    if v + 4 < end {
-                        prefetch_faces(face_edges, triangles, rings, v + 4);
-                    }
-                    let ring = rings.range(v);
-                    for k in ring.clone() {
-                        if ring_edge[k - base].is_valid() {
-                            continue;
-                        }
-                        let [f, _] = rings.faces_on_edge(ring.clone(), k);
-                        assert!(f.is_valid(), "every ring edge lies in a face");
-                        let t = &triangles[f.idx()];
-                        ring_edge[k - base] =
-                            face_edges[f.idx()][edge_slot_of(t, v as u32, rings.vertex[k].0)];
-                    }
-                }
-            },
-        );
     }
 }
 
@@ -918,7 +884,6 @@ impl Connectivity {
             ring_offset: rings.offset,
             ring_vertex: rings.vertex,
             ring_face: rings.face,
-            ring_edge: edges.ring_edge,
             boundary_vertex: rings.boundary_vertex,
             boundary_loops,
             vertex_component: components.vertex,
@@ -1002,8 +967,22 @@ impl Connectivity {
     }
     /// Edges from `v` to its ring neighbours, in ring order.
     #[inline]
-    pub fn ring_edges(&self, v: VertexId) -> &[EdgeId] {
-        &self.ring_edge[self.ring_range(v)]
+    pub fn ring_edges(&self, v: VertexId) -> impl Iterator<Item = EdgeId> + '_ {
+        let r = self.ring_range(v);
+        r.clone().map(move |k| self.ring_edge_at(v, r.clone(), k))
+    }
+
+    /// The edge from `v` to its ring entry `k` (a flat index in `ring`),
+    /// read through a face on it: face `k` of the ring, or the one before.
+    #[inline]
+    fn ring_edge_at(&self, v: VertexId, ring: std::ops::Range<usize>, k: usize) -> EdgeId {
+        let f = match self.ring_face[k] {
+            f if f.is_valid() => f,
+            _ if k > ring.start => self.ring_face[k - 1],
+            _ => self.ring_face[ring.end - 1],
+        };
+        let t = &self.triangles[f.idx()];
+        self.face_edges[f.idx()][edge_slot_of(t, v.0, self.ring_vertex[k].0)]
     }
     /// Position of `v`'s ring in the flat ring arrays.
     #[inline]
@@ -1056,7 +1035,7 @@ impl Connectivity {
         self.ring_vertex[r.clone()]
             .iter()
             .position(|&x| x == b)
-            .map(|k| self.ring_edge[r.start + k])
+            .map(|k| self.ring_edge_at(a, r.clone(), r.start + k))
     }
 }
 

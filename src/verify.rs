@@ -927,7 +927,6 @@ fn count_cut_ratio_failures(
         cuts_here.extend(
             tm.conn
                 .ring_edges(vid)
-                .iter()
                 .map(|e| cuts.of_edge[e.idx()])
                 .filter(|c| c.is_valid()),
         );

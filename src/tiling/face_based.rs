@@ -293,8 +293,6 @@ impl<'a> FaceTiler<'a> {
             // The border edge at `v` after `e` on the same cut.
             let next = conn
                 .ring_edges(v)
-                .iter()
-                .copied()
                 .find(|&x| x != e && self.edge_is_border(x) && self.tile_pair(x) == p);
             match next {
                 Some(x) if !visited[x.idx()] => {
@@ -324,7 +322,7 @@ impl<'a> FaceTiler<'a> {
         let mut cuts = Vec::new();
         for (v, _) in is_end.iter().enumerate().filter(|&(_, &end)| end) {
             let vid = VertexId::from(v);
-            for &e in conn.ring_edges(vid) {
+            for e in conn.ring_edges(vid) {
                 if visited[e.idx()] || !self.edge_is_border(e) {
                     continue;
                 }
