@@ -30,7 +30,6 @@ pub struct Connectivity {
     boundary_vertex: Vec<bool>,
     boundary_loops: BoundaryLoops,
     vertex_component: Vec<ComponentId>,
-    face_component: Vec<ComponentId>,
     component_count: usize,
 }
 
@@ -795,7 +794,6 @@ fn boundary_loops(rings: &Rings) -> BoundaryLoops {
 /// Connected components, as [`Connectivity`] keeps them.
 struct Components {
     vertex: Vec<ComponentId>,
-    face: Vec<ComponentId>,
     count: usize,
 }
 
@@ -843,12 +841,7 @@ fn components(triangles: &[[u32; 3]], rings: &Rings) -> Components {
         };
     }
     let vertex: Vec<ComponentId> = parent.into_iter().map(ComponentId).collect();
-    let face = triangles.iter().map(|t| vertex[t[0] as usize]).collect();
-    Components {
-        vertex,
-        face,
-        count,
-    }
+    Components { vertex, count }
 }
 
 impl Connectivity {
@@ -887,7 +880,6 @@ impl Connectivity {
             boundary_vertex: rings.boundary_vertex,
             boundary_loops,
             vertex_component: components.vertex,
-            face_component: components.face,
             component_count: components.count,
         })
     }
@@ -1023,7 +1015,8 @@ impl Connectivity {
     /// Component of `f`.
     #[inline]
     pub fn face_component(&self, f: FaceId) -> ComponentId {
-        self.face_component[f.idx()]
+        // Its corners' (not kept per face: 4 bytes per triangle).
+        self.vertex_component[self.triangles[f.idx()][0] as usize]
     }
     /// Number of connected components.
     pub fn component_count(&self) -> usize {
