@@ -545,12 +545,11 @@ fn tile_fans_at(
     }
 }
 
-/// An edge between two tiles: the tiles (smaller first), its ends, its length.
+/// An edge between two tiles: the tiles (smaller first), its length, the edge.
 struct CutEdge {
     tiles: [TileId; 2],
-    a: VertexId,
-    b: VertexId,
     len: f64,
+    /// Its ends are the connectivity's (not copied: 24 bytes an edge).
     edge: EdgeId,
 }
 
@@ -621,13 +620,14 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
             borders.add_border_edge(r, around, t2, [a, b], len);
             borders.cut_edges.push(CutEdge {
                 tiles: [t1.min(t2), t1.max(t2)],
-                a,
-                b,
                 len,
                 edge: e,
             });
         }
     }
+    // Grown by doubling: the room left over is given back before the
+    // checks that follow allocate their own (the verifier's peak).
+    borders.cut_edges.shrink_to_fit();
     borders
 }
 
@@ -698,8 +698,18 @@ struct Cuts {
     len: Vec<f64>,
     /// Per cut, its two tiles (smaller first).
     tiles: Vec<[TileId; 2]>,
-    /// Per edge, its cut (`INVALID`: none).
-    of_edge: Vec<CutId>,
+    /// The cut of each cut edge, by edge (an array per edge of the mesh
+    /// would be mostly empty).
+    by_edge: Vec<(EdgeId, CutId)>,
+}
+
+impl Cuts {
+    /// The cut through `e`, `INVALID` if none.
+    fn of(&self, e: EdgeId) -> CutId {
+        self.by_edge
+            .binary_search_by_key(&e, |&(x, _)| x)
+            .map_or(CutId::INVALID, |i| self.by_edge[i].1)
+    }
 }
 
 /// Two tiles share at most one cut, and every cut is an arc with two ends.
@@ -709,12 +719,12 @@ fn check_cuts(r: &mut Report, tm: &TiledMesh, cut_edges: &mut [CutEdge]) -> Cuts
     let mut cuts = Cuts {
         len: Vec::new(),
         tiles: Vec::new(),
-        of_edge: vec![CutId::INVALID; tm.conn.edge_count()],
+        by_edge: Vec::with_capacity(cut_edges.len()),
     };
     let mut pieces = PairPieces::new(tm.conn.vertex_count());
     for group in cut_edges.chunk_by(|x, y| x.tiles == y.tiles) {
         let pair = group[0].tiles;
-        pieces.split(group);
+        pieces.split(tm.conn, group);
         if pieces.roots.len() > 1 {
             r.fail(format!(
                 "tiles {} and {} share {} cuts",
@@ -730,12 +740,13 @@ fn check_cuts(r: &mut Report, tm: &TiledMesh, cut_edges: &mut [CutEdge]) -> Cuts
             cuts.tiles.push(pair);
         }
         for e in group {
-            let k = first_cut + pieces.piece_of(e.a);
+            let k = first_cut + pieces.piece_of(tm.conn.edge(e.edge)[0]);
             cuts.len[k] += e.len;
-            cuts.of_edge[e.edge.idx()] = CutId::from(k);
+            cuts.by_edge.push((e.edge, CutId::from(k)));
         }
         pieces.forget_ends();
     }
+    cuts.by_edge.sort_unstable();
     cuts
 }
 
@@ -801,12 +812,13 @@ impl PairPieces {
     }
 
     /// Splits the edges of one pair into pieces.
-    fn split(&mut self, group: &[CutEdge]) {
+    fn split(&mut self, conn: &Connectivity, group: &[CutEdge]) {
         self.ends.clear();
         self.degree.clear();
         self.edges.clear();
         for e in group {
-            let (ia, ib) = (self.local(e.a), self.local(e.b));
+            let [a, b] = conn.edge(e.edge);
+            let (ia, ib) = (self.local(a), self.local(b));
             self.degree[ia as usize] += 1;
             self.degree[ib as usize] += 1;
             self.edges.push([ia, ib]);
@@ -927,7 +939,7 @@ fn count_cut_ratio_failures(
         cuts_here.extend(
             tm.conn
                 .ring_edges(vid)
-                .map(|e| cuts.of_edge[e.idx()])
+                .map(|e| cuts.of(e))
                 .filter(|c| c.is_valid()),
         );
         for &t in around.of(vid) {
@@ -1163,7 +1175,10 @@ fn barycentric_sixths(mesh: &TriMesh, tiling: &Tiling, f: usize, v: u32) -> Opti
 fn check_source_faces_covered(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
     let nf = mesh.triangles.len();
     let bary = |f: usize, v: u32| barycentric_sixths(mesh, tiling, f, v);
-    let mut area = vec![0i64; nf];
+    // Twice the areas in sixths, summed per input face (36 when covered
+    // once). An i32 per face (the verifier's peak holds it): a sum that
+    // would overflow sticks at `i32::MIN`, which is not 36 either.
+    let mut area = vec![0i32; nf];
     for (k, (tri, src)) in tiling
         .retriangulated
         .triangles
@@ -1192,7 +1207,12 @@ fn check_source_faces_covered(r: &mut Report, mesh: &TriMesh, tiling: &Tiling) {
                 "retriangulated triangle {k} is flipped or flat in its source face {f}"
             ));
         }
-        area[f] += a2;
+        if area[f] != i32::MIN {
+            area[f] = i32::try_from(a2)
+                .ok()
+                .and_then(|a2| area[f].checked_add(a2))
+                .unwrap_or(i32::MIN);
+        }
     }
     if let Some(f) = (0..nf).find(|&f| area[f] != 36) {
         r.fail(format!(
