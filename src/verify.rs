@@ -545,11 +545,12 @@ fn tile_fans_at(
     }
 }
 
-/// An edge between two tiles: the tiles (smaller first), its length, the edge.
+/// An edge between two tiles: the tiles (smaller first), its ends, its length.
 struct CutEdge {
     tiles: [TileId; 2],
+    a: VertexId,
+    b: VertexId,
     len: f64,
-    /// Its ends are the connectivity's (not copied: 24 bytes an edge).
     edge: EdgeId,
 }
 
@@ -620,14 +621,13 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
             borders.add_border_edge(r, around, t2, [a, b], len);
             borders.cut_edges.push(CutEdge {
                 tiles: [t1.min(t2), t1.max(t2)],
+                a,
+                b,
                 len,
                 edge: e,
             });
         }
     }
-    // Grown by doubling: the room left over is given back before the
-    // checks that follow allocate their own (the verifier's peak).
-    borders.cut_edges.shrink_to_fit();
     borders
 }
 
@@ -698,17 +698,30 @@ struct Cuts {
     len: Vec<f64>,
     /// Per cut, its two tiles (smaller first).
     tiles: Vec<[TileId; 2]>,
-    /// The cut of each cut edge, by edge (an array per edge of the mesh
-    /// would be mostly empty).
-    by_edge: Vec<(EdgeId, CutId)>,
+    /// The cut of each cut edge.
+    of_edge: CutOfEdge,
+}
+
+/// The cut through each edge: an array over every edge where cut edges are
+/// at least a quarter of them (the triangle soup's retriangulation: the
+/// edges from each face's centre to its sides' midpoints, looked up around
+/// each of its 400 k triple points), else the cut edges alone, sorted,
+/// where such an array would be mostly empty (the verifier's peak holds
+/// it: 9 MB of the scan-like case's).
+enum CutOfEdge {
+    Every(Vec<CutId>),
+    Sorted(Vec<(EdgeId, CutId)>),
 }
 
 impl Cuts {
     /// The cut through `e`, `INVALID` if none.
     fn of(&self, e: EdgeId) -> CutId {
-        self.by_edge
-            .binary_search_by_key(&e, |&(x, _)| x)
-            .map_or(CutId::INVALID, |i| self.by_edge[i].1)
+        match &self.of_edge {
+            CutOfEdge::Every(cut) => cut[e.idx()],
+            CutOfEdge::Sorted(by_edge) => by_edge
+                .binary_search_by_key(&e, |&(x, _)| x)
+                .map_or(CutId::INVALID, |i| by_edge[i].1),
+        }
     }
 }
 
@@ -719,12 +732,17 @@ fn check_cuts(r: &mut Report, tm: &TiledMesh, cut_edges: &mut [CutEdge]) -> Cuts
     let mut cuts = Cuts {
         len: Vec::new(),
         tiles: Vec::new(),
-        by_edge: Vec::with_capacity(cut_edges.len()),
+        // 4 bytes per edge against 8 per cut edge (and a search per look).
+        of_edge: if 4 * cut_edges.len() >= tm.conn.edge_count() {
+            CutOfEdge::Every(vec![CutId::INVALID; tm.conn.edge_count()])
+        } else {
+            CutOfEdge::Sorted(Vec::with_capacity(cut_edges.len()))
+        },
     };
     let mut pieces = PairPieces::new(tm.conn.vertex_count());
     for group in cut_edges.chunk_by(|x, y| x.tiles == y.tiles) {
         let pair = group[0].tiles;
-        pieces.split(tm.conn, group);
+        pieces.split(group);
         if pieces.roots.len() > 1 {
             r.fail(format!(
                 "tiles {} and {} share {} cuts",
@@ -739,14 +757,19 @@ fn check_cuts(r: &mut Report, tm: &TiledMesh, cut_edges: &mut [CutEdge]) -> Cuts
             cuts.len.push(0.0);
             cuts.tiles.push(pair);
         }
-        for e in group {
-            let k = first_cut + pieces.piece_of(tm.conn.edge(e.edge)[0]);
+        for (i, e) in group.iter().enumerate() {
+            let k = first_cut + pieces.piece_of(i);
             cuts.len[k] += e.len;
-            cuts.by_edge.push((e.edge, CutId::from(k)));
+            match &mut cuts.of_edge {
+                CutOfEdge::Every(cut) => cut[e.edge.idx()] = CutId::from(k),
+                CutOfEdge::Sorted(by_edge) => by_edge.push((e.edge, CutId::from(k))),
+            }
         }
         pieces.forget_ends();
     }
-    cuts.by_edge.sort_unstable();
+    if let CutOfEdge::Sorted(by_edge) = &mut cuts.of_edge {
+        by_edge.sort_unstable();
+    }
     cuts
 }
 
@@ -812,13 +835,12 @@ impl PairPieces {
     }
 
     /// Splits the edges of one pair into pieces.
-    fn split(&mut self, conn: &Connectivity, group: &[CutEdge]) {
+    fn split(&mut self, group: &[CutEdge]) {
         self.ends.clear();
         self.degree.clear();
         self.edges.clear();
         for e in group {
-            let [a, b] = conn.edge(e.edge);
-            let (ia, ib) = (self.local(a), self.local(b));
+            let (ia, ib) = (self.local(e.a), self.local(e.b));
             self.degree[ia as usize] += 1;
             self.degree[ib as usize] += 1;
             self.edges.push([ia, ib]);
@@ -849,9 +871,9 @@ impl PairPieces {
         &self.piece_degrees
     }
 
-    /// The piece of end `v`.
-    fn piece_of(&self, v: VertexId) -> usize {
-        let root = self.root[self.local_id[v.idx()] as usize];
+    /// The piece of the group's edge `i` (of the last [`Self::split`]).
+    fn piece_of(&self, i: usize) -> usize {
+        let root = self.root[self.edges[i][0] as usize];
         self.roots
             .binary_search(&root)
             .expect("the roots are every end's root, sorted")
