@@ -640,21 +640,27 @@ impl Rings {
         self.offset[v] as usize..self.offset[v + 1] as usize
     }
 
-    /// The faces on the edge from the centre of `ring` to its entry `k`:
-    /// `face[k]` and the one before it (cyclically), the valid ones first.
+    /// The faces on the edge from the centre of `ring` to its entry `k`.
     fn faces_on_edge(&self, ring: std::ops::Range<usize>, k: usize) -> [FaceId; 2] {
-        let f1 = self.face[k];
-        let f0 = if k > ring.start {
-            self.face[k - 1]
-        } else {
-            self.face[ring.end - 1]
-        };
-        match (f0.is_valid(), f1.is_valid()) {
-            (true, true) => [f0, f1],
-            (true, false) => [f0, FaceId::INVALID],
-            (false, true) => [f1, FaceId::INVALID],
-            (false, false) => [FaceId::INVALID, FaceId::INVALID],
-        }
+        faces_on_ring_edge(&self.face, ring, k)
+    }
+}
+
+/// The faces on the edge from the centre of `ring` (in the flat ring faces
+/// `face`) to its entry `k`: `face[k]` and the one before it (cyclically),
+/// the valid ones first.
+fn faces_on_ring_edge(face: &[FaceId], ring: std::ops::Range<usize>, k: usize) -> [FaceId; 2] {
+    let f1 = face[k];
+    let f0 = if k > ring.start {
+        face[k - 1]
+    } else {
+        face[ring.end - 1]
+    };
+    match (f0.is_valid(), f1.is_valid()) {
+        (true, true) => [f0, f1],
+        (true, false) => [f0, FaceId::INVALID],
+        (false, true) => [f1, FaceId::INVALID],
+        (false, false) => [FaceId::INVALID, FaceId::INVALID],
     }
 }
 
@@ -965,14 +971,10 @@ impl Connectivity {
     }
 
     /// The edge from `v` to its ring entry `k` (a flat index in `ring`),
-    /// read through a face on it: face `k` of the ring, or the one before.
+    /// read through a face on it.
     #[inline]
     fn ring_edge_at(&self, v: VertexId, ring: std::ops::Range<usize>, k: usize) -> EdgeId {
-        let f = match self.ring_face[k] {
-            f if f.is_valid() => f,
-            _ if k > ring.start => self.ring_face[k - 1],
-            _ => self.ring_face[ring.end - 1],
-        };
+        let [f, _] = faces_on_ring_edge(&self.ring_face, ring, k);
         let t = &self.triangles[f.idx()];
         self.face_edges[f.idx()][edge_slot_of(t, v.0, self.ring_vertex[k].0)]
     }

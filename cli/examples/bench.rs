@@ -148,8 +148,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     s.ms_first_check = best(&|r| r.1.ms_first_check);
     let rest_ms = best(&|r| r.1.ms_base_mesh + r.1.ms_retriangulate);
     let report = runs.swap_remove(0).2;
-    // Again, apart: the tiler's own peak (the stage times are the first
-    // run's).
+    // Again, apart: the tiler's own peak.
     let Measured {
         value: tiling,
         peak_bytes: tile_bytes,

@@ -2,6 +2,7 @@
 //! scratch after every new seed.
 
 use super::Growth;
+use crate::connectivity::Connectivity;
 use crate::ids::VertexId;
 use crate::mesh::TriMesh;
 use crate::shapes;
@@ -30,23 +31,31 @@ fn meshes() -> Vec<(&'static str, TriMesh)> {
     ]
 }
 
+/// Each mesh's connectivity and edge lengths, what a growth runs on.
+fn growth_inputs() -> Vec<(&'static str, Connectivity, Vec<f64>)> {
+    meshes()
+        .into_iter()
+        .map(|(name, m)| {
+            let conn = validate(&m).unwrap();
+            let w = ring_weights(&conn, &m.positions);
+            (name, conn, w)
+        })
+        .collect()
+}
+
 /// The incremental, lazy growth chooses the very same seeds in the same
 /// order as regrowing from scratch after every new seed and stopping at the
 /// first violation, so its tile counts are the paper's: from three first
 /// seeds on every mesh.
 #[test]
 fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
-    for (name, m) in meshes() {
-        let conn = validate(&m).unwrap();
-        let w = ring_weights(&conn, &m.positions);
+    for (name, conn, w) in growth_inputs() {
         let n = conn.vertex_count();
         for first in [0, n / 3, 2 * n / 3] {
             let first = vec![VertexId::from(first)];
             let mut inc = Growth::new(&conn, &w);
             inc.add_seeds(&first);
-            while let Some((v, _)) = inc.first_violation() {
-                inc.add_seeds(&[v]);
-            }
+            grow_valid(&mut inc);
             let mut seeds = first.clone();
             loop {
                 let mut g = Growth::new(&conn, &w);
@@ -74,9 +83,7 @@ fn restarts_choose_the_same_seeds_as_regrowing_from_scratch() {
 /// found is the first of them in pop order.
 #[test]
 fn filed_violations_are_those_recomputed() {
-    for (name, m) in meshes() {
-        let conn = validate(&m).unwrap();
-        let w = ring_weights(&conn, &m.positions);
+    for (name, conn, w) in growth_inputs() {
         let n = conn.vertex_count();
         for first in [0, n / 3, 2 * n / 3] {
             let mut g = Growth::new(&conn, &w);
@@ -171,9 +178,7 @@ fn snapshot(g: &Growth) -> Snapshot {
 /// growth, three from the middle of one.
 #[test]
 fn undo_returns_to_the_checkpoint() {
-    for (name, m) in meshes() {
-        let conn = validate(&m).unwrap();
-        let w = ring_weights(&conn, &m.positions);
+    for (name, conn, w) in growth_inputs() {
         let n = conn.vertex_count();
         let mut rng = crate::rng::SplitMix64(7);
         let mut pick = |g: &Growth| loop {
