@@ -70,10 +70,11 @@ pub fn map<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     })
 }
 
-/// `(a(), b())`, on two threads when `split` (and a thread can be started).
-pub fn join<A: Send, B: Send>(
+/// `(a(), b())`, on two threads when `split` (and a thread can be started):
+/// `a` always on the calling thread.
+pub fn join<A, B: Send>(
     split: bool,
-    a: impl FnOnce() -> A + Send,
+    a: impl FnOnce() -> A,
     b: impl FnOnce() -> B + Send,
 ) -> (A, B) {
     if !split {

@@ -116,23 +116,38 @@ pub fn verify(mesh: &TriMesh, tiling: &Tiling) -> Report {
 pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> Report {
     checked_report(tiling, |r| {
         let conn_in = validated(r, mesh, "the input is not valid")?;
-        check_all(r, mesh, conn_in, tiling, cut_ratio)
+        check_all(r, mesh, conn_in, None, tiling, cut_ratio)
     })
 }
 
 /// Tiles `mesh` ([`crate::tile_with_progress`]) and checks the tiling
 /// ([`verify`]): what every command-line run does. The input's connectivity
 /// is built once for both: it depends on the input alone, and building it
-/// again would build the very same (the verifier's own checks all run).
+/// again would build the very same (the verifier's own checks all run). So
+/// does the input's topology, which the verifier computes from it beside
+/// the tiling, mostly one thread's work, where that pays.
 pub fn tile_verified(
     mesh: &TriMesh,
     options: &crate::Options,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<(Tiling, Report), crate::Error> {
-    let (tiling, conn_in) = crate::tiling::tile_keeping_connectivity(mesh, options, progress)?;
+    let (conn_in, stats) = crate::tiling::validated(mesh, options, progress)?;
+    let (tiling, topo_in) = crate::parallel::join(
+        crate::parallel::parts(mesh.triangles.len()) > 1,
+        || crate::tiling::tile_validated(mesh, &conn_in, options, stats, progress),
+        || topology::components(&conn_in),
+    );
+    let tiling = tiling?;
     progress(0.97, "verifying");
     let report = checked_report(&tiling, |r| {
-        check_all(r, mesh, conn_in, &tiling, tiling.options.cut_ratio)
+        check_all(
+            r,
+            mesh,
+            conn_in,
+            Some(topo_in),
+            &tiling,
+            tiling.options.cut_ratio,
+        )
     });
     progress(1.0, "done");
     Ok((tiling, report))
@@ -152,31 +167,33 @@ fn checked_report(tiling: &Tiling, checks: impl FnOnce(&mut Report) -> Checked) 
 }
 
 /// Every check, in order: each relies on what the ones before it
-/// established. `conn_in`: the input's connectivity (let go half-way).
+/// established. `conn_in`: the input's connectivity (let go half-way);
+/// `topo_in`: its topology, if already computed from it.
 fn check_all(
     r: &mut Report,
     mesh: &TriMesh,
     conn_in: Connectivity,
+    topo_in: Option<Vec<ComponentTopology>>,
     tiling: &Tiling,
     cut_ratio: f64,
 ) -> Checked {
+    let labels = |r: &mut Report| -> Checked {
+        check_method_kinds(r, tiling)?;
+        check_label_sizes(r, mesh, tiling)?;
+        match tiling.method {
+            Method::FaceBased => check_face_labels(r, mesh, tiling)?,
+            Method::VertexBased => check_vertex_labels(r, mesh, &conn_in, tiling)?,
+        }
+        stop_on_failure(r)?;
+        check_retriangulated_outputs(r, mesh, tiling)
+    };
     // Each topology (a union-find over the faces) beside checks that do not
     // need it, where that pays; the failures come in the same order.
     let split = crate::parallel::parts(mesh.triangles.len()) > 1;
-    let (mut topo_in, checked) = crate::parallel::join(
-        split,
-        || topology::components(&conn_in),
-        || -> Checked {
-            check_method_kinds(r, tiling)?;
-            check_label_sizes(r, mesh, tiling)?;
-            match tiling.method {
-                Method::FaceBased => check_face_labels(r, mesh, tiling)?,
-                Method::VertexBased => check_vertex_labels(r, mesh, &conn_in, tiling)?,
-            }
-            stop_on_failure(r)?;
-            check_retriangulated_outputs(r, mesh, tiling)
-        },
-    );
+    let (mut topo_in, checked) = match topo_in {
+        Some(topo) => (topo, labels(r)),
+        None => crate::parallel::join(split, || topology::components(&conn_in), || labels(r)),
+    };
     r.input = Some(topology::summary_of(&conn_in, &topo_in));
     checked?;
     // The input's connectivity is let go: the retriangulated mesh's is

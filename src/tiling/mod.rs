@@ -157,31 +157,41 @@ pub fn tile_with_progress(
     options: &Options,
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
-    let (tiling, _) = tile_keeping_connectivity(mesh, options, progress)?;
+    let (conn, stats) = validated(mesh, options, progress)?;
+    let tiling = tile_validated(mesh, &conn, options, stats, progress)?;
     progress(1.0, "done");
     Ok(tiling)
 }
 
-/// [`tile_with_progress`] but its last report ("done"), giving back the
-/// input's connectivity too (for the verifier, which would build the very
-/// same again).
-pub(crate) fn tile_keeping_connectivity(
+/// The first step of a run: the options and the memory checked, the input
+/// validated; its connectivity and the run's statistics so far.
+pub(crate) fn validated(
     mesh: &TriMesh,
     options: &Options,
     progress: &mut dyn FnMut(f32, &str),
-) -> Result<(Tiling, Connectivity), Error> {
+) -> Result<(Connectivity, RunStats), Error> {
     options.check()?;
     check_memory(mesh)?;
     progress(0.0, "validating");
     let t0 = Instant::now();
     let conn = crate::validate::validate(mesh)?;
     let stats = input_stats(&conn, t0);
+    Ok((conn, stats))
+}
+
+/// The rest of a run, on the input's connectivity `conn` ([`validated`]).
+pub(crate) fn tile_validated(
+    mesh: &TriMesh,
+    conn: &Connectivity,
+    options: &Options,
+    stats: RunStats,
+    progress: &mut dyn FnMut(f32, &str),
+) -> Result<Tiling, Error> {
     progress(0.05, "growing tiles");
-    let tiling = match options.method {
-        Method::VertexBased => tile_vertex_based(mesh, &conn, options, stats, progress),
-        Method::FaceBased => tile_face_based(mesh, &conn, options, stats, progress),
-    }?;
-    Ok((tiling, conn))
+    match options.method {
+        Method::VertexBased => tile_vertex_based(mesh, conn, options, stats, progress),
+        Method::FaceBased => tile_face_based(mesh, conn, options, stats, progress),
+    }
 }
 
 /// The run's statistics of the input, its connectivity built since `t0`.
