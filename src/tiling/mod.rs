@@ -138,7 +138,15 @@ pub fn ring_weights(conn: &Connectivity, pos: &[DVec3]) -> Vec<f64> {
     let ring = conn.ring_vertices_flat();
     let mut w = vec![0.0; ring.len()];
     crate::parallel::for_each_rows(offs, &mut w, |vertices, base, part| {
+        let end = vertices.end;
         for v in vertices {
+            // The neighbours are anywhere among the vertices: their
+            // positions are asked for a few vertices ahead.
+            if v + 8 < end {
+                for x in &ring[offs[v + 8] as usize..offs[v + 9] as usize] {
+                    prefetch(pos, x.idx());
+                }
+            }
             for k in offs[v] as usize..offs[v + 1] as usize {
                 part[k - base] = (pos[v] - pos[ring[k].idx()]).length();
             }
