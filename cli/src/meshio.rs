@@ -1992,11 +1992,18 @@ fn read_scalar<R: Read>(r: &mut R, s: Scalar, enc: Enc) -> io::Result<Val> {
     let mut buf = [0u8; 8];
     let n = s.size() as usize;
     r.read_exact(&mut buf[..n])?;
+    Ok(scalar_from_bytes(&buf[..n], s, enc))
+}
+
+/// The scalar `s` held in `bytes` (exactly its size).
+#[inline]
+fn scalar_from_bytes(bytes: &[u8], s: Scalar, enc: Enc) -> Val {
+    let mut b = [0u8; 8];
+    b[..bytes.len()].copy_from_slice(bytes);
     if enc == Enc::Be {
-        buf[..n].reverse();
+        b[..bytes.len()].reverse();
     }
-    let b = buf;
-    Ok(match s {
+    match s {
         Scalar::I8 => Val::Int((b[0] as i8).into()),
         Scalar::U8 => Val::Int(b[0].into()),
         Scalar::I16 => Val::Int(i16::from_le_bytes([b[0], b[1]]).into()),
@@ -2005,7 +2012,76 @@ fn read_scalar<R: Read>(r: &mut R, s: Scalar, enc: Enc) -> io::Result<Val> {
         Scalar::U32 => Val::Int(u32::from_le_bytes([b[0], b[1], b[2], b[3]]).into()),
         Scalar::F32 => Val::Float(f32::from_le_bytes([b[0], b[1], b[2], b[3]]).into()),
         Scalar::F64 => Val::Float(f64::from_le_bytes(b)),
-    })
+    }
+}
+
+/// A negative list length is refused, naming the element and the property.
+fn check_list_length(n: i64, e: &Element, i: u64, p: &Prop) -> Result<(), Fail> {
+    if n < 0 {
+        return parse_fail(format!(
+            "{} {i}: negative list length {n} for property {}",
+            e.name,
+            q(&p.name)
+        ));
+    }
+    Ok(())
+}
+
+/// Record `i` of element `e` read from `bytes`, the bytes at hand, into
+/// `rec`: the number of bytes it takes, or `None` when they do not hold
+/// all of it (then nothing is taken, and the record is read as below).
+/// Most records are read so: one call per record, not one per scalar.
+fn record_from_bytes(
+    bytes: &[u8],
+    enc: Enc,
+    e: &Element,
+    i: u64,
+    rec: &mut Rec,
+) -> Result<Option<usize>, Fail> {
+    let mut at = 0usize;
+    let mut take = |n: usize| -> Option<&[u8]> {
+        let b = bytes.get(at..at + n)?;
+        at += n;
+        Some(b)
+    };
+    rec.corners.clear();
+    for p in &e.props {
+        match p.kind {
+            Kind::Scalar(s) => {
+                let Some(b) = take(s.size() as usize) else {
+                    return Ok(None);
+                };
+                if let Role::Coord(k) = p.role {
+                    rec.p[k] = scalar_from_bytes(b, s, enc).as_f64();
+                }
+            }
+            Kind::List(c, s) => {
+                let Some(b) = take(c.size() as usize) else {
+                    return Ok(None);
+                };
+                let Val::Int(n) = scalar_from_bytes(b, c, enc) else {
+                    unreachable!("list counts are integers")
+                };
+                check_list_length(n, e, i, p)?;
+                let size = s.size() as usize;
+                let Some(items) = usize::try_from(n)
+                    .ok()
+                    .and_then(|n| n.checked_mul(size))
+                    .and_then(&mut take)
+                else {
+                    return Ok(None);
+                };
+                if p.role == Role::Corners {
+                    for x in items.chunks_exact(size) {
+                        if let Val::Int(x) = scalar_from_bytes(x, s, enc) {
+                            rec.corners.push(x);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(Some(at))
 }
 
 fn ply_binary_body<R: BufRead>(
@@ -2027,37 +2103,44 @@ fn ply_binary_body<R: BufRead>(
                     Fail::Io(e2)
                 }
             };
-            rec.corners.clear();
-            for p in &e.props {
-                match p.kind {
-                    Kind::Scalar(s) => {
-                        let v = read_scalar(r, s, enc).map_err(eof)?;
-                        if let Role::Coord(k) = p.role {
-                            rec.p[k] = v.as_f64();
-                        }
-                    }
-                    Kind::List(c, s) => {
-                        let Val::Int(n) = read_scalar(r, c, enc).map_err(eof)? else {
-                            unreachable!("list counts are integers")
-                        };
-                        if n < 0 {
-                            return parse_fail(format!(
-                                "{} {i}: negative list length {n} for property {}",
-                                e.name,
-                                q(&p.name)
-                            ));
-                        }
-                        if p.role == Role::Corners {
-                            for _ in 0..n {
-                                if let Val::Int(x) = read_scalar(r, s, enc).map_err(eof)? {
-                                    rec.corners.push(x);
-                                }
+            // From the bytes at hand where they hold the whole record; a
+            // record across the end of the buffer is read scalar by scalar.
+            let at_hand = match record_from_bytes(r.fill_buf().map_err(eof)?, enc, e, i, &mut rec)?
+            {
+                Some(used) => {
+                    r.consume(used);
+                    true
+                }
+                None => false,
+            };
+            if !at_hand {
+                rec.corners.clear();
+                for p in &e.props {
+                    match p.kind {
+                        Kind::Scalar(s) => {
+                            let v = read_scalar(r, s, enc).map_err(eof)?;
+                            if let Role::Coord(k) = p.role {
+                                rec.p[k] = v.as_f64();
                             }
-                        } else {
-                            let bytes = n as u64 * s.size();
-                            let skipped = io::copy(&mut r.by_ref().take(bytes), &mut io::sink())?;
-                            if skipped < bytes {
-                                return Err(eof(io::ErrorKind::UnexpectedEof.into()));
+                        }
+                        Kind::List(c, s) => {
+                            let Val::Int(n) = read_scalar(r, c, enc).map_err(eof)? else {
+                                unreachable!("list counts are integers")
+                            };
+                            check_list_length(n, e, i, p)?;
+                            if p.role == Role::Corners {
+                                for _ in 0..n {
+                                    if let Val::Int(x) = read_scalar(r, s, enc).map_err(eof)? {
+                                        rec.corners.push(x);
+                                    }
+                                }
+                            } else {
+                                let bytes = n as u64 * s.size();
+                                let skipped =
+                                    io::copy(&mut r.by_ref().take(bytes), &mut io::sink())?;
+                                if skipped < bytes {
+                                    return Err(eof(io::ErrorKind::UnexpectedEof.into()));
+                                }
                             }
                         }
                     }
@@ -3210,6 +3293,90 @@ mod tests {
             ),
             "{msg}"
         );
+    }
+
+    /// A binary PLY's records are read from the bytes at hand where they
+    /// hold a whole record, scalar by scalar across a buffer's end: both
+    /// ways give the same mesh, or the same error, whatever the buffer's
+    /// size and wherever the file is cut (big-endian too, with a skipped
+    /// list, a list of four corners and a negative list length).
+    #[test]
+    fn binary_ply_records_read_alike_across_buffer_ends() {
+        for be in [false, true] {
+            let mut body: Vec<u8> = Vec::new();
+            let word = |x: [u8; 4]| if be { [x[3], x[2], x[1], x[0]] } else { x };
+            for k in 0..5 {
+                for c in [k as f32, (k * k) as f32, 1.0] {
+                    body.extend(word(c.to_le_bytes()));
+                }
+                body.push(7); // uchar quality
+            }
+            let faces: [&[i32]; 3] = [&[0, 1, 2], &[0, 2, 3, 4], &[1, 3, 4]];
+            for (f, corners) in faces.iter().enumerate() {
+                body.push(2); // list char uchar skipped
+                body.extend([9, 9]);
+                body.push(corners.len() as u8);
+                for &c in corners.iter() {
+                    body.extend(word(c.to_le_bytes()));
+                }
+                body.extend(word((f as i32).to_le_bytes())); // int flags
+            }
+            let enc = if be {
+                "binary_big_endian"
+            } else {
+                "binary_little_endian"
+            };
+            let head = format!(
+                "ply\nformat {enc} 1.0\nelement vertex 5\nproperty float x\nproperty float y\n\
+                 property float z\nproperty uchar quality\nelement face 3\n\
+                 property list char uchar skipped\nproperty list uchar int vertex_indices\n\
+                 property int flags\nend_header\n"
+            );
+            let mut file = head.into_bytes();
+            let body_at = file.len();
+            file.extend(&body);
+            let read = |bytes: &[u8], capacity: usize| {
+                let r = std::io::BufReader::with_capacity(capacity, bytes);
+                match parse(Format::Ply, r, Some(bytes.len() as u64)) {
+                    Ok(l) => format!("{:?} {:?}", l.mesh.positions, l.mesh.triangles),
+                    Err(Fail::Parse(m)) => m,
+                    Err(Fail::Io(e)) => format!("io: {e}"),
+                }
+            };
+            let mut negative = file.clone();
+            // The first face's skipped list, its length as a signed count.
+            let at = body_at + 5 * 13;
+            negative[at] = 0xff;
+            for bytes in [&file[..], &negative[..]] {
+                for cut in body_at..=bytes.len() {
+                    let b = &bytes[..cut];
+                    let at_once = parse(Format::Ply, b, Some(b.len() as u64));
+                    let at_once = match at_once {
+                        Ok(l) => format!("{:?} {:?}", l.mesh.positions, l.mesh.triangles),
+                        Err(Fail::Parse(m)) => m,
+                        Err(Fail::Io(e)) => format!("io: {e}"),
+                    };
+                    for capacity in 1..=24 {
+                        assert_eq!(
+                            read(b, capacity),
+                            at_once,
+                            "cut at {cut}, buffer {capacity}"
+                        );
+                    }
+                }
+            }
+            assert!(
+                read(&file, 4).contains("[0, 1, 2], [0, 2, 3], [0, 3, 4], [1, 3, 4]"),
+                "{}",
+                read(&file, 4)
+            );
+            assert!(read(&file[..file.len() - 1], 4).contains("unexpected end of file in face 2"));
+            let msg = read(&negative, 4);
+            assert!(
+                msg.contains("face 0: negative list length -1 for property 'skipped'"),
+                "{msg}"
+            );
+        }
     }
 
     #[test]
