@@ -7,6 +7,7 @@
 
 use crate::ids::{ComponentId, EdgeId, FaceId, VertexId};
 use crate::mesh::MeshError;
+use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 use vtile_prefetch::prefetch;
 
 /// Connectivity of a validated manifold triangle mesh.
@@ -704,7 +705,6 @@ impl Edges {
     /// so each numbers its own from where the ranges before it end, as one
     /// pass over the vertices would.
     fn build(triangles: &[[u32; 3]], rings: &Rings) -> Self {
-        use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
         let nv = rings.vertex_count();
         let ranges =
             crate::parallel::balanced_ranges(nv, crate::parallel::parts(rings.vertex.len()), |v| {
@@ -761,7 +761,6 @@ impl Edges {
                 bases[i],
                 e,
                 f,
-                |f, slot, id| face_edges[f][slot].store(id, Relaxed),
             );
         });
         Edges {
@@ -777,18 +776,16 @@ impl Edges {
 }
 
 /// Numbers the edges from the vertices `range` (their smaller ends), from
-/// `base`, into `edges` and `edge_faces` (this range's part), and gives
-/// each face slot on one of them to `set_face_edge(face, slot, edge)`
-/// (`face_edges`: where those go, for the cache hint).
-fn number_from_smaller_ends<E>(
-    face_edges: &[E],
+/// `base`, into `edges` and `edge_faces` (this range's part), and each face
+/// slot on one of them into `face_edges`.
+fn number_from_smaller_ends(
+    face_edges: &[[AtomicU32; 3]],
     triangles: &[[u32; 3]],
     rings: &Rings,
     range: std::ops::Range<usize>,
     base: u32,
     edges: &mut [[VertexId; 2]],
     edge_faces: &mut [[FaceId; 2]],
-    set_face_edge: impl Fn(usize, usize, u32),
 ) {
     let mut next = 0usize;
     for v in range {
@@ -804,7 +801,8 @@ fn number_from_smaller_ends<E>(
             edge_faces[next] = pair;
             for f in pair.into_iter().filter(|f| f.is_valid()) {
                 let t = &triangles[f.idx()];
-                set_face_edge(f.idx(), edge_slot_of(t, v as u32, a.0), base + next as u32);
+                let slot = edge_slot_of(t, v as u32, a.0);
+                face_edges[f.idx()][slot].store(base + next as u32, Relaxed);
             }
             next += 1;
         }
