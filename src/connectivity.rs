@@ -730,14 +730,6 @@ impl Edges {
         let face_edges: Vec<[AtomicU32; 3]> = (0..triangles.len())
             .map(|_| std::array::from_fn(|_| AtomicU32::new(EdgeId::INVALID.0)))
             .collect();
-        let mut parts = Vec::with_capacity(ranges.len());
-        let (mut rest_e, mut rest_f) = (&mut edges[..], &mut edge_faces[..]);
-        for &n in &counts {
-            let (e, re) = std::mem::take(&mut rest_e).split_at_mut(n);
-            let (f, rf) = std::mem::take(&mut rest_f).split_at_mut(n);
-            parts.push(std::sync::Mutex::new(Some((e, f))));
-            (rest_e, rest_f) = (re, rf);
-        }
         let mut base = 0u32;
         let bases: Vec<u32> = counts
             .iter()
@@ -747,12 +739,14 @@ impl Edges {
                 b
             })
             .collect();
-        crate::parallel::map(ranges.len(), |i| {
-            let (e, f) = parts[i]
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .take()
-                .expect("each part is taken once");
+        let parts: Vec<_> = crate::parallel::split_lengths(&mut edges, counts.iter().copied())
+            .into_iter()
+            .zip(crate::parallel::split_lengths(
+                &mut edge_faces,
+                counts.iter().copied(),
+            ))
+            .collect();
+        crate::parallel::map_parts(parts, |i, (e, f)| {
             number_from_smaller_ends(
                 &face_edges,
                 triangles,

@@ -70,6 +70,38 @@ pub fn map<T: Send>(n: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     })
 }
 
+/// `f(i, part)` for each of `parts` (e.g. disjoint pieces of arrays), each
+/// on its own thread, the results in order.
+pub fn map_parts<P: Send, T: Send>(parts: Vec<P>, f: impl Fn(usize, P) -> T + Sync) -> Vec<T> {
+    let parts: Vec<std::sync::Mutex<Option<P>>> = parts
+        .into_iter()
+        .map(|p| std::sync::Mutex::new(Some(p)))
+        .collect();
+    map(parts.len(), |i| {
+        let part = parts[i]
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take()
+            .expect("each part is taken once");
+        f(i, part)
+    })
+}
+
+/// `s` cut into consecutive pieces of the sizes `lengths` (summing to at
+/// most its length; the rest is left out).
+pub fn split_lengths<T>(
+    mut s: &mut [T],
+    lengths: impl IntoIterator<Item = usize>,
+) -> Vec<&mut [T]> {
+    let mut pieces = Vec::new();
+    for n in lengths {
+        let (piece, rest) = std::mem::take(&mut s).split_at_mut(n);
+        pieces.push(piece);
+        s = rest;
+    }
+    pieces
+}
+
 /// `(a(), b())`, on two threads when `split` (and a thread can be started):
 /// `a` always on the calling thread.
 pub fn join<A, B: Send>(
@@ -103,28 +135,14 @@ pub fn join<A, B: Send>(
 /// `f(i, part)` for each part `i` of `data` cut at `ends` (the end of
 /// every part but the last, increasing), each part on its own thread.
 pub fn for_each_part<T: Send>(data: &mut [T], ends: &[usize], f: impl Fn(usize, &mut [T]) + Sync) {
-    let mut parts = Vec::with_capacity(ends.len() + 1);
-    let mut rest = data;
+    let mut lengths = Vec::with_capacity(ends.len() + 1);
     let mut at = 0;
     for &e in ends {
-        let (part, tail) = rest.split_at_mut(e - at);
-        parts.push(part);
-        rest = tail;
+        lengths.push(e - at);
         at = e;
     }
-    parts.push(rest);
-    let parts: Vec<std::sync::Mutex<Option<&mut [T]>>> = parts
-        .into_iter()
-        .map(|p| std::sync::Mutex::new(Some(p)))
-        .collect();
-    map(parts.len(), |i| {
-        let part = parts[i]
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .take()
-            .expect("each part is taken once");
-        f(i, part)
-    });
+    lengths.push(data.len() - at);
+    map_parts(split_lengths(data, lengths), f);
 }
 
 /// For a CSR layout (`offsets`: where each row starts in `data`, and one

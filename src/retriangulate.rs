@@ -6,7 +6,7 @@
 //! the centroids (by triangle). Orientation of each input triangle is kept.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{FaceId, TileId, VertexId};
+use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 use crate::mesh::{centroid, midpoint, TriMesh};
 use glam::DVec3;
 
@@ -31,55 +31,125 @@ pub struct Retriangulated {
     pub new_vertex_source: Vec<NewVertex>,
 }
 
-/// Splits the input along the borders of `labels`.
+/// Splits the input along the borders of `labels`. In ranges of edges and
+/// of faces, one per thread where that pays: each range's new vertices and
+/// triangles are counted first, so each fills its own part of the arrays,
+/// where one pass over the edges, then the faces, would put them.
 pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangulated {
-    let size = Size::count(conn, labels);
-    let new_vertices = size.midpoints + size.split_faces;
-    let mut positions = Vec::with_capacity(pos.len() + new_vertices);
+    let parts = crate::parallel::parts(conn.face_count());
+    let edge_ranges = crate::parallel::balanced_ranges(conn.edge_count(), parts, |e| e as u64);
+    let face_ranges = crate::parallel::balanced_ranges(conn.face_count(), parts, |f| f as u64);
+    let split = |e: EdgeId| {
+        let [a, b] = conn.edge(e);
+        labels[a.idx()] != labels[b.idx()]
+    };
+    let counts = crate::parallel::map(parts, |i| {
+        let midpoints = edge_ranges[i].clone().filter(|&e| split(e.into())).count();
+        (
+            midpoints,
+            Size::of_faces(conn, face_ranges[i].clone(), &split),
+        )
+    });
+    let midpoints: usize = counts.iter().map(|c| c.0).sum();
+    let split_faces: usize = counts.iter().map(|c| c.1.split_faces).sum();
+    let triangles: usize = counts.iter().map(|c| c.1.triangles).sum();
+
+    let nv = pos.len();
+    let mut positions = Vec::with_capacity(nv + midpoints + split_faces);
     positions.extend_from_slice(pos);
-    let mut out = Retriangulated {
+    positions.resize(nv + midpoints + split_faces, DVec3::ZERO);
+    let mut new_vertex_source =
+        vec![NewVertex::FaceCentroid(FaceId::INVALID); midpoints + split_faces];
+    let (mid_pos, centroid_pos) = positions[nv..].split_at_mut(midpoints);
+    let (mid_source, centroid_source) = new_vertex_source.split_at_mut(midpoints);
+
+    // The midpoints, by edge.
+    let mut edge_mid = vec![VertexId::INVALID; conn.edge_count()];
+    let mids = NewVertices::parts(mid_pos, mid_source, nv, counts.iter().map(|c| c.0));
+    let edge_mid_parts =
+        crate::parallel::split_lengths(&mut edge_mid, edge_ranges.iter().map(|r| r.len()));
+    let parts_e: Vec<_> = mids.into_iter().zip(edge_mid_parts).collect();
+    crate::parallel::map_parts(parts_e, |i, (mut verts, edge_mid)| {
+        for (e, mid) in edge_ranges[i].clone().zip(edge_mid.iter_mut()) {
+            let [a, b] = conn.edge(e.into());
+            if labels[a.idx()] != labels[b.idx()] {
+                let p = midpoint(pos[a.idx()], pos[b.idx()]);
+                *mid = verts.push(p, NewVertex::EdgeMidpoint(a, b));
+            }
+        }
+    });
+
+    // The faces, whole or split around their centroids.
+    let mut mesh_triangles = vec![[0u32; 3]; triangles];
+    let mut face_tile = vec![TileId::INVALID; triangles];
+    let mut face_source = vec![FaceId::INVALID; triangles];
+    let centroids = NewVertices::parts(
+        centroid_pos,
+        centroid_source,
+        nv + midpoints,
+        counts.iter().map(|c| c.1.split_faces),
+    );
+    let lengths = || counts.iter().map(|c| c.1.triangles);
+    let tris = crate::parallel::split_lengths(&mut mesh_triangles, lengths())
+        .into_iter()
+        .zip(crate::parallel::split_lengths(&mut face_tile, lengths()))
+        .zip(crate::parallel::split_lengths(&mut face_source, lengths()))
+        .map(|((tri, tile), source)| NewTriangles {
+            tri,
+            tile,
+            source,
+            written: 0,
+        });
+    let parts_f: Vec<_> = centroids.into_iter().zip(tris).collect();
+    let edge_mid = &edge_mid;
+    crate::parallel::map_parts(parts_f, |i, (mut verts, mut tris)| {
+        for f in face_ranges[i].clone() {
+            add_face(
+                conn,
+                pos,
+                labels,
+                edge_mid,
+                FaceId::from(f),
+                &mut verts,
+                &mut tris,
+            );
+        }
+        debug_assert_eq!(verts.written, verts.pos.len());
+        debug_assert_eq!(tris.written, tris.tri.len());
+    });
+    Retriangulated {
         mesh: TriMesh {
             positions,
-            triangles: Vec::with_capacity(size.triangles),
+            triangles: mesh_triangles,
         },
-        face_tile: Vec::with_capacity(size.triangles),
-        face_source: Vec::with_capacity(size.triangles),
-        new_vertex_source: Vec::with_capacity(new_vertices),
-    };
-    let edge_mid = out.add_edge_midpoints(conn, pos, labels);
-    for f in 0..conn.face_count() {
-        out.add_face(conn, pos, labels, &edge_mid, FaceId::from(f));
+        face_tile,
+        face_source,
+        new_vertex_source,
     }
-    debug_assert_eq!(out.mesh.triangles.len(), size.triangles);
-    debug_assert_eq!(out.mesh.positions.len(), pos.len() + new_vertices);
-    out
 }
 
-/// What the retriangulated mesh holds, counted first so that every array is
-/// allocated once at its size (grown by doubling, they would hold up to
-/// twice that, which is most of the verifier's peak on meshes split a lot).
+/// What a range of faces adds to the retriangulated mesh, counted first
+/// so that every array is allocated once at its size (grown by doubling,
+/// they would hold up to twice that, which is most of the verifier's peak
+/// on meshes split a lot).
 struct Size {
-    midpoints: usize,
     split_faces: usize,
     triangles: usize,
 }
 
 impl Size {
-    fn count(conn: &Connectivity, labels: &[TileId]) -> Self {
-        let split_edge = |e: crate::ids::EdgeId| {
-            let [a, b] = conn.edge(e);
-            labels[a.idx()] != labels[b.idx()]
-        };
-        let midpoints = (0..conn.edge_count())
-            .filter(|&e| split_edge(e.into()))
-            .count();
+    fn of_faces(
+        conn: &Connectivity,
+        faces: std::ops::Range<usize>,
+        split: &impl Fn(EdgeId) -> bool,
+    ) -> Self {
         let (mut split_faces, mut triangles) = (0, 0);
-        for f in 0..conn.face_count() {
+        for f in faces {
             // A split face: three fan triangles and one more per split side.
             let split_sides = conn
                 .face_edges(FaceId::from(f))
                 .into_iter()
-                .filter(|&e| split_edge(e))
+                .filter(|&e| split(e))
                 .count();
             if split_sides == 0 {
                 triangles += 1;
@@ -89,73 +159,104 @@ impl Size {
             }
         }
         Size {
-            midpoints,
             split_faces,
             triangles,
         }
     }
 }
 
-impl Retriangulated {
-    /// A midpoint on every edge whose ends lie in different tiles, in edge
-    /// order; per edge, its midpoint (`INVALID`: none).
-    fn add_edge_midpoints(
-        &mut self,
-        conn: &Connectivity,
-        pos: &[DVec3],
-        labels: &[TileId],
-    ) -> Vec<VertexId> {
-        let mut edge_mid = vec![VertexId::INVALID; conn.edge_count()];
-        for (e, mid) in edge_mid.iter_mut().enumerate() {
-            let [a, b] = conn.edge(e.into());
-            if labels[a.idx()] != labels[b.idx()] {
-                *mid = VertexId::from(self.mesh.positions.len());
-                self.mesh
-                    .positions
-                    .push(midpoint(pos[a.idx()], pos[b.idx()]));
-                self.new_vertex_source.push(NewVertex::EdgeMidpoint(a, b));
-            }
-        }
-        edge_mid
+/// A range's part of the new vertices: numbered from `next`.
+struct NewVertices<'a> {
+    next: u32,
+    pos: &'a mut [DVec3],
+    source: &'a mut [NewVertex],
+    written: usize,
+}
+
+impl<'a> NewVertices<'a> {
+    /// `pos` and `source` cut into consecutive parts of `lengths`, the
+    /// first numbered from `first`.
+    fn parts(
+        pos: &'a mut [DVec3],
+        source: &'a mut [NewVertex],
+        first: usize,
+        lengths: impl Iterator<Item = usize> + Clone,
+    ) -> Vec<Self> {
+        let mut next = first as u32;
+        crate::parallel::split_lengths(pos, lengths.clone())
+            .into_iter()
+            .zip(crate::parallel::split_lengths(source, lengths))
+            .map(|(pos, source)| {
+                let part = NewVertices {
+                    next,
+                    pos,
+                    source,
+                    written: 0,
+                };
+                next += part.pos.len() as u32;
+                part
+            })
+            .collect()
     }
 
-    /// Face `f` as it is when its corners share a tile; otherwise a fan around
-    /// its centroid, one triangle per corner and side, split at midpoints.
-    fn add_face(
-        &mut self,
-        conn: &Connectivity,
-        pos: &[DVec3],
-        labels: &[TileId],
-        edge_mid: &[VertexId],
-        f: FaceId,
-    ) {
-        let t = conn.face(f);
-        let l = [labels[t[0].idx()], labels[t[1].idx()], labels[t[2].idx()]];
-        if l[0] == l[1] && l[1] == l[2] {
-            self.push_triangle([t[0].0, t[1].0, t[2].0], l[0], f);
-            return;
-        }
-        let c = self.mesh.positions.len() as u32;
-        self.mesh
-            .positions
-            .push(centroid(pos[t[0].idx()], pos[t[1].idx()], pos[t[2].idx()]));
-        self.new_vertex_source.push(NewVertex::FaceCentroid(f));
-        let fe = conn.face_edges(f);
-        for i in 0..3 {
-            let (v, w) = (t[i].0, t[(i + 1) % 3].0);
-            let m = edge_mid[fe[i].idx()];
-            if m.is_valid() {
-                self.push_triangle([v, m.0, c], l[i], f);
-                self.push_triangle([m.0, w, c], l[(i + 1) % 3], f);
-            } else {
-                self.push_triangle([v, w, c], l[i], f);
-            }
-        }
+    fn push(&mut self, p: DVec3, source: NewVertex) -> VertexId {
+        self.pos[self.written] = p;
+        self.source[self.written] = source;
+        self.written += 1;
+        self.next += 1;
+        VertexId(self.next - 1)
     }
+}
 
-    fn push_triangle(&mut self, tri: [u32; 3], tile: TileId, source: FaceId) {
-        self.mesh.triangles.push(tri);
-        self.face_tile.push(tile);
-        self.face_source.push(source);
+/// A range's part of the triangles, with their tiles and input faces.
+struct NewTriangles<'a> {
+    tri: &'a mut [[u32; 3]],
+    tile: &'a mut [TileId],
+    source: &'a mut [FaceId],
+    written: usize,
+}
+
+impl NewTriangles<'_> {
+    fn push(&mut self, tri: [u32; 3], tile: TileId, source: FaceId) {
+        self.tri[self.written] = tri;
+        self.tile[self.written] = tile;
+        self.source[self.written] = source;
+        self.written += 1;
+    }
+}
+
+/// Face `f` as it is when its corners share a tile; otherwise a fan around
+/// its centroid, one triangle per corner and side, split at midpoints.
+fn add_face(
+    conn: &Connectivity,
+    pos: &[DVec3],
+    labels: &[TileId],
+    edge_mid: &[VertexId],
+    f: FaceId,
+    verts: &mut NewVertices,
+    tris: &mut NewTriangles,
+) {
+    let t = conn.face(f);
+    let l = [labels[t[0].idx()], labels[t[1].idx()], labels[t[2].idx()]];
+    if l[0] == l[1] && l[1] == l[2] {
+        tris.push([t[0].0, t[1].0, t[2].0], l[0], f);
+        return;
+    }
+    let c = verts
+        .push(
+            centroid(pos[t[0].idx()], pos[t[1].idx()], pos[t[2].idx()]),
+            NewVertex::FaceCentroid(f),
+        )
+        .0;
+    let fe = conn.face_edges(f);
+    for i in 0..3 {
+        let (v, w) = (t[i].0, t[(i + 1) % 3].0);
+        let m = edge_mid[fe[i].idx()];
+        if m.is_valid() {
+            tris.push([v, m.0, c], l[i], f);
+            tris.push([m.0, w, c], l[(i + 1) % 3], f);
+        } else {
+            tris.push([v, w, c], l[i], f);
+        }
     }
 }

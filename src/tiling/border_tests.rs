@@ -57,8 +57,8 @@ fn kept_borders_equal_borders_from_scratch() {
 }
 
 /// The tiler with every split made in parts on threads (the connectivity,
-/// the edge lengths, the border face changes of large batches) tiles as it
-/// does in one thread.
+/// the edge lengths, the border face changes of large batches, the
+/// retriangulation) tiles as it does in one thread.
 #[test]
 fn tilings_in_parts_are_those_of_one_thread() {
     let cases = [
@@ -83,7 +83,20 @@ fn tilings_in_parts_are_those_of_one_thread() {
                 "{name} in {parts} parts"
             );
             assert_eq!(
-                split.retriangulated.triangles, one.retriangulated.triangles,
+                split.retriangulated, one.retriangulated,
+                "{name} in {parts} parts"
+            );
+            assert_eq!(
+                (
+                    &split.retriangulated_face_tile,
+                    &split.retriangulated_face_source,
+                    &split.new_vertex_source
+                ),
+                (
+                    &one.retriangulated_face_tile,
+                    &one.retriangulated_face_source,
+                    &one.new_vertex_source
+                ),
                 "{name} in {parts} parts"
             );
         }
