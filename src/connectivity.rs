@@ -7,7 +7,6 @@
 
 use crate::ids::{ComponentId, EdgeId, FaceId, VertexId};
 use crate::mesh::MeshError;
-use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
 use vtile_prefetch::prefetch;
 
 /// Connectivity of a validated manifold triangle mesh.
@@ -677,10 +676,9 @@ fn edge_slot_of(t: &[u32; 3], a: u32, b: u32) -> usize {
 }
 
 /// Asks for the triangles and face edges of the faces around `v`, which the
-/// edge pass reads and writes next (the faces of a ring are anywhere in the
-/// list).
+/// edge passes read next (the faces of a ring are anywhere in the list).
 #[inline(always)]
-fn prefetch_faces<E>(face_edges: &[E], triangles: &[[u32; 3]], rings: &Rings, v: usize) {
+fn prefetch_faces(face_edges: &[[EdgeId; 3]], triangles: &[[u32; 3]], rings: &Rings, v: usize) {
     if v < rings.vertex_count() {
         for &f in &rings.face[rings.range(v)] {
             prefetch(triangles, f.idx());
@@ -700,108 +698,37 @@ impl Edges {
     /// Edges numbered from their smaller endpoint, in ring order. The edge
     /// of a ring entry is not kept: it is read through a face on it
     /// ([`Connectivity::ring_edges`]), in constant time whatever the
-    /// valences. In vertex ranges of about equal numbers of ring entries,
-    /// one per thread where that pays: a range's edges are counted first,
-    /// so each numbers its own from where the ranges before it end, as one
-    /// pass over the vertices would.
+    /// valences.
     fn build(triangles: &[[u32; 3]], rings: &Rings) -> Self {
-        let nv = rings.vertex_count();
-        let ranges =
-            crate::parallel::balanced_ranges(nv, crate::parallel::parts(rings.vertex.len()), |v| {
-                rings.offset[v] as u64
-            });
-        let counts = crate::parallel::map(ranges.len(), |i| {
-            ranges[i]
-                .clone()
-                .map(|v| {
-                    let from_v = |a: &VertexId| (v as u32) < a.0;
-                    rings.vertex[rings.range(v)]
-                        .iter()
-                        .filter(|a| from_v(a))
-                        .count()
-                })
-                .sum::<usize>()
-        });
-        let total: usize = counts.iter().sum();
-        let mut edges = vec![[VertexId::INVALID; 2]; total];
-        let mut edge_faces = vec![[FaceId::INVALID; 2]; total];
-        // Each face's three slots are written by the ranges of their edges'
-        // smaller ends, any of them: each slot once, by one range.
-        let face_edges: Vec<[AtomicU32; 3]> = (0..triangles.len())
-            .map(|_| std::array::from_fn(|_| AtomicU32::new(EdgeId::INVALID.0)))
-            .collect();
-        let mut base = 0u32;
-        let bases: Vec<u32> = counts
-            .iter()
-            .map(|&n| {
-                let b = base;
-                base += n as u32;
-                b
-            })
-            .collect();
-        let parts: Vec<_> = crate::parallel::split_lengths(&mut edges, counts.iter().copied())
-            .into_iter()
-            .zip(crate::parallel::split_lengths(
-                &mut edge_faces,
-                counts.iter().copied(),
-            ))
-            .collect();
-        crate::parallel::map_parts(parts, |i, (e, f)| {
-            number_from_smaller_ends(
-                &face_edges,
-                triangles,
-                rings,
-                ranges[i].clone(),
-                bases[i],
-                e,
-                f,
-            );
-        });
-        Edges {
-            edges,
-            edge_faces,
-            // In place: the same size and alignment.
-            face_edges: face_edges
-                .into_iter()
-                .map(|s| s.map(|x| EdgeId(x.into_inner())))
-                .collect(),
-        }
+        let mut edges = Edges {
+            edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            face_edges: vec![[EdgeId::INVALID; 3]; triangles.len()],
+        };
+        edges.number_from_smaller_ends(triangles, rings);
+        edges
     }
-}
 
-/// Numbers the edges from the vertices `range` (their smaller ends), from
-/// `base`, into `edges` and `edge_faces` (this range's part), and each face
-/// slot on one of them into `face_edges`.
-fn number_from_smaller_ends(
-    face_edges: &[[AtomicU32; 3]],
-    triangles: &[[u32; 3]],
-    rings: &Rings,
-    range: std::ops::Range<usize>,
-    base: u32,
-    edges: &mut [[VertexId; 2]],
-    edge_faces: &mut [[FaceId; 2]],
-) {
-    let mut next = 0usize;
-    for v in range {
-        prefetch_faces(face_edges, triangles, rings, v + 4);
-        let ring = rings.range(v);
-        for k in ring.clone() {
-            let a = rings.vertex[k];
-            if (v as u32) >= a.0 {
-                continue;
+    fn number_from_smaller_ends(&mut self, triangles: &[[u32; 3]], rings: &Rings) {
+        for v in 0..rings.vertex_count() {
+            prefetch_faces(&self.face_edges, triangles, rings, v + 4);
+            let ring = rings.range(v);
+            for k in ring.clone() {
+                let a = rings.vertex[k];
+                if (v as u32) >= a.0 {
+                    continue;
+                }
+                let e = EdgeId::from(self.edges.len());
+                self.edges.push([VertexId::from(v), a]);
+                let pair = rings.faces_on_edge(ring.clone(), k);
+                self.edge_faces.push(pair);
+                for f in pair.into_iter().filter(|f| f.is_valid()) {
+                    let t = &triangles[f.idx()];
+                    self.face_edges[f.idx()][edge_slot_of(t, v as u32, a.0)] = e;
+                }
             }
-            edges[next] = [VertexId::from(v), a];
-            let pair = rings.faces_on_edge(ring.clone(), k);
-            edge_faces[next] = pair;
-            for f in pair.into_iter().filter(|f| f.is_valid()) {
-                let t = &triangles[f.idx()];
-                let slot = edge_slot_of(t, v as u32, a.0);
-                face_edges[f.idx()][slot].store(base + next as u32, Relaxed);
-            }
-            next += 1;
         }
     }
-    debug_assert_eq!(next, edges.len());
 }
 
 /// The boundary loops, one after the other in one array (no allocation per
