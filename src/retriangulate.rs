@@ -71,8 +71,8 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
     let parts_e: Vec<_> = mids.into_iter().zip(edge_mid_parts).collect();
     crate::parallel::map_parts(parts_e, |i, (mut verts, edge_mid)| {
         for (e, mid) in edge_ranges[i].clone().zip(edge_mid.iter_mut()) {
-            let [a, b] = conn.edge(e.into());
-            if labels[a.idx()] != labels[b.idx()] {
+            if split(e.into()) {
+                let [a, b] = conn.edge(e.into());
                 let p = midpoint(pos[a.idx()], pos[b.idx()]);
                 *mid = verts.push(p, NewVertex::EdgeMidpoint(a, b));
             }

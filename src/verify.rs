@@ -123,9 +123,10 @@ pub fn verify_at_cut_ratio(mesh: &TriMesh, tiling: &Tiling, cut_ratio: f64) -> R
 /// Tiles `mesh` ([`crate::tile_with_progress`]) and checks the tiling
 /// ([`verify`]): what every command-line run does. The input's connectivity
 /// is built once for both: it depends on the input alone, and building it
-/// again would build the very same (the verifier's own checks all run). So
-/// does the input's topology, which the verifier computes from it beside
-/// the tiling, mostly one thread's work, where that pays.
+/// again would build the very same (the verifier's own checks all run).
+/// The input's topology, which the verifier computes from that
+/// connectivity, is computed beside the tiling (mostly one thread's work)
+/// where that pays.
 pub fn tile_verified(
     mesh: &TriMesh,
     options: &crate::Options,
