@@ -360,20 +360,24 @@ fn tile_statistics(
     for t in face_tile {
         st[t.idx()].triangles += 1;
     }
-    let mut nbrs: Vec<Vec<TileId>> = vec![Vec::new(); tiles];
+    // Each cut's tiles both ways, sorted: a tile's distinct neighbours are
+    // its run's distinct entries (one list, not one per tile: a triangle
+    // soup has three tiles per triangle).
+    let mut pairs: Vec<(TileId, TileId)> = Vec::with_capacity(2 * cuts.len());
     for (pair, length) in cuts {
         for (i, &t) in pair.iter().enumerate() {
             st[t.idx()].cuts += 1;
             st[t.idx()].perimeter += length;
-            nbrs[t.idx()].push(pair[1 - i]);
+            pairs.push((t, pair[1 - i]));
         }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    for &(t, _) in &pairs {
+        st[t.idx()].neighbours += 1;
     }
     for (t, s) in st.iter_mut().enumerate() {
         s.perimeter += boundary_length[t];
-        let n = &mut nbrs[t];
-        n.sort_unstable();
-        n.dedup();
-        s.neighbours = n.len() as u32;
     }
     st
 }
@@ -384,12 +388,22 @@ fn loop_thirds(lp: &[VertexId], pos: &[DVec3], rng: &mut SplitMix64) -> [usize; 
     let n = lp.len();
     let s0 = rng.below(n);
     let at = |k: usize| lp[(s0 + k) % n];
-    let mut cum = vec![0.0; n + 1];
-    for k in 0..n {
-        cum[k + 1] = cum[k] + (pos[at(k).idx()] - pos[at(k + 1).idx()]).length();
-    }
-    let total = cum[n];
-    let index_at = |x: f64| (0..n).find(|&k| cum[k] >= x).unwrap_or(n - 1);
+    let side = |k: usize| (pos[at(k).idx()] - pos[at(k + 1).idx()]).length();
+    // The lengths are summed again for each position rather than kept (no
+    // array per loop: a triangle soup has a loop per triangle), in the
+    // same order, so to the same values.
+    let total = (0..n).fold(0.0, |acc, k| acc + side(k));
+    // The first position whose length from the start reaches `x`.
+    let index_at = |x: f64| {
+        let mut acc = 0.0;
+        for k in 0..n {
+            if acc >= x {
+                return k;
+            }
+            acc += side(k);
+        }
+        n - 1
+    };
     let i1 = index_at(total / 3.0).clamp(1, n - 2);
     let i2 = index_at(2.0 * total / 3.0).clamp(i1 + 1, n - 1);
     [s0, (s0 + i1) % n, (s0 + i2) % n]
