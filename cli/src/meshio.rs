@@ -1988,13 +1988,6 @@ fn ascii_property_value(
     })
 }
 
-fn read_scalar<R: Read>(r: &mut R, s: Scalar, enc: Enc) -> io::Result<Val> {
-    let mut buf = [0u8; 8];
-    let n = s.size() as usize;
-    r.read_exact(&mut buf[..n])?;
-    Ok(scalar_from_bytes(&buf[..n], s, enc))
-}
-
 /// The scalar `s` held in `bytes` (exactly its size).
 #[inline]
 fn scalar_from_bytes(bytes: &[u8], s: Scalar, enc: Enc) -> Val {
@@ -2015,73 +2008,111 @@ fn scalar_from_bytes(bytes: &[u8], s: Scalar, enc: Enc) -> Val {
     }
 }
 
-/// A negative list length is refused, naming the element and the property.
-fn check_list_length(n: i64, e: &Element, i: u64, p: &Prop) -> Result<(), Fail> {
-    if n < 0 {
-        return parse_fail(format!(
-            "{} {i}: negative list length {n} for property {}",
-            e.name,
-            q(&p.name)
-        ));
-    }
-    Ok(())
+/// Where a binary record's bytes come from: `take` gives the next `n`
+/// (at most 8: one scalar), `skip` passes over `n`; `None` (`false`) when
+/// the source does not hold them.
+trait RecordBytes {
+    fn take(&mut self, n: usize) -> Result<Option<&[u8]>, Fail>;
+    fn skip(&mut self, n: u64) -> Result<bool, Fail>;
 }
 
-/// Record `i` of element `e` read from `bytes`, the bytes at hand, into
-/// `rec`: the number of bytes it takes, or `None` when they do not hold
-/// all of it (then nothing is taken, and the record is read as below).
-/// Most records are read so: one call per record, not one per scalar.
-fn record_from_bytes(
-    bytes: &[u8],
+/// The bytes a buffered reader holds: a record that runs past them is
+/// not at hand (and then read from the reader).
+struct AtHand<'a> {
+    bytes: &'a [u8],
+    used: usize,
+}
+
+impl RecordBytes for AtHand<'_> {
+    fn take(&mut self, n: usize) -> Result<Option<&[u8]>, Fail> {
+        let Some(b) = self.bytes.get(self.used..self.used + n) else {
+            return Ok(None);
+        };
+        self.used += n;
+        Ok(Some(b))
+    }
+    fn skip(&mut self, n: u64) -> Result<bool, Fail> {
+        match usize::try_from(n) {
+            Ok(n) if n <= self.bytes.len() - self.used => {
+                self.used += n;
+                Ok(true)
+            }
+            _ => Ok(false),
+        }
+    }
+}
+
+/// The reader itself, scalar by scalar; its end of file is `eof`'s error.
+struct FromReader<'a, R, E> {
+    r: &'a mut R,
+    buf: [u8; 8],
+    eof: E,
+}
+
+impl<R: Read, E: Fn(io::Error) -> Fail> RecordBytes for FromReader<'_, R, E> {
+    fn take(&mut self, n: usize) -> Result<Option<&[u8]>, Fail> {
+        self.r.read_exact(&mut self.buf[..n]).map_err(&self.eof)?;
+        Ok(Some(&self.buf[..n]))
+    }
+    fn skip(&mut self, n: u64) -> Result<bool, Fail> {
+        let skipped = io::copy(&mut self.r.by_ref().take(n), &mut io::sink())?;
+        if skipped < n {
+            return Err((self.eof)(io::ErrorKind::UnexpectedEof.into()));
+        }
+        Ok(true)
+    }
+}
+
+/// Record `i` of element `e` from `src` into `rec`; false when `src` does
+/// not hold all of it.
+fn read_record(
+    src: &mut impl RecordBytes,
     enc: Enc,
     e: &Element,
     i: u64,
     rec: &mut Rec,
-) -> Result<Option<usize>, Fail> {
-    let mut at = 0usize;
-    let mut take = |n: usize| -> Option<&[u8]> {
-        let b = bytes.get(at..at + n)?;
-        at += n;
-        Some(b)
-    };
+) -> Result<bool, Fail> {
     rec.corners.clear();
     for p in &e.props {
         match p.kind {
             Kind::Scalar(s) => {
-                let Some(b) = take(s.size() as usize) else {
-                    return Ok(None);
+                let Some(b) = src.take(s.size() as usize)? else {
+                    return Ok(false);
                 };
                 if let Role::Coord(k) = p.role {
                     rec.p[k] = scalar_from_bytes(b, s, enc).as_f64();
                 }
             }
             Kind::List(c, s) => {
-                let Some(b) = take(c.size() as usize) else {
-                    return Ok(None);
+                let Some(b) = src.take(c.size() as usize)? else {
+                    return Ok(false);
                 };
                 let Val::Int(n) = scalar_from_bytes(b, c, enc) else {
                     unreachable!("list counts are integers")
                 };
-                check_list_length(n, e, i, p)?;
-                let size = s.size() as usize;
-                let Some(items) = usize::try_from(n)
-                    .ok()
-                    .and_then(|n| n.checked_mul(size))
-                    .and_then(&mut take)
-                else {
-                    return Ok(None);
-                };
+                if n < 0 {
+                    return parse_fail(format!(
+                        "{} {i}: negative list length {n} for property {}",
+                        e.name,
+                        q(&p.name)
+                    ));
+                }
                 if p.role == Role::Corners {
-                    for x in items.chunks_exact(size) {
-                        if let Val::Int(x) = scalar_from_bytes(x, s, enc) {
+                    for _ in 0..n {
+                        let Some(b) = src.take(s.size() as usize)? else {
+                            return Ok(false);
+                        };
+                        if let Val::Int(x) = scalar_from_bytes(b, s, enc) {
                             rec.corners.push(x);
                         }
                     }
+                } else if !src.skip(n as u64 * s.size())? {
+                    return Ok(false);
                 }
             }
         }
     }
-    Ok(Some(at))
+    Ok(true)
 }
 
 fn ply_binary_body<R: BufRead>(
@@ -2103,48 +2134,24 @@ fn ply_binary_body<R: BufRead>(
                     Fail::Io(e2)
                 }
             };
-            // From the bytes at hand where they hold the whole record; a
-            // record across the end of the buffer is read scalar by scalar.
-            let at_hand = match record_from_bytes(r.fill_buf().map_err(eof)?, enc, e, i, &mut rec)?
-            {
-                Some(used) => {
-                    r.consume(used);
-                    true
-                }
-                None => false,
+            // From the bytes at hand where they hold the whole record (one
+            // call per record, not one read per scalar); a record across
+            // the end of the buffer is read from the reader, scalar by
+            // scalar.
+            let mut at_hand = AtHand {
+                bytes: r.fill_buf().map_err(eof)?,
+                used: 0,
             };
-            if !at_hand {
-                rec.corners.clear();
-                for p in &e.props {
-                    match p.kind {
-                        Kind::Scalar(s) => {
-                            let v = read_scalar(r, s, enc).map_err(eof)?;
-                            if let Role::Coord(k) = p.role {
-                                rec.p[k] = v.as_f64();
-                            }
-                        }
-                        Kind::List(c, s) => {
-                            let Val::Int(n) = read_scalar(r, c, enc).map_err(eof)? else {
-                                unreachable!("list counts are integers")
-                            };
-                            check_list_length(n, e, i, p)?;
-                            if p.role == Role::Corners {
-                                for _ in 0..n {
-                                    if let Val::Int(x) = read_scalar(r, s, enc).map_err(eof)? {
-                                        rec.corners.push(x);
-                                    }
-                                }
-                            } else {
-                                let bytes = n as u64 * s.size();
-                                let skipped =
-                                    io::copy(&mut r.by_ref().take(bytes), &mut io::sink())?;
-                                if skipped < bytes {
-                                    return Err(eof(io::ErrorKind::UnexpectedEof.into()));
-                                }
-                            }
-                        }
-                    }
-                }
+            if read_record(&mut at_hand, enc, e, i, &mut rec)? {
+                let used = at_hand.used;
+                r.consume(used);
+            } else {
+                let mut src = FromReader {
+                    r,
+                    buf: [0; 8],
+                    eof,
+                };
+                read_record(&mut src, enc, e, i, &mut rec)?;
             }
             let at = At {
                 line: None,
@@ -3335,13 +3342,14 @@ mod tests {
             let mut file = head.into_bytes();
             let body_at = file.len();
             file.extend(&body);
+            let outcome = |result: Result<Loaded, Fail>| match result {
+                Ok(l) => format!("{:?} {:?}", l.mesh.positions, l.mesh.triangles),
+                Err(Fail::Parse(m)) => m,
+                Err(Fail::Io(e)) => format!("io: {e}"),
+            };
             let read = |bytes: &[u8], capacity: usize| {
                 let r = std::io::BufReader::with_capacity(capacity, bytes);
-                match parse(Format::Ply, r, Some(bytes.len() as u64)) {
-                    Ok(l) => format!("{:?} {:?}", l.mesh.positions, l.mesh.triangles),
-                    Err(Fail::Parse(m)) => m,
-                    Err(Fail::Io(e)) => format!("io: {e}"),
-                }
+                outcome(parse(Format::Ply, r, Some(bytes.len() as u64)))
             };
             let mut negative = file.clone();
             // The first face's skipped list, its length as a signed count.
@@ -3350,12 +3358,7 @@ mod tests {
             for bytes in [&file[..], &negative[..]] {
                 for cut in body_at..=bytes.len() {
                     let b = &bytes[..cut];
-                    let at_once = parse(Format::Ply, b, Some(b.len() as u64));
-                    let at_once = match at_once {
-                        Ok(l) => format!("{:?} {:?}", l.mesh.positions, l.mesh.triangles),
-                        Err(Fail::Parse(m)) => m,
-                        Err(Fail::Io(e)) => format!("io: {e}"),
-                    };
+                    let at_once = outcome(parse(Format::Ply, b, Some(b.len() as u64)));
                     for capacity in 1..=24 {
                         assert_eq!(
                             read(b, capacity),
