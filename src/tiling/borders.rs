@@ -26,6 +26,17 @@ use crate::ids::{EdgeId, FaceId, TileId, VertexId};
 use glam::DVec3;
 use vtile_prefetch::prefetch;
 
+/// Not among the changed vertices (see [`Changed::position`]).
+pub const NOT_CHANGED: u32 = u32::MAX;
+
+/// The vertices whose tile changed since the last update, in the order they
+/// changed, each once, and each one's place in that list.
+pub struct Changed<'a> {
+    pub list: &'a [VertexId],
+    /// Per vertex, its index in `list`, or [`NOT_CHANGED`].
+    pub position: &'a [u32],
+}
+
 /// Where a cut ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CutEnd {
@@ -564,6 +575,8 @@ pub struct BorderCache {
     closed: std::collections::BTreeSet<u32>,
     marks: Marks,
     faces: Vec<FaceId>,
+    /// Scratch of [`BorderCache::list_by_faces`]: faces by first sight.
+    keyed: Vec<(u64, FaceId)>,
     scratch: Vec<(FaceId, EdgeId)>,
     /// The changes since [`BorderCache::take_events`] was last called.
     events: Vec<CacheEvent>,
@@ -584,6 +597,7 @@ impl BorderCache {
             closed: Default::default(),
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
+            keyed: Vec::new(),
             scratch: Vec::new(),
             events: Vec::new(),
             removed: Vec::new(),
@@ -737,11 +751,31 @@ impl BorderCache {
         conn: &Connectivity,
         pos: &[DVec3],
         label: &[TileId],
-        changed: &[VertexId],
+        changed: &Changed,
         is_border: &Bits,
     ) {
         self.marks.new_pass();
         self.faces.clear();
+        // A pass over the faces costs a look at each (one sequential pass)
+        // and a few at each border face; one over the changed rings, a few
+        // scattered looks per ring entry.
+        let (rings, faces) = (6 * changed.list.len(), conn.face_count() / 8);
+        if rings > faces && rings > faces + 16 * is_border.count() {
+            self.list_by_faces(conn, changed, is_border);
+        } else {
+            self.list_by_rings(conn, changed.list, is_border);
+        }
+        #[cfg(test)]
+        if super::border_self_check() {
+            self.check_listing(conn, changed, is_border);
+        }
+        self.update_listed(conn, pos, label);
+    }
+
+    /// The faces to update: each valid face around a changed vertex that is
+    /// a border face or has a cut filed, once, in ring order of the changed
+    /// vertices in turn.
+    fn list_by_rings(&mut self, conn: &Connectivity, changed: &[VertexId], is_border: &Bits) {
         let offs = conn.ring_offsets();
         for (i, &v) in changed.iter().enumerate() {
             // The vertices come in growth order, all over the mesh: their
@@ -769,6 +803,87 @@ impl BorderCache {
                 }
             }
         }
+    }
+
+    /// What [`Self::list_by_rings`] lists, from a pass over the faces: each
+    /// border face or face with a cut filed that has a changed corner, in the
+    /// order the rings would first reach it (its earliest changed corner,
+    /// then its place in that corner's ring). The work is the faces' number
+    /// and the borders', not the changed rings'.
+    fn list_by_faces(&mut self, conn: &Connectivity, changed: &Changed, is_border: &Bits) {
+        let mut keyed = std::mem::take(&mut self.keyed);
+        keyed.clear();
+        // First the faces (one pass), then their corners, which are anywhere
+        // in the mesh: asked for a few faces ahead.
+        keyed.extend(
+            (self.face_cut.iter().enumerate())
+                .filter(|&(f, &cut)| cut != NONE || is_border.get(f))
+                .map(|(f, _)| (0, FaceId::from(f))),
+        );
+        let tris = conn.triangles();
+        for i in 0..keyed.len() {
+            if let Some(&(_, g)) = keyed.get(i + 8) {
+                prefetch(tris, g.idx());
+            }
+            if let Some(&(_, g)) = keyed.get(i + 4) {
+                for v in conn.face(g) {
+                    prefetch(changed.position, v.idx());
+                }
+            }
+            let fid = keyed[i].1;
+            let Some((at, v)) = conn
+                .face(fid)
+                .into_iter()
+                .map(|v| (changed.position[v.idx()], v))
+                .min()
+                .filter(|&(at, _)| at != NOT_CHANGED)
+            else {
+                keyed[i].0 = u64::MAX;
+                continue;
+            };
+            let k = conn
+                .ring_faces(v)
+                .iter()
+                .position(|&g| g == fid)
+                .expect("a face is in the rings of its corners");
+            keyed[i].0 = (u64::from(at) << 32) | k as u64;
+        }
+        keyed.retain(|&(key, _)| key != u64::MAX);
+        keyed.sort_unstable();
+        for &(_, f) in &keyed {
+            self.marks.mark(f.idx());
+            self.faces.push(f);
+        }
+        self.keyed = keyed;
+    }
+
+    /// Both listings agree (the self-check: every update of the tests that
+    /// run it).
+    #[cfg(test)]
+    fn check_listing(&mut self, conn: &Connectivity, changed: &Changed, is_border: &Bits) {
+        let listed = std::mem::take(&mut self.faces);
+        for by_faces in [true, false] {
+            self.marks.new_pass();
+            self.faces.clear();
+            if by_faces {
+                self.list_by_faces(conn, changed, is_border);
+            } else {
+                self.list_by_rings(conn, changed.list, is_border);
+            }
+            assert_eq!(
+                self.faces, listed,
+                "the listings of changed faces differ (by faces: {by_faces})"
+            );
+        }
+        self.marks.new_pass();
+        for f in &listed {
+            self.marks.mark(f.idx());
+        }
+        self.faces = listed;
+    }
+
+    /// The rest of [`Self::update`], the faces to update listed.
+    fn update_listed(&mut self, conn: &Connectivity, pos: &[DVec3], label: &[TileId]) {
         // Remove every cut through a changed face; their faces join the list.
         let dirty = self.faces.len();
         for k in 0..dirty {

@@ -65,6 +65,11 @@ impl Bits {
         }
     }
 
+    /// The number of set bits.
+    pub fn count(&self) -> usize {
+        self.0.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
     /// The first set bit in `from..to`.
     pub fn next(&self, from: usize, to: usize) -> Option<usize> {
         let mut p = from;
@@ -97,5 +102,6 @@ mod tests {
         assert_eq!(b.next(65, 200), Some(199));
         assert_eq!(b.next(65, 199), None);
         assert_eq!(b.next(200, 200), None);
+        assert_eq!(b.count(), 4);
     }
 }

@@ -63,9 +63,9 @@ use crate::connectivity::Connectivity;
 use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
-use borders::BorderCache;
 #[cfg(test)]
 use borders::Borders;
+use borders::{BorderCache, Changed, NOT_CHANGED};
 use checks::Seeder;
 use glam::DVec3;
 use growth::{Growth, Violation};
@@ -481,7 +481,8 @@ struct Tiler<'a> {
     kept: KeptChecks,
     /// Vertices whose tile changed since the cut cache's last update.
     pending: Vec<VertexId>,
-    pending_mark: Vec<bool>,
+    /// Per vertex, its index in `pending` (`NOT_CHANGED` if not there).
+    pending_at: Vec<u32>,
     /// Condition (5): the repair on trial, the repairs left, and the vertices
     /// whose repair did not help.
     trial: Option<Trial>,
@@ -574,7 +575,7 @@ impl<'a> Tiler<'a> {
             cache: BorderCache::new(conn),
             kept: KeptChecks::new(conn),
             pending: Vec::new(),
-            pending_mark: vec![false; conn.vertex_count()],
+            pending_at: vec![NOT_CHANGED; conn.vertex_count()],
             trial: None,
             budget_5: None,
             hopeless: Default::default(),
@@ -666,8 +667,8 @@ impl<'a> Tiler<'a> {
     /// (done when the borders are needed: growth complete, every label set).
     fn mark_pending(&mut self, vs: &[VertexId]) {
         for &v in vs {
-            if !self.pending_mark[v.idx()] {
-                self.pending_mark[v.idx()] = true;
+            if self.pending_at[v.idx()] == NOT_CHANGED {
+                self.pending_at[v.idx()] = self.pending.len() as u32;
                 self.pending.push(v);
             }
         }
@@ -779,8 +780,12 @@ impl<'a> Tiler<'a> {
     /// vertices whose tile changed (growth complete).
     fn refresh(&mut self) {
         let labels = self.growth.labels();
+        let changed = Changed {
+            list: &self.pending,
+            position: &self.pending_at,
+        };
         self.cache
-            .update(self.conn, self.pos, labels, &self.pending, &self.is_border);
+            .update(self.conn, self.pos, labels, &changed, &self.is_border);
         self.kept.update(
             self.conn,
             &mut self.cache,
@@ -789,7 +794,7 @@ impl<'a> Tiler<'a> {
             self.growth.seeds(),
         );
         for v in self.pending.drain(..) {
-            self.pending_mark[v.idx()] = false;
+            self.pending_at[v.idx()] = NOT_CHANGED;
         }
         if border_self_check() {
             self.cache.debug_check(self.conn, labels, "update");
