@@ -575,8 +575,6 @@ pub struct BorderCache {
     closed: std::collections::BTreeSet<u32>,
     marks: Marks,
     faces: Vec<FaceId>,
-    /// Scratch of [`BorderCache::list_by_faces`]: faces by first sight.
-    keyed: Vec<(u64, FaceId)>,
     scratch: Vec<(FaceId, EdgeId)>,
     /// The changes since [`BorderCache::take_events`] was last called.
     events: Vec<CacheEvent>,
@@ -597,7 +595,6 @@ impl BorderCache {
             closed: Default::default(),
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
-            keyed: Vec::new(),
             scratch: Vec::new(),
             events: Vec::new(),
             removed: Vec::new(),
@@ -811,15 +808,12 @@ impl BorderCache {
     /// then its place in that corner's ring). The work is the faces' number
     /// and the borders', not the changed rings'.
     fn list_by_faces(&mut self, conn: &Connectivity, changed: &Changed, is_border: &Bits) {
-        let mut keyed = std::mem::take(&mut self.keyed);
-        keyed.clear();
         // First the faces (one pass), then their corners, which are anywhere
-        // in the mesh: asked for a few faces ahead.
-        keyed.extend(
-            (self.face_cut.iter().enumerate())
-                .filter(|&(f, &cut)| cut != NONE || is_border.get(f))
-                .map(|(f, _)| (0, FaceId::from(f))),
-        );
+        // in the mesh: asked for a few faces ahead. (Rare: no scratch kept.)
+        let mut keyed: Vec<(u64, FaceId)> = (self.face_cut.iter().enumerate())
+            .filter(|&(f, &cut)| cut != NONE || is_border.get(f))
+            .map(|(f, _)| (0, FaceId::from(f)))
+            .collect();
         let tris = conn.triangles();
         for i in 0..keyed.len() {
             if let Some(&(_, g)) = keyed.get(i + 8) {
@@ -854,7 +848,6 @@ impl BorderCache {
             self.marks.mark(f.idx());
             self.faces.push(f);
         }
-        self.keyed = keyed;
     }
 
     /// Both listings agree (the self-check: every update of the tests that
