@@ -755,7 +755,8 @@ impl BorderCache {
         self.faces.clear();
         // A pass over the faces costs a look at each (one sequential pass)
         // and a few at each border face; one over the changed rings, a few
-        // scattered looks per ring entry.
+        // scattered looks per ring entry. (The border faces are counted only
+        // for an update that may pay: a count reads a word per 64 faces.)
         let (rings, faces) = (6 * changed.list.len(), conn.face_count() / 8);
         if rings > faces && rings > faces + 16 * is_border.count() {
             self.list_by_faces(conn, changed, is_border);
@@ -854,6 +855,13 @@ impl BorderCache {
     /// run it).
     #[cfg(test)]
     fn check_listing(&mut self, conn: &Connectivity, changed: &Changed, is_border: &Bits) {
+        for (i, v) in changed.list.iter().enumerate() {
+            assert_eq!(
+                changed.position[v.idx()] as usize,
+                i,
+                "a changed vertex's place"
+            );
+        }
         let listed = std::mem::take(&mut self.faces);
         for by_faces in [true, false] {
             self.marks.new_pass();
