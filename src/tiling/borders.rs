@@ -793,10 +793,7 @@ impl BorderCache {
                 // A face inside one tile with no cut filed has nothing to
                 // update: it is left out (a bit and one look, not its three
                 // corners' tiles, twice), the others keep their order.
-                if f.is_valid()
-                    && (is_border.get(f.idx()) || self.face_cut[f.idx()] != NONE)
-                    && self.marks.mark(f.idx())
-                {
+                if f.is_valid() && self.may_change(f, is_border) && self.marks.mark(f.idx()) {
                     self.faces.push(f);
                 }
             }
@@ -811,44 +808,49 @@ impl BorderCache {
     fn list_by_faces(&mut self, conn: &Connectivity, changed: &Changed, is_border: &Bits) {
         // First the faces (one pass), then their corners, which are anywhere
         // in the mesh: asked for a few faces ahead. (Rare: no scratch kept.)
-        let mut keyed: Vec<(u64, FaceId)> = (self.face_cut.iter().enumerate())
-            .filter(|&(f, &cut)| cut != NONE || is_border.get(f))
-            .map(|(f, _)| (0, FaceId::from(f)))
+        let candidates: Vec<FaceId> = (0..self.face_cut.len())
+            .map(FaceId::from)
+            .filter(|&f| self.may_change(f, is_border))
             .collect();
         let tris = conn.triangles();
-        for i in 0..keyed.len() {
-            if let Some(&(_, g)) = keyed.get(i + 8) {
+        let mut keyed: Vec<(u64, FaceId)> = Vec::new();
+        for (i, &f) in candidates.iter().enumerate() {
+            if let Some(&g) = candidates.get(i + 8) {
                 prefetch(tris, g.idx());
             }
-            if let Some(&(_, g)) = keyed.get(i + 4) {
+            if let Some(&g) = candidates.get(i + 4) {
                 for v in conn.face(g) {
                     prefetch(changed.position, v.idx());
                 }
             }
-            let fid = keyed[i].1;
-            let Some((at, v)) = conn
-                .face(fid)
+            let (at, v) = conn
+                .face(f)
                 .into_iter()
                 .map(|v| (changed.position[v.idx()], v))
                 .min()
-                .filter(|&(at, _)| at != NOT_CHANGED)
-            else {
-                keyed[i].0 = u64::MAX;
+                .expect("a face has corners");
+            if at == NOT_CHANGED {
                 continue;
-            };
+            }
             let k = conn
                 .ring_faces(v)
                 .iter()
-                .position(|&g| g == fid)
+                .position(|&g| g == f)
                 .expect("a face is in the rings of its corners");
-            keyed[i].0 = (u64::from(at) << 32) | k as u64;
+            keyed.push(((u64::from(at) << 32) | k as u64, f));
         }
-        keyed.retain(|&(key, _)| key != u64::MAX);
         keyed.sort_unstable();
         for &(_, f) in &keyed {
             self.marks.mark(f.idx());
             self.faces.push(f);
         }
+    }
+
+    /// Whether face `f` may need its cuts walked again when a corner
+    /// changes tile: it is a border face, or a cut is filed through it.
+    #[inline]
+    fn may_change(&self, f: FaceId, is_border: &Bits) -> bool {
+        is_border.get(f.idx()) || self.face_cut[f.idx()] != NONE
     }
 
     /// Both listings agree (the self-check: every update of the tests that
