@@ -42,23 +42,28 @@ fn kept_borders_equal_borders_from_scratch() {
         ),
         ("eck_failure", shapes::eck_failure()),
     ];
+    // In one thread, and in parts (the border face list of the first growth
+    // then kept on a thread of its own).
     for (name, m) in cases {
         for (seed, target_tiles, cut_ratio) in [(1u64, 0u32, 0.1), (9, 30, 0.25), (4, 7, 0.0)] {
             let o = Options::default()
                 .with_seed(seed)
                 .with_target_tiles(target_tiles)
                 .with_cut_ratio(cut_ratio);
-            let t = tile(&m, &o).unwrap_or_else(|e| panic!("{name} {o:?}: {e}"));
-            let r = verify(&m, &t);
-            assert!(r.is_ok(), "{name} {o:?}: {r}");
+            for parts in [1, 2] {
+                let t = crate::parallel::with_parts(parts, || tile(&m, &o))
+                    .unwrap_or_else(|e| panic!("{name} {o:?} in {parts} parts: {e}"));
+                let r = verify(&m, &t);
+                assert!(r.is_ok(), "{name} {o:?} in {parts} parts: {r}");
+            }
         }
     }
     SELF_CHECK.with(|c| c.set(false));
 }
 
 /// The tiler with every split made in parts on threads (the connectivity,
-/// the edge lengths, the border face changes of large batches, the
-/// retriangulation) tiles as it does in one thread.
+/// the edge lengths, the border face list of the first growth on a thread
+/// of its own, the retriangulation) tiles as it does in one thread.
 #[test]
 fn tilings_in_parts_are_those_of_one_thread() {
     let cases = [

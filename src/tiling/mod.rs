@@ -48,6 +48,7 @@
 //! mesh is the component itself, a simplicial surface. So no check can fail
 //! then, and the loop ends. `tests/tiling.rs` checks this extreme case.
 
+mod border_faces;
 pub mod borders;
 pub mod checks;
 pub mod face_based;
@@ -63,6 +64,7 @@ use crate::connectivity::Connectivity;
 use crate::ids::{ComponentId, CutId, FaceId, TileId, VertexId};
 use crate::mesh::TriMesh;
 use crate::rng::SplitMix64;
+use border_faces::Keeper;
 #[cfg(test)]
 use borders::Borders;
 use borders::{BorderCache, Changed, NOT_CHANGED};
@@ -70,7 +72,6 @@ use checks::Seeder;
 use glam::DVec3;
 use growth::{Growth, Violation};
 use kept_checks::KeptChecks;
-use marks::Bits;
 use restart::{CutRatioStep, Reason, Restarts};
 use std::time::Instant;
 use vtile_prefetch::prefetch;
@@ -226,22 +227,30 @@ fn tile_vertex_based(
 ) -> Result<Tiling, Error> {
     let t1 = Instant::now();
     let weights = ring_weights(conn, &mesh.positions);
-    let mut tiler = Tiler::new(conn, &mesh.positions, &weights, options);
-    tiler.seed_initially(&mut stats);
-    restart::run(&mut tiler, &mut stats, progress)?;
-    stats.ms_tiling = ms(t1);
-    if let Some((first, restarts)) = tiler.first_check {
-        // From the tiling stage's start, as `ms_tiling`.
-        stats.ms_first_check = first + stats.ms_tiling - ms(tiler.started);
-        stats.restarts_first_check = restarts;
-    }
-    let labels = tiler.growth.labels().to_vec();
-    let seeds = tiler.growth.seeds().to_vec();
-    let borders = tiler
-        .final_borders
-        .take()
-        .expect("the restart loop ends with the final borders");
-    drop(tiler);
+    // The border face list on a thread of its own during the first growth,
+    // where its batches are worth one.
+    let beside = crate::parallel::parts(3 * conn.face_count()) > 1;
+    let (labels, seeds, borders) = std::thread::scope(|scope| {
+        let border = Keeper::new(conn, scope, beside);
+        let mut tiler = Tiler::new(conn, &mesh.positions, &weights, options, border);
+        tiler.seed_initially(&mut stats);
+        restart::run(&mut tiler, &mut stats, progress)?;
+        stats.ms_tiling = ms(t1);
+        if let Some((first, restarts)) = tiler.first_check {
+            // From the tiling stage's start, as `ms_tiling`.
+            stats.ms_first_check = first + stats.ms_tiling - ms(tiler.started);
+            stats.restarts_first_check = restarts;
+        }
+        let borders = tiler
+            .final_borders
+            .take()
+            .expect("the restart loop ends with the final borders");
+        Ok::<_, Error>((
+            tiler.growth.labels().to_vec(),
+            tiler.growth.seeds().to_vec(),
+            borders,
+        ))
+    })?;
 
     progress(0.9, "building the base mesh");
     let t2 = Instant::now();
@@ -461,21 +470,13 @@ struct Tiler<'a> {
     pos: &'a [DVec3],
     growth: Growth<'a>,
     options: &'a Options,
-    /// Faces with corners in more than one tile, and each face's slot in it.
-    border_faces: Vec<FaceId>,
-    border_slot: Vec<u32>,
-    /// A bit per face: whether it is in `border_faces` (what most updates
-    /// ask; 1/32 of `border_slot`'s size, so it mostly stays in cache).
-    is_border: Bits,
+    /// Faces with corners in more than one tile, in the order growth's
+    /// batches make them ([`border_faces`]).
+    border: Keeper<'a>,
     /// Scratch for borders from scratch (the self-check only).
     #[cfg(test)]
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
-    /// Scratch of `update_border_faces`: faces and their new status.
-    border_changes: Vec<(FaceId, bool)>,
-    /// Changes to `border_faces` since the open trial began: a face pushed
-    /// (`None`), or removed from a slot.
-    border_log: Option<Vec<(FaceId, Option<u32>)>>,
     cache: BorderCache,
     /// The checks' indexes, kept in step with `cache`.
     kept: KeptChecks,
@@ -497,81 +498,23 @@ struct Tiler<'a> {
     first_check: Option<(f64, u32)>,
 }
 
-/// Appends to `changes` the faces at each of `vertices`, in ring order,
-/// whose border status under `labels` differs from their bit in
-/// `is_border`, with the new status.
-fn border_changes(
-    conn: &Connectivity,
-    labels: &[TileId],
-    is_border: &Bits,
-    vertices: &[VertexId],
-    changes: &mut Vec<(FaceId, bool)>,
-) {
-    let offs = conn.ring_offsets();
-    let flat = conn.ring_vertices_flat();
-    for (i, &v) in vertices.iter().enumerate() {
-        // The vertices come all over the mesh: their rings are asked for
-        // ahead, in two steps (where a ring starts, then its tiles).
-        if let Some(&w) = vertices.get(i + 16) {
-            prefetch(offs, w.idx());
-        }
-        if let Some(&w) = vertices.get(i + 8) {
-            let o = offs[w.idx()] as usize;
-            prefetch(flat, o);
-            prefetch(conn.ring_faces_flat(), o);
-            prefetch(labels, w.idx());
-        }
-        if let Some(&w) = vertices.get(i + 4) {
-            for &x in conn.ring(w) {
-                prefetch(labels, x.idx());
-            }
-        }
-        // Face k of the ring has corners v, ring[k] and ring[k + 1]: its
-        // tiles read along the ring, not through each triangle.
-        let ring = conn.ring(v);
-        let lv = labels[v.idx()];
-        if ring.is_empty() {
-            continue;
-        }
-        let mut next = labels[ring[0].idx()];
-        for (k, &f) in conn.ring_faces(v).iter().enumerate() {
-            let here = next;
-            next = labels[ring.get(k + 1).unwrap_or(&ring[0]).idx()];
-            if !f.is_valid() {
-                continue;
-            }
-            debug_assert_eq!(
-                here != lv || next != lv,
-                borders::is_border_face(conn, labels, f)
-            );
-            let is = here != lv || next != lv;
-            if is != is_border.get(f.idx()) {
-                changes.push((f, is));
-            }
-        }
-    }
-}
-
 impl<'a> Tiler<'a> {
     fn new(
         conn: &'a Connectivity,
         pos: &'a [DVec3],
         weights: &'a [f64],
         options: &'a Options,
+        border: Keeper<'a>,
     ) -> Self {
         Tiler {
             conn,
             pos,
             growth: Growth::new(conn, weights),
             options,
-            border_faces: Vec::new(),
-            border_slot: vec![u32::MAX; conn.face_count()],
-            is_border: Bits::new(conn.face_count()),
+            border,
             #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
-            border_changes: Vec::new(),
-            border_log: None,
             cache: BorderCache::new(conn),
             kept: KeptChecks::new(conn),
             pending: Vec::new(),
@@ -599,65 +542,18 @@ impl<'a> Tiler<'a> {
         v
     }
 
-    /// Keeps `border_faces` in step with the vertices whose tile changed.
+    /// Keeps the border face list in step with the vertices whose tile
+    /// changed, and notes them for the cut cache.
     fn update_border_faces(&mut self) {
-        let conn = self.conn;
         let mut relabelled = std::mem::take(&mut self.relabelled);
         self.growth.take_relabelled(&mut relabelled);
-        let labels = self.growth.labels();
-        // First the faces whose status differs from their bit, at each
-        // relabelled corner in order: reads only, each vertex on its own, so
-        // that the misses overlap (vertices come in growth order, all over
-        // the mesh when many tiles grow at once), in parts on threads for
-        // large batches, put together in order.
-        let mut changes = std::mem::take(&mut self.border_changes);
-        changes.clear();
-        let is_border = &self.is_border;
-        // (A vertex is a ring of about six faces' work.)
-        let parts = crate::parallel::parts(6 * relabelled.len());
-        if parts == 1 {
-            border_changes(conn, labels, is_border, &relabelled, &mut changes);
-        } else {
-            let chunk = relabelled.len().div_ceil(parts).max(1);
-            let lists = crate::parallel::map(parts, |i| {
-                let mut part = Vec::new();
-                let vs = relabelled.chunks(chunk).nth(i).unwrap_or(&[]);
-                border_changes(conn, labels, is_border, vs, &mut part);
-                part
-            });
-            lists.iter().for_each(|l| changes.extend_from_slice(l));
-        }
-        // Then the list, in that order, as if face by face: a face seen at
-        // two corners changes at the first (its status is the same at both).
-        for &(f, is) in &changes {
-            if is == self.is_border.get(f.idx()) {
-                continue;
-            }
-            self.is_border.set(f.idx(), is);
-            let slot = self.border_slot[f.idx()];
-            if is {
-                self.border_slot[f.idx()] = self.border_faces.len() as u32;
-                self.border_faces.push(f);
-                if let Some(log) = &mut self.border_log {
-                    log.push((f, None));
-                }
-            } else {
-                let last = *self.border_faces.last().expect("non-empty");
-                self.border_faces.swap_remove(slot as usize);
-                if last != f {
-                    self.border_slot[last.idx()] = slot;
-                }
-                self.border_slot[f.idx()] = u32::MAX;
-                if let Some(log) = &mut self.border_log {
-                    log.push((f, Some(slot)));
-                }
-            }
-        }
-        self.border_changes = changes;
         // The border face list stays as it always was (its order decides
         // where closed cuts start); the cuts also hear of early labels.
         let n = relabelled.len();
         self.growth.take_labelled_early(&mut relabelled);
+        let (moved, early) = relabelled.split_at(n);
+        self.border
+            .batch(self.conn, self.growth.labels(), moved, early);
         self.mark_pending(&relabelled);
         relabelled.truncate(n);
         self.relabelled = relabelled;
@@ -677,13 +573,13 @@ impl<'a> Tiler<'a> {
     /// Opens a trial (see [`Growth::checkpoint`]).
     fn checkpoint(&mut self) {
         self.growth.checkpoint();
-        self.border_log = Some(Vec::new());
+        self.border.get().checkpoint();
     }
 
     /// Keeps the open trial's changes.
     fn commit(&mut self) {
         self.growth.commit();
-        self.border_log = None;
+        self.border.get().commit();
     }
 
     /// Goes back to the open trial's start: the growth state from its log,
@@ -692,32 +588,7 @@ impl<'a> Tiler<'a> {
     fn undo(&mut self) {
         let mut relabelled = std::mem::take(&mut self.relabelled);
         self.growth.undo(&mut relabelled);
-        let log = self
-            .border_log
-            .take()
-            .expect("a trial is undone after its checkpoint");
-        for (f, op) in log.into_iter().rev() {
-            match op {
-                None => {
-                    self.border_faces.pop();
-                    self.border_slot[f.idx()] = u32::MAX;
-                    self.is_border.set(f.idx(), false);
-                }
-                Some(slot) => {
-                    self.is_border.set(f.idx(), true);
-                    let slot = slot as usize;
-                    if slot == self.border_faces.len() {
-                        self.border_faces.push(f);
-                    } else {
-                        let moved = self.border_faces[slot];
-                        self.border_slot[moved.idx()] = self.border_faces.len() as u32;
-                        self.border_faces.push(moved);
-                        self.border_faces[slot] = f;
-                    }
-                    self.border_slot[f.idx()] = slot as u32;
-                }
-            }
-        }
+        self.border.get().undo();
         self.mark_pending(&relabelled);
         self.relabelled = relabelled;
     }
@@ -784,8 +655,9 @@ impl<'a> Tiler<'a> {
             list: &self.pending,
             position: &self.pending_at,
         };
+        let is_border = &self.border.get().is_border;
         self.cache
-            .update(self.conn, self.pos, labels, &changed, &self.is_border);
+            .update(self.conn, self.pos, labels, &changed, is_border);
         self.kept.update(
             self.conn,
             &mut self.cache,
@@ -844,7 +716,7 @@ impl<'a> Tiler<'a> {
             self.pos,
             self.growth.labels(),
             self.growth.seeds().len(),
-            &self.border_slot,
+            &self.border.get().slot,
         );
         if border_self_check() {
             self.check_borders(&b);
@@ -863,7 +735,7 @@ impl<'a> Tiler<'a> {
             self.pos,
             self.growth.labels(),
             self.growth.seeds().len(),
-            &self.border_faces,
+            &self.border.get().faces,
             &mut self.visited,
         );
         let same_cuts = b.cuts.len() == full.cuts.len()
@@ -1094,9 +966,9 @@ impl Restarts for Tiler<'_> {
         }
         self.refresh();
         let labels = self.growth.labels();
-        let closed = self
-            .cache
-            .walk_closed_cuts(self.conn, self.pos, labels, &self.border_slot);
+        let closed =
+            self.cache
+                .walk_closed_cuts(self.conn, self.pos, labels, &self.border.get().slot);
         // Out of `self` while it answers where to seed.
         let mut kept = std::mem::take(&mut self.kept);
         let found = kept.worst_violation(
