@@ -54,8 +54,10 @@ fn key(dist: f64, v: u32) -> (u64, u32) {
 }
 
 /// Asks for what the next pops of `heap` will read first (a hint: they are
-/// known before they are popped): the next one's node and ring, and the
-/// node and ring offset of the two that may follow it.
+/// known before they are popped): the next one's node and its neighbours'
+/// (its ring was asked for a pop earlier, as one of the two that may follow),
+/// the edge lengths of its ring, and the node and ring of the two that may
+/// follow it. Growth waits mostly on neighbours' nodes, anywhere in the mesh.
 #[inline(always)]
 fn prefetch_next<N>(
     heap: &BinaryHeap<Reverse<(u64, u32)>>,
@@ -68,14 +70,18 @@ fn prefetch_next<N>(
     if let Some(&Reverse((_, v))) = next.first() {
         let v = v as usize;
         prefetch(node, v);
-        if let Some(&o) = offs.get(v) {
-            prefetch(ring, o as usize);
+        if let (Some(&o), Some(&e)) = (offs.get(v), offs.get(v + 1)) {
             prefetch(weights, o as usize);
+            for x in ring.get(o as usize..e as usize).unwrap_or(&[]) {
+                prefetch(node, x.idx());
+            }
         }
     }
     for &Reverse((_, v)) in next.iter().skip(1).take(2) {
         prefetch(node, v as usize);
-        prefetch(offs, v as usize);
+        if let Some(&o) = offs.get(v as usize) {
+            prefetch(ring, o as usize);
+        }
     }
 }
 
