@@ -54,10 +54,11 @@ fn key(dist: f64, v: u32) -> (u64, u32) {
 }
 
 /// Asks for what the next pops of `heap` will read first (a hint: they are
-/// known before they are popped): the next one's node and its neighbours'
-/// (its ring was asked for a pop earlier, as one of the two that may follow),
-/// the edge lengths of its ring, and the node and ring of the two that may
-/// follow it. Growth waits mostly on neighbours' nodes, anywhere in the mesh.
+/// known before they are popped), as far ahead as each is likely next: the
+/// next one's neighbours' nodes and its edge lengths (its ring was asked for
+/// a pop earlier), the node, ring and edge lengths of the two that may follow
+/// it, and the ring offsets of the four after them. Growth waits mostly on
+/// memory anywhere in the mesh.
 #[inline(always)]
 fn prefetch_next<N>(
     heap: &BinaryHeap<Reverse<(u64, u32)>>,
@@ -81,7 +82,11 @@ fn prefetch_next<N>(
         prefetch(node, v as usize);
         if let Some(&o) = offs.get(v as usize) {
             prefetch(ring, o as usize);
+            prefetch(weights, o as usize);
         }
+    }
+    for &Reverse((_, v)) in next.iter().skip(3).take(4) {
+        prefetch(offs, v as usize);
     }
 }
 
@@ -485,6 +490,14 @@ impl<'a> Growth<'a> {
                 return false;
             };
             prefetch_next(&self.frontier, &self.node, offs, ring, self.weights);
+            if let Some(&Reverse((_, w))) = self.frontier.as_slice().first() {
+                // The next one's tile and its parent's (its node was asked
+                // for a pop earlier).
+                prefetch(&self.label, w as usize);
+                if let Some(n) = self.node.get(w as usize) {
+                    prefetch(&self.label, n.parent.idx());
+                }
+            }
             if let Some(log) = &mut self.log {
                 log.popped.push((db, u));
             }
