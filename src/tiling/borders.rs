@@ -565,6 +565,10 @@ pub struct BorderCache {
     /// or, for a triple point, `TRIPLE` and its entry in `triples`. One
     /// array, so that a face costs one look whatever it is.
     face_cut: Vec<u32>,
+    /// A bit per face: whether `face_cut` files anything (what a listing asks
+    /// of every face around a changed vertex; 1/32 of `face_cut`'s size, so
+    /// it mostly stays in cache).
+    filed: Bits,
     /// Per triple point entry: the cut through each edge slot; its face.
     triples: Vec<[u32; 3]>,
     triple_face: Vec<u32>,
@@ -586,6 +590,7 @@ impl BorderCache {
     pub fn new(conn: &Connectivity) -> Self {
         BorderCache {
             face_cut: vec![NONE; conn.face_count()],
+            filed: Bits::new(conn.face_count()),
             triples: Vec::new(),
             triple_face: Vec::new(),
             free_triples: Vec::new(),
@@ -659,13 +664,20 @@ impl BorderCache {
         };
         self.triples[t as usize] = [NONE; 3];
         self.triple_face[t as usize] = f.0;
-        self.face_cut[f.idx()] = TRIPLE | t;
+        self.file(f, TRIPLE | t);
         self.events.push(CacheEvent::TripleAdded(f, t));
+    }
+
+    /// Files `c` (a cut id, `TRIPLE` and an entry, or `NONE`) at face `f`.
+    #[inline]
+    fn file(&mut self, f: FaceId, c: u32) {
+        self.face_cut[f.idx()] = c;
+        self.filed.set(f.idx(), c != NONE);
     }
 
     /// Unfiles triple point `f`: its cuts, by slot.
     fn remove_triple(&mut self, f: FaceId, t: usize) -> [u32; 3] {
-        self.face_cut[f.idx()] = NONE;
+        self.file(f, NONE);
         self.triple_face[t] = NONE;
         self.free_triples.push(t as u32);
         self.events.push(CacheEvent::TripleRemoved(f, t as u32));
@@ -718,7 +730,7 @@ impl BorderCache {
         ));
         for &(g, _) in rec.segs.as_slice() {
             if self.face_cut[g.idx()] == c {
-                self.face_cut[g.idx()] = NONE;
+                self.file(g, NONE);
             }
             if let Some(t) = self.triple_entry(g) {
                 for x in self.triples[t].iter_mut().filter(|x| **x == c) {
@@ -784,15 +796,10 @@ impl BorderCache {
             if let Some(&w) = changed.get(i + 8) {
                 prefetch(conn.ring_faces_flat(), offs[w.idx()] as usize);
             }
-            if let Some(&w) = changed.get(i + 4) {
-                for &f in conn.ring_faces(w) {
-                    prefetch(&self.face_cut, f.idx());
-                }
-            }
             for &f in conn.ring_faces(v) {
                 // A face inside one tile with no cut filed has nothing to
-                // update: it is left out (a bit and one look, not its three
-                // corners' tiles, twice), the others keep their order.
+                // update: it is left out (two bits, which stay in cache, not
+                // its three corners' tiles), the others keep their order.
                 if f.is_valid() && self.may_change(f, is_border) && self.marks.mark(f.idx()) {
                     self.faces.push(f);
                 }
@@ -850,7 +857,7 @@ impl BorderCache {
     /// changes tile: it is a border face, or a cut is filed through it.
     #[inline]
     fn may_change(&self, f: FaceId, is_border: &Bits) -> bool {
-        is_border.get(f.idx()) || self.face_cut[f.idx()] != NONE
+        is_border.get(f.idx()) || self.filed.get(f.idx())
     }
 
     /// Both listings agree (the self-check: every update of the tests that
@@ -935,6 +942,14 @@ impl BorderCache {
     /// its edges is a border.
     #[doc(hidden)]
     pub fn debug_check(&self, conn: &Connectivity, label: &[TileId], what: &str) {
+        if let Some(f) =
+            (0..self.face_cut.len()).find(|&f| self.filed.get(f) != (self.face_cut[f] != NONE))
+        {
+            panic!(
+                "{what}: face {f}'s filed bit disagrees with its entry {}",
+                self.face_cut[f]
+            );
+        }
         for (id, c) in self.cuts.iter().enumerate() {
             let Some(c) = c else { continue };
             for &(g, e) in c.segs.as_slice() {
@@ -984,7 +999,7 @@ impl BorderCache {
         for &(g, e) in rec.segs.as_slice() {
             match self.triple_entry(g) {
                 Some(t) => self.triples[t][slot_of(conn, g, e)] = id,
-                None => self.face_cut[g.idx()] = id,
+                None => self.file(g, id),
             }
         }
         match rec.start {
