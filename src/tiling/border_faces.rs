@@ -8,9 +8,10 @@
 //! batches are large (up to a third of the mesh), it is kept on a thread of
 //! its own ([`Keeper`]) from the tile changes growth hands over, in order,
 //! against its own copy of the labels: the same batches give the same list,
-//! and growth goes on meanwhile. The first time the list is needed (the first
-//! check) it comes back to the tiler's thread, where the later batches (a new
-//! cell each) are kept without a hand-over per restart.
+//! and growth goes on meanwhile. When growth first completes, the list comes
+//! back to the tiler's thread, which keeps the batch that completed it (in
+//! parts on threads: the borders are needed next) and the later ones (a new
+//! cell each) without a hand-over per restart.
 
 use super::marks::Bits;
 use crate::connectivity::Connectivity;

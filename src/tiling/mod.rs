@@ -538,6 +538,12 @@ impl<'a> Tiler<'a> {
     /// The first violation of (1) or (2), settling vertices as needed.
     fn first_violation(&mut self) -> Option<(VertexId, Violation)> {
         let v = self.growth.first_violation();
+        if v.is_none() {
+            // Growth is complete and the borders are needed next: the last
+            // batch is kept here, in parts on threads (its thread would
+            // keep it alone while this one waits).
+            self.border.get();
+        }
         self.update_border_faces();
         v
     }
