@@ -231,13 +231,22 @@ pub struct Keeper<'s> {
     /// The list, while it is kept here.
     here: BorderFaces,
     beside: Option<Beside<'s>>,
+    /// Unit tests: while the list is on its thread, the same list kept here
+    /// too, compared with the thread's when it comes back.
+    #[cfg(test)]
+    shadow: Option<BorderFaces>,
 }
 
 impl<'s> Keeper<'s> {
     /// A keeper with no border face; on a thread of its own in `scope` if
     /// `beside` and a thread can be started.
     pub fn new<'e: 's>(conn: &'e Connectivity, scope: &'s Scope<'s, 'e>, beside: bool) -> Self {
-        let here = |here| Keeper { here, beside: None };
+        let here = |here| Keeper {
+            here,
+            beside: None,
+            #[cfg(test)]
+            shadow: None,
+        };
         if !beside {
             return here(BorderFaces::new(conn.face_count()));
         }
@@ -254,6 +263,8 @@ impl<'s> Keeper<'s> {
                     spare,
                     thread,
                 }),
+                #[cfg(test)]
+                shadow: Some(BorderFaces::new(conn.face_count())),
             },
             Err(_) => here(BorderFaces::new(conn.face_count())),
         }
@@ -273,6 +284,10 @@ impl<'s> Keeper<'s> {
             self.here.update(conn, labels, relabelled, true);
             return;
         };
+        #[cfg(test)]
+        if let Some(shadow) = &mut self.shadow {
+            shadow.update(conn, labels, relabelled, false);
+        }
         let mut tiles = b.spare.try_recv().unwrap_or_default();
         tiles.clear();
         tiles.extend(
@@ -285,8 +300,9 @@ impl<'s> Keeper<'s> {
             tiles,
             relabelled: relabelled.len(),
         };
-        // If the thread is gone, it panicked: joining it (in `get`, or at the
-        // end of the scope) passes the panic on.
+        // If the thread is gone, it panicked: joining it in `get` passes the
+        // panic on (if `get` is never reached, the scope's end panics in
+        // its stead). A panic is a bug either way; the C API catches it.
         let _ = b.batches.send(batch);
     }
 
@@ -298,6 +314,11 @@ impl<'s> Keeper<'s> {
                 .thread
                 .join()
                 .unwrap_or_else(|p| std::panic::resume_unwind(p));
+            #[cfg(test)]
+            if let Some(shadow) = self.shadow.take() {
+                let same = shadow.faces == self.here.faces && shadow.slot == self.here.slot;
+                assert!(same, "the border face list kept on its thread differs");
+            }
         }
         &mut self.here
     }

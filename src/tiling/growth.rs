@@ -319,6 +319,10 @@ impl<'a> Growth<'a> {
         }
         self.node[v].parent = p;
     }
+    /// Every tile change reaches the caller, through [`Self::take_relabelled`]
+    /// (a settle), [`Self::take_labelled_early`] (a new seed) or
+    /// [`Self::undo`]'s list: the border face list's thread keeps its copy
+    /// of the tiles from them alone.
     #[inline]
     fn set_label(&mut self, v: usize, t: TileId) {
         if let Some(log) = &mut self.log {
