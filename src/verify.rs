@@ -583,8 +583,6 @@ struct BoundaryEdge {
 struct Borders {
     /// Per tile, its edges (inside it or on its border).
     edges_per_tile: Vec<i64>,
-    /// Joins the two faces of every edge inside a tile.
-    faces: UnionFind,
     /// Joins the two tile corners of every border edge of a tile.
     border_loops: UnionFind,
     /// Per tile corner, whether it is on a border edge of its tile.
@@ -602,7 +600,6 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
     let ftile = tm.face_tile;
     let mut borders = Borders {
         edges_per_tile: vec![0i64; tm.tiles],
-        faces: UnionFind::new(conn.face_count()),
         border_loops: UnionFind::new(around.corner_count()),
         on_border: vec![false; around.corner_count()],
         perimeter: vec![0.0f64; tm.tiles],
@@ -631,7 +628,6 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
             borders.boundary_edges.push(BoundaryEdge { tile, a, b });
         } else if ftile[f1.idx()] == ftile[f2.idx()] {
             borders.edges_per_tile[ftile[f1.idx()].idx()] += 1;
-            borders.faces.union(f1.0, f2.0);
         } else {
             let (t1, t2) = (ftile[f1.idx()], ftile[f2.idx()]);
             let len = len();
@@ -674,21 +670,23 @@ impl Borders {
     }
 }
 
-/// Every tile is a disk: connected, Euler characteristic 1, one boundary
-/// loop. Both union-finds join elements of one tile only, so a tile's pieces
-/// (loops) are its faces (border corners) that are their own root.
+/// Every tile is a disk: one piece, Euler characteristic 1, one boundary
+/// loop. The loops' union-find joins corners of one tile only, so a tile's
+/// loops are its border corners that are their own root.
+///
+/// One piece without a search over the faces: with no tile pinched at any
+/// vertex (checked before, a failure of its own), each piece of a tile is a
+/// surface, either with border loops of its own or closed; a closed piece
+/// has both faces of each of its edges, so it is a whole component of the
+/// mesh. A tile with one loop is therefore in one piece unless it holds a
+/// whole component of the mesh beside other faces.
 fn check_disks(r: &mut Report, tm: &TiledMesh, around: &TilesAround, borders: &mut Borders) {
     let nt = tm.tiles;
     let mut faces_per_tile = vec![0i64; nt];
     for t in tm.face_tile {
         faces_per_tile[t.idx()] += 1;
     }
-    let mut pieces = vec![0u32; nt];
-    for f in 0..tm.conn.face_count() {
-        if borders.faces.find(f as u32) == f as u32 {
-            pieces[tm.face_tile[f].idx()] += 1;
-        }
-    }
+    let apart = whole_components_apart(tm, &faces_per_tile);
     let mut loops = vec![0u32; nt];
     for (i, &t) in around.tile.iter().enumerate() {
         if borders.on_border[i] && borders.border_loops.find(i as u32) == i as u32 {
@@ -701,13 +699,40 @@ fn check_disks(r: &mut Report, tm: &TiledMesh, around: &TilesAround, borders: &m
             r.fail(format!(
                 "tile {t} has no triangle in the retriangulated mesh"
             ));
-        } else if pieces[t] != 1 || chi != 1 || loops[t] != 1 {
+        } else if apart[t] != 0 || chi != 1 || loops[t] != 1 {
             r.fail(format!(
-                "tile {t} is not a disk: {} pieces, Euler characteristic {chi}, {} boundary loops",
-                pieces[t], loops[t]
+                "tile {t} is not a disk: Euler characteristic {chi}, {} boundary loops, \
+                 {} whole components of the mesh apart from its other faces",
+                loops[t], apart[t]
             ));
         }
     }
+}
+
+/// Per tile, the components of the mesh all of whose faces are in it while
+/// it has faces elsewhere too.
+fn whole_components_apart(tm: &TiledMesh, faces_per_tile: &[i64]) -> Vec<u32> {
+    // Below every tile id (checked before to be below the tile count).
+    const NONE: u32 = u32::MAX;
+    const MIXED: u32 = u32::MAX - 1;
+    let nc = tm.conn.component_count();
+    // Per component, its faces and their one tile (MIXED: several).
+    let mut faces = vec![0i64; nc];
+    let mut tile = vec![NONE; nc];
+    for (f, t) in tm.face_tile.iter().enumerate() {
+        let c = tm.conn.face_component(FaceId::from(f)).idx();
+        faces[c] += 1;
+        if tile[c] != t.0 {
+            tile[c] = if tile[c] == NONE { t.0 } else { MIXED };
+        }
+    }
+    let mut apart = vec![0u32; faces_per_tile.len()];
+    for (c, &t) in tile.iter().enumerate() {
+        if t != MIXED && t != NONE && faces_per_tile[t as usize] > faces[c] {
+            apart[t as usize] += 1;
+        }
+    }
+    apart
 }
 
 /// The cuts: per pair of tiles, each connected piece of their shared edges.

@@ -181,6 +181,50 @@ fn a_face_based_island_is_caught() {
     );
 }
 
+/// A tile that holds, beside its disk, a whole closed component of the mesh
+/// (a torus: Euler characteristic 0, no border) has one border loop and the
+/// Euler characteristic of a disk: only its second piece tells.
+#[test]
+fn a_whole_closed_component_in_another_tile_is_caught() {
+    let a = shapes::torus(32, 12, 1.0, 0.4);
+    let b = shapes::torus(12, 6, 0.3, 0.1);
+    let t = check("torus", &a, &Options::default());
+    let (nva, nfa) = (a.positions.len() as u32, a.triangles.len() as u32);
+    let nvb = b.positions.len() as u32;
+    let mut m = a.clone();
+    m.append(&b);
+    // The tiling of `a`, with every vertex and face of `b` in tile 0: the
+    // retriangulated mesh's new vertices move up past `b`'s.
+    let mut u = t.clone();
+    u.vertex_tile.extend(vec![TileId(0); nvb as usize]);
+    u.face_tile.extend(vec![TileId(0); b.triangles.len()]);
+    let shift = |v: u32| if v < nva { v } else { v + nvb };
+    let mut retri = m.clone();
+    retri.triangles = t
+        .retriangulated
+        .triangles
+        .iter()
+        .map(|tri| tri.map(shift))
+        .collect();
+    retri.triangles.extend(&m.triangles[nfa as usize..]);
+    retri
+        .positions
+        .extend_from_slice(&t.retriangulated.positions[nva as usize..]);
+    u.retriangulated = retri;
+    u.retriangulated_face_tile
+        .extend(vec![TileId(0); b.triangles.len()]);
+    u.retriangulated_face_source
+        .extend((nfa..nfa + b.triangles.len() as u32).map(vtile::FaceId));
+    let r = verify(&m, &u);
+    assert!(
+        r.failures
+            .iter()
+            .any(|x| x.starts_with("tile 0 is not a disk")
+                && x.ends_with("1 whole components of the mesh apart from its other faces")),
+        "{r}"
+    );
+}
+
 #[test]
 fn a_face_based_base_triangle_off_its_triple_point_is_caught() {
     let m = shapes::torus(32, 12, 1.0, 0.4);
