@@ -200,8 +200,27 @@ fn check_all(
     // The input's connectivity is let go: the retriangulated mesh's is
     // built next (the peak memory of the check).
     drop(conn_in);
+    // The subdivision, which reads the sources alone, beside the
+    // retriangulated mesh's connectivity (whose edge numbering runs on one
+    // thread), into a report of its own that comes first after it: the
+    // failures in the same order either way, none of it when the mesh is
+    // not valid.
     let retri = &tiling.retriangulated;
-    let conn_r = validated(r, retri, "the retriangulated mesh is not valid")?;
+    let mut of_subdivision = Report::default();
+    let (conn_r, ()) = crate::parallel::join(
+        split,
+        || validated(r, retri, "the retriangulated mesh is not valid"),
+        || {
+            if tiling.method == Method::VertexBased {
+                check_subdivision(&mut of_subdivision, mesh, tiling);
+                check_corner_tiles(&mut of_subdivision, mesh.positions.len(), tiling);
+            }
+        },
+    );
+    let conn_r = conn_r?;
+    for f in of_subdivision.failures {
+        r.fail(f);
+    }
     let tiled = TiledMesh {
         mesh: retri,
         conn: &conn_r,
@@ -209,19 +228,12 @@ fn check_all(
         tiles: tiling.tile_count(),
     };
     // The tiles (the longest check) beside the retriangulated mesh's
-    // topology and the subdivision, into a report of their own that is
-    // appended after: the failures in the same order either way.
+    // topology, into a report of their own that is appended after: the
+    // failures in the same order either way.
     let mut of_tiles = Report::default();
     let (topo_r, ()) = crate::parallel::join(
         split,
-        || {
-            let topo_r = topology::components(&conn_r);
-            if tiling.method == Method::VertexBased {
-                check_subdivision(r, mesh, tiling);
-                check_corner_tiles(r, mesh.positions.len(), tiling);
-            }
-            topo_r
-        },
+        || topology::components(&conn_r),
         || check_tiles(&mut of_tiles, &tiled, tiling, cut_ratio),
     );
     topo_in.sort_unstable();
