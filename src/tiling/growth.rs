@@ -57,8 +57,9 @@ fn key(dist: f64, v: u32) -> (u64, u32) {
 /// known before they are popped), as far ahead as each is likely next: the
 /// next one's neighbours' nodes and its edge lengths (its ring was asked for
 /// a pop earlier), the node, ring and edge lengths of the two that may follow
-/// it, and the ring offsets of the four after them. Growth waits mostly on
-/// memory anywhere in the mesh.
+/// it, and the ring offsets of the four after them. A ring and its lengths
+/// often end on the cache line after the one they start on: both are asked
+/// for. Growth waits mostly on memory anywhere in the mesh.
 #[inline(always)]
 fn prefetch_next<N>(
     heap: &BinaryHeap<Reverse<(u64, u32)>>,
@@ -73,6 +74,7 @@ fn prefetch_next<N>(
         prefetch(node, v);
         if let (Some(&o), Some(&e)) = (offs.get(v), offs.get(v + 1)) {
             prefetch(weights, o as usize);
+            prefetch(weights, (e as usize).saturating_sub(1));
             for x in ring.get(o as usize..e as usize).unwrap_or(&[]) {
                 prefetch(node, x.idx());
             }
@@ -80,8 +82,9 @@ fn prefetch_next<N>(
     }
     for &Reverse((_, v)) in next.iter().skip(1).take(2) {
         prefetch(node, v as usize);
-        if let Some(&o) = offs.get(v as usize) {
+        if let (Some(&o), Some(&e)) = (offs.get(v as usize), offs.get(v as usize + 1)) {
             prefetch(ring, o as usize);
+            prefetch(ring, (e as usize).saturating_sub(1));
             prefetch(weights, o as usize);
         }
     }
