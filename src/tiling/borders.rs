@@ -324,13 +324,29 @@ fn walk_cut(
     segs: &mut Vec<(FaceId, EdgeId)>,
 ) -> (Option<CutEnd>, f64) {
     let mut len = 0.0;
+    let end = walk_segments(conn, pos, label, f0, i0, from_boundary, |g, e, l| {
+        segs.push((g, e));
+        len += l;
+    });
+    (end, len)
+}
+
+/// [`walk_cut`]'s walk: hands each segment, in walk order, with its length
+/// to `seg`, and returns the end reached.
+fn walk_segments(
+    conn: &Connectivity,
+    pos: &[DVec3],
+    label: &[TileId],
+    f0: FaceId,
+    i0: usize,
+    from_boundary: bool,
+    mut seg: impl FnMut(FaceId, EdgeId, f64),
+) -> Option<CutEnd> {
     let mut f = f0;
     let mut i = i0;
-    // Arrives at face g through slot j: ends there or picks the exit.
-    let arrive = |segs: &mut Vec<(FaceId, EdgeId)>, g: FaceId, j: usize, len: &mut f64| {
-        let e = conn.face_edges(g)[j];
-        segs.push((g, e));
-        *len += segment_length(conn, pos, g, e);
+    let mut push = |g: FaceId, e: EdgeId| seg(g, e, segment_length(conn, pos, g, e));
+    // Having arrived at face g through slot j: ends there or picks the exit.
+    let exit = |g: FaceId, j: usize| {
         if is_triple(conn, label, g) {
             return Err(Some(CutEnd::Triple(g)));
         }
@@ -342,25 +358,26 @@ fn walk_cut(
         }
     };
     if from_boundary {
-        match arrive(segs, f, i, &mut len) {
+        push(f, conn.face_edges(f)[i]);
+        match exit(f, i) {
             Ok(k) => i = k,
-            Err(end) => return (end, len),
+            Err(end) => return end,
         }
     }
     loop {
         let e = conn.face_edges(f)[i];
-        segs.push((f, e));
-        len += segment_length(conn, pos, f, e);
+        push(f, e);
         let Some(g) = conn.face_across(f, e) else {
-            return (Some(CutEnd::Boundary(e)), len);
+            return Some(CutEnd::Boundary(e));
         };
         let j = slot_of(conn, g, e);
-        match arrive(segs, g, j, &mut len) {
+        push(g, e);
+        match exit(g, j) {
             Ok(k) => {
                 f = g;
                 i = k;
             }
-            Err(end) => return (end, len),
+            Err(end) => return end,
         }
     }
 }
@@ -372,96 +389,109 @@ fn slot_of(conn: &Connectivity, f: FaceId, e: EdgeId) -> usize {
         .expect("a cut's segment edge is an edge of its face")
 }
 
-/// Where `Borders::compute` starts the cut through slot `i` of border face
-/// `f` (`triple`: `f` is a triple point), as (kind, face, slot): 0 from a
-/// triple point, 1 from the boundary; `None` for a closed cut (walked again
-/// from its start when listed). Walks the cut both ways in `segs` (scratch).
-fn compute_start(
+/// Scratch of [`cut_through`]: the two halves of a cut walked from one of
+/// its faces, each segment with its length, and the cut they join into.
+#[derive(Clone, Debug, Default)]
+struct HalfWalks {
+    segs: [Vec<(FaceId, EdgeId)>; 2],
+    lens: [Vec<f64>; 2],
+    joined: Vec<(FaceId, EdgeId)>,
+}
+
+/// The cut through slot `i` of border face `f` (`triple`: `f` is a triple
+/// point), as `Borders::compute` walks it from where it starts it: the
+/// smaller of its ends as (kind, face, slot), triple points before the
+/// boundary; a closed cut from `f` itself (walked again from its start when
+/// listed). Walked once each way from `f` and joined in the order of a walk
+/// from the start, its length summed in that order: bit for bit that walk,
+/// in one walk's steps where finding the start first took two.
+fn cut_through(
     conn: &Connectivity,
     pos: &[DVec3],
     label: &[TileId],
     f: FaceId,
     i: usize,
     triple: bool,
-    segs: &mut Vec<(FaceId, EdgeId)>,
-) -> Option<CutStart> {
-    segs.clear();
-    // One direction, then (from a face inside the cut) the other.
-    let (end1, _) = walk_cut(conn, pos, label, f, i, false, segs);
-    let last1 = *segs.last().expect("a walk has a segment");
-    let end1 = end1?;
+    w: &mut HalfWalks,
+) -> CutRec {
+    let half = |w: &mut HalfWalks, k: usize, slot: usize| {
+        let (segs, lens) = (&mut w.segs[k], &mut w.lens[k]);
+        segs.clear();
+        lens.clear();
+        walk_segments(conn, pos, label, f, slot, false, |g, e, l| {
+            segs.push((g, e));
+            lens.push(l);
+        })
+    };
+    let Some(end_a) = half(w, 0, i) else {
+        let length = w.lens[0].iter().fold(0.0, |acc, l| acc + l);
+        return CutRec {
+            tiles: tile_pair(conn, label, w.segs[0][0].1),
+            ends: None,
+            length,
+            segs: Segs::new(&w.segs[0]),
+            start: None,
+        };
+    };
     // A triple end by its arrival slot, a boundary end by the slot of its
     // boundary edge.
-    let end_of = |end: CutEnd, (last_face, last_edge): (FaceId, EdgeId)| match end {
-        CutEnd::Triple(g) => CutStart {
-            from: StartAt::Triple,
-            face: g.0,
-            slot: slot_of(conn, g, last_edge) as u32,
-        },
-        CutEnd::Boundary(e) => CutStart {
-            from: StartAt::Boundary,
-            face: last_face.0,
-            slot: slot_of(conn, last_face, e) as u32,
-        },
+    let start_of = |end: CutEnd, segs: &[(FaceId, EdgeId)]| {
+        let (last_face, last_edge) = *segs.last().expect("a walk has a segment");
+        match end {
+            CutEnd::Triple(g) => CutStart {
+                from: StartAt::Triple,
+                face: g.0,
+                slot: slot_of(conn, g, last_edge) as u32,
+            },
+            CutEnd::Boundary(e) => CutStart {
+                from: StartAt::Boundary,
+                face: last_face.0,
+                slot: slot_of(conn, last_face, e) as u32,
+            },
+        }
     };
-    let e1 = end_of(end1, last1);
-    let e2 = if triple {
-        CutStart {
+    let start_a = start_of(end_a, &w.segs[0]);
+    // The halves in the order of the walk from the start (`back` reversed,
+    // then `ahead`; no `ahead` when the start is `f`, a triple point), and
+    // the ends: the start's, then the other.
+    let (back, ahead, start, ends) = if triple {
+        let at_f = CutStart {
             from: StartAt::Triple,
             face: f.0,
             slot: i as u32,
+        };
+        if start_a <= at_f {
+            (Some(0), None, start_a, [end_a, CutEnd::Triple(f)])
+        } else {
+            (None, Some(0), at_f, [CutEnd::Triple(f), end_a])
         }
     } else {
         let other = other_border_slot(conn, label, f, i)
             .expect("a border face that is no triple point has two border slots");
-        segs.clear();
-        let (end2, _) = walk_cut(conn, pos, label, f, other, false, segs);
-        let last2 = *segs.last().expect("a walk has a segment");
-        end_of(end2.expect("a cut with one end has two"), last2)
+        let end_b = half(w, 1, other).expect("a cut with one end has two");
+        let start_b = start_of(end_b, &w.segs[1]);
+        if start_a <= start_b {
+            (Some(0), Some(1), start_a, [end_a, end_b])
+        } else {
+            (Some(1), Some(0), start_b, [end_b, end_a])
+        }
     };
-    Some(e1.min(e2))
-}
-
-/// The cut through slot `i` of face `f`, walked into `segs` from `start`
-/// (see [`compute_start`]; `None`: from `f` itself, closed).
-fn walk_from_start(
-    conn: &Connectivity,
-    pos: &[DVec3],
-    label: &[TileId],
-    f: FaceId,
-    i: usize,
-    start: Option<CutStart>,
-    segs: &mut Vec<(FaceId, EdgeId)>,
-) -> CutRec {
-    segs.clear();
-    let (end, length) = match start {
-        Some(s) => walk_cut(
-            conn,
-            pos,
-            label,
-            FaceId(s.face),
-            s.slot as usize,
-            s.from == StartAt::Boundary,
-            segs,
-        ),
-        None => walk_cut(conn, pos, label, f, i, false, segs),
-    };
-    let (_, first_edge) = segs[0];
-    let start_end = match start {
-        Some(CutStart {
-            from: StartAt::Triple,
-            face,
-            ..
-        }) => CutEnd::Triple(FaceId(face)),
-        Some(_) => CutEnd::Boundary(first_edge),
-        None => CutEnd::Triple(f), // unused: closed
-    };
+    w.joined.clear();
+    let mut length = 0.0;
+    if let Some(k) = back {
+        w.joined.extend(w.segs[k].iter().rev());
+        length = w.lens[k].iter().rev().fold(length, |acc, l| acc + l);
+    }
+    if let Some(k) = ahead {
+        w.joined.extend_from_slice(&w.segs[k]);
+        length = w.lens[k].iter().fold(length, |acc, l| acc + l);
+    }
     CutRec {
-        tiles: tile_pair(conn, label, first_edge),
-        ends: end.map(|e| [start_end, e]),
+        tiles: tile_pair(conn, label, w.joined[0].1),
+        ends: Some(ends),
         length,
-        segs: Segs::new(segs),
-        start,
+        segs: Segs::new(&w.joined),
+        start: Some(start),
     }
 }
 
@@ -579,7 +609,7 @@ pub struct BorderCache {
     closed: std::collections::BTreeSet<u32>,
     marks: Marks,
     faces: Vec<FaceId>,
-    scratch: Vec<(FaceId, EdgeId)>,
+    walks: HalfWalks,
     /// The changes since [`BorderCache::take_events`] was last called.
     events: Vec<CacheEvent>,
     removed: Vec<(u32, CutSummary)>,
@@ -600,7 +630,7 @@ impl BorderCache {
             closed: Default::default(),
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
-            scratch: Vec::new(),
+            walks: HalfWalks::default(),
             events: Vec::new(),
             removed: Vec::new(),
         }
@@ -697,7 +727,7 @@ impl BorderCache {
             return Vec::new();
         }
         let order = self.closed_cuts_in_order(conn, label, border_slot);
-        let mut segs = std::mem::take(&mut self.scratch);
+        let mut segs = std::mem::take(&mut self.walks.joined);
         let ids = order
             .into_iter()
             .map(|(i, f, id)| {
@@ -709,7 +739,7 @@ impl BorderCache {
                 id
             })
             .collect();
-        self.scratch = segs;
+        self.walks.joined = segs;
         ids
     }
 
@@ -976,11 +1006,8 @@ impl BorderCache {
         f: FaceId,
         i: usize,
     ) {
-        let mut segs = std::mem::take(&mut self.scratch);
         let triple = self.triple_entry(f).is_some();
-        let start = compute_start(conn, pos, label, f, i, triple, &mut segs);
-        let rec = walk_from_start(conn, pos, label, f, i, start, &mut segs);
-        self.scratch = segs;
+        let rec = cut_through(conn, pos, label, f, i, triple, &mut self.walks);
         self.record(conn, rec);
     }
 
