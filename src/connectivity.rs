@@ -542,6 +542,54 @@ impl RingsPart {
     }
 }
 
+/// The faces around each vertex, in ring order (`INVALID` closing an open
+/// fan), and which vertices are on the boundary: what
+/// [`Connectivity::build_beside`] hands over before the edges are numbered.
+/// [`Connectivity`] answers the same (see [`AroundVertices`]).
+pub struct FaceRings<'a> {
+    offset: &'a [u32],
+    face: &'a [FaceId],
+    boundary_vertex: &'a [bool],
+}
+
+/// The faces around vertices, as [`FaceRings`] and [`Connectivity`] answer.
+pub trait AroundVertices: Sync {
+    /// Number of vertices (referenced or not).
+    fn vertex_count(&self) -> usize;
+    /// The faces around `v`, in ring order (see [`Connectivity::ring_faces`]).
+    fn ring_faces(&self, v: VertexId) -> &[FaceId];
+    /// Whether `v` is on the mesh boundary.
+    fn is_boundary_vertex(&self, v: VertexId) -> bool;
+}
+
+impl AroundVertices for FaceRings<'_> {
+    fn vertex_count(&self) -> usize {
+        self.boundary_vertex.len()
+    }
+    #[inline]
+    fn ring_faces(&self, v: VertexId) -> &[FaceId] {
+        &self.face[self.offset[v.idx()] as usize..self.offset[v.idx() + 1] as usize]
+    }
+    #[inline]
+    fn is_boundary_vertex(&self, v: VertexId) -> bool {
+        self.boundary_vertex[v.idx()]
+    }
+}
+
+impl AroundVertices for Connectivity {
+    fn vertex_count(&self) -> usize {
+        Connectivity::vertex_count(self)
+    }
+    #[inline]
+    fn ring_faces(&self, v: VertexId) -> &[FaceId] {
+        Connectivity::ring_faces(self, v)
+    }
+    #[inline]
+    fn is_boundary_vertex(&self, v: VertexId) -> bool {
+        Connectivity::is_boundary_vertex(self, v)
+    }
+}
+
 /// The ordered one-rings (CSR), as [`Connectivity`] keeps them.
 struct Rings {
     offset: Vec<u32>,
@@ -855,6 +903,17 @@ impl Connectivity {
     /// refusing anything that is not a manifold simplicial surface (with
     /// boundary). Unreferenced vertices are allowed: they have an empty ring.
     pub fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Self, MeshError> {
+        Self::build_beside(vertex_count, triangles, |_| ()).map(|(conn, ())| conn)
+    }
+
+    /// [`Self::build`], and `beside` run on the faces around each vertex
+    /// once they are known, on the thread that otherwise only waits while the
+    /// edges are numbered (which takes one). Not run when the mesh is refused.
+    pub fn build_beside<R: Send>(
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+        beside: impl FnOnce(&FaceRings) -> R + Send,
+    ) -> Result<(Self, R), MeshError> {
         check_indices(vertex_count, triangles)?;
         check_repeated_corners(triangles)?;
         let vertex_faces = VertexFaces::build(vertex_count, triangles);
@@ -870,7 +929,12 @@ impl Connectivity {
         // The edges, and beside them the loops, the components (which need
         // only the rings) and the connectivity's copy of the triangles, on
         // two threads where that pays.
-        let (edges, (boundary_loops, components, triangles)) = crate::parallel::join(
+        let face_rings = FaceRings {
+            offset: &rings.offset,
+            face: &rings.face,
+            boundary_vertex: &rings.boundary_vertex,
+        };
+        let (edges, (boundary_loops, components, triangles, beside)) = crate::parallel::join(
             crate::parallel::parts(3 * triangles.len()) > 1,
             || Edges::build(triangles, &rings),
             || {
@@ -878,10 +942,11 @@ impl Connectivity {
                     boundary_loops(&rings),
                     components(triangles, &rings),
                     triangles.to_vec(),
+                    beside(&face_rings),
                 )
             },
         );
-        Ok(Connectivity {
+        let conn = Connectivity {
             vertex_count,
             triangles,
             edges: edges.edges,
@@ -894,7 +959,8 @@ impl Connectivity {
             boundary_loops,
             vertex_component: components.vertex,
             component_count: components.count,
-        })
+        };
+        Ok((conn, beside))
     }
 
     /// Number of vertices (referenced or not).

@@ -1,7 +1,7 @@
 //! The one gate into the pipeline: a mesh is checked once, here, and the
 //! connectivity it yields is what every later stage trusts.
 
-use crate::connectivity::{check_indices, Connectivity};
+use crate::connectivity::{check_indices, Connectivity, FaceRings};
 use crate::ids::VertexId;
 use crate::mesh::{MeshError, TriMesh, MAX_COORDINATE};
 
@@ -11,6 +11,15 @@ use crate::mesh::{MeshError, TriMesh, MAX_COORDINATE};
 /// several components, boundaries, any genus, inconsistent orientation and
 /// non-orientable surfaces are all valid.
 pub fn validate(mesh: &TriMesh) -> Result<Connectivity, MeshError> {
+    validate_beside(mesh, |_| ()).map(|(conn, ())| conn)
+}
+
+/// [`validate`], and `beside` run on the faces around each vertex as soon as
+/// they are known ([`Connectivity::build_beside`]): not run on a refused mesh.
+pub fn validate_beside<R: Send>(
+    mesh: &TriMesh,
+    beside: impl FnOnce(&FaceRings) -> R + Send,
+) -> Result<(Connectivity, R), MeshError> {
     let nv = mesh.positions.len();
     check_indices(nv, &mesh.triangles)?;
     let mut nonfinite = mesh
@@ -24,5 +33,5 @@ pub fn validate(mesh: &TriMesh) -> Result<Connectivity, MeshError> {
             count: 1 + nonfinite.count(),
         });
     }
-    Connectivity::build(nv, &mesh.triangles)
+    Connectivity::build_beside(nv, &mesh.triangles, beside)
 }

@@ -15,13 +15,13 @@
 //!   same Euler characteristics, boundary loops and orientability as the input's;
 //! - condition (5), when enabled: the count of failures matches the reported one.
 
-use crate::connectivity::Connectivity;
+use crate::connectivity::{AroundVertices, Connectivity};
 use crate::ids::{CutId, EdgeId, FaceId, TileId, VertexId};
 use crate::mesh::{midpoint, TriMesh};
 use crate::retriangulate::NewVertex;
 use crate::tiling::{Method, Seeds, Tiling, TriplePoints};
 use crate::topology::{self, ComponentTopology, Summary};
-use crate::validate::validate;
+use crate::validate::{validate, validate_beside};
 use vtile_prefetch::prefetch;
 
 /// What [`verify`] found.
@@ -201,15 +201,28 @@ fn check_all(
     // built next (the peak memory of the check).
     drop(conn_in);
     // The subdivision, which reads the sources alone, beside the
-    // retriangulated mesh's connectivity (whose edge numbering runs on one
-    // thread), into a report of its own that comes first after it: the
-    // failures in the same order either way, none of it when the mesh is
-    // not valid.
+    // retriangulated mesh's connectivity, into a report of its own that comes
+    // first after it; the tiles around each vertex as soon as the faces
+    // around it are known, beside the edge numbering (which runs on one
+    // thread), first in the tiles' report. The failures in the same order
+    // either way, none of these when the mesh is not valid.
     let retri = &tiling.retriangulated;
+    let face_tile = &tiling.retriangulated_face_tile;
     let mut of_subdivision = Report::default();
     let (conn_r, ()) = crate::parallel::join(
         split,
-        || validated(r, retri, "the retriangulated mesh is not valid"),
+        || {
+            validate_beside(retri, |rings| {
+                let mut of_tiles = Report::default();
+                let around =
+                    check_vertex_tiles(&mut of_tiles, rings, face_tile, tiling.tile_count());
+                (of_tiles, around)
+            })
+            .map_err(|e| {
+                r.fail(format!("the retriangulated mesh is not valid: {e}"));
+                Stop
+            })
+        },
         || {
             if tiling.method == Method::VertexBased {
                 check_subdivision(&mut of_subdivision, mesh, tiling);
@@ -217,24 +230,23 @@ fn check_all(
             }
         },
     );
-    let conn_r = conn_r?;
+    let (conn_r, (mut of_tiles, around)) = conn_r?;
     for f in of_subdivision.failures {
         r.fail(f);
     }
     let tiled = TiledMesh {
         mesh: retri,
         conn: &conn_r,
-        face_tile: &tiling.retriangulated_face_tile,
+        face_tile,
         tiles: tiling.tile_count(),
     };
     // The tiles (the longest check) beside the retriangulated mesh's
     // topology, into a report of their own that is appended after: the
     // failures in the same order either way.
-    let mut of_tiles = Report::default();
     let (topo_r, ()) = crate::parallel::join(
         split,
         || topology::components(&conn_r),
-        || check_tiles(&mut of_tiles, &tiled, tiling, cut_ratio),
+        || check_tiles(&mut of_tiles, &tiled, &around, tiling, cut_ratio),
     );
     topo_in.sort_unstable();
     check_topology(r, "the retriangulated mesh's", topo_r, &topo_in);
@@ -438,17 +450,22 @@ fn edge_len(m: &TriMesh, a: VertexId, b: VertexId) -> f64 {
     (m.positions[a.idx()] - m.positions[b.idx()]).length()
 }
 
-/// Disks, meeting points, cuts, boundary arcs and condition (5), in the
-/// retriangulated mesh.
-fn check_tiles(r: &mut Report, tm: &TiledMesh, tiling: &Tiling, cut_ratio: f64) {
-    let around = check_vertex_tiles(r, tm);
-    let mut borders = trace_borders(r, tm, &around);
-    check_disks(r, tm, &around, &mut borders);
+/// Disks, cuts, boundary arcs and condition (5), in the retriangulated mesh;
+/// `around` is what [`check_vertex_tiles`] found (meeting points, pinches).
+fn check_tiles(
+    r: &mut Report,
+    tm: &TiledMesh,
+    around: &TilesAround,
+    tiling: &Tiling,
+    cut_ratio: f64,
+) {
+    let mut borders = trace_borders(r, tm, around);
+    check_disks(r, tm, around, &mut borders);
     let cuts = check_cuts(r, tm, &mut borders.cut_edges);
     r.cuts = cuts.len.len();
     check_boundary_arcs(r, tm, tiling, &mut borders.boundary_edges);
     if cut_ratio > 0.0 {
-        count_cut_ratio_failures(r, tm, &around, &cuts, &borders.perimeter, cut_ratio);
+        count_cut_ratio_failures(r, tm, around, &cuts, &borders.perimeter, cut_ratio);
         check_cut_ratio_count(r, tiling, cut_ratio);
     }
 }
@@ -490,12 +507,18 @@ struct TileFans {
 
 /// At every vertex: each tile around it forms one fan (no pinch), and at most
 /// three tiles meet (two on the mesh boundary).
-fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
-    let nv = tm.conn.vertex_count();
+/// `rings`: the retriangulated mesh's, `face_tile` below `tiles`.
+fn check_vertex_tiles(
+    r: &mut Report,
+    rings: &impl AroundVertices,
+    face_tile: &[TileId],
+    tiles: usize,
+) -> TilesAround {
+    let nv = rings.vertex_count();
     let mut around = TilesAround {
         offset: vec![0u32; nv + 1],
         tile: Vec::new(),
-        vertices_per_tile: vec![0i64; tm.tiles],
+        vertices_per_tile: vec![0i64; tiles],
     };
     let mut fans: Vec<TileFans> = Vec::new();
     let mut ring_tiles: Vec<TileId> = Vec::new();
@@ -503,13 +526,13 @@ fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
         // The faces around a vertex are anywhere in the list: their tiles
         // are asked for a few vertices ahead.
         if v + 4 < nv {
-            for f in tm.conn.ring_faces(VertexId::from(v + 4)) {
-                prefetch(tm.face_tile, f.idx());
+            for f in rings.ring_faces(VertexId::from(v + 4)) {
+                prefetch(face_tile, f.idx());
             }
         }
         let vid = VertexId::from(v);
         around.offset[v] = around.tile.len() as u32;
-        tile_fans_at(tm, vid, &mut ring_tiles, &mut fans);
+        tile_fans_at(rings, face_tile, vid, &mut ring_tiles, &mut fans);
         for &TileFans {
             tile: t,
             fans: runs,
@@ -523,7 +546,7 @@ fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
             around.vertices_per_tile[t.idx()] += 1;
             around.tile.push(t);
         }
-        let open = tm.conn.is_boundary_vertex(vid);
+        let open = rings.is_boundary_vertex(vid);
         let limit = if open { 2 } else { 3 };
         if fans.len() > limit {
             r.fail(format!(
@@ -540,7 +563,8 @@ fn check_vertex_tiles(r: &mut Report, tm: &TiledMesh) -> TilesAround {
 /// The tiles of the faces around `v`, in ring order of first sight, each with
 /// its number of fans; `ring_tiles` is scratch.
 fn tile_fans_at(
-    tm: &TiledMesh,
+    rings: &impl AroundVertices,
+    face_tile: &[TileId],
     v: VertexId,
     ring_tiles: &mut Vec<TileId>,
     fans: &mut Vec<TileFans>,
@@ -548,14 +572,14 @@ fn tile_fans_at(
     ring_tiles.clear();
     fans.clear();
     ring_tiles.extend(
-        tm.conn
+        rings
             .ring_faces(v)
             .iter()
             .filter(|f| f.is_valid())
-            .map(|f| tm.face_tile[f.idx()]),
+            .map(|f| face_tile[f.idx()]),
     );
     let n = ring_tiles.len();
-    let open = tm.conn.is_boundary_vertex(v);
+    let open = rings.is_boundary_vertex(v);
     for i in 0..n {
         let starts = if open {
             i == 0 || ring_tiles[i - 1] != ring_tiles[i]
