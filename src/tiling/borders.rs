@@ -305,6 +305,11 @@ fn cut_starts(
     starts
 }
 
+/// Positive lengths in decreasing order (their bit patterns increase with them).
+fn longer_first(length: f64) -> u64 {
+    !length.to_bits()
+}
+
 const NONE: u32 = u32::MAX;
 /// Marks a triple point in [`BorderCache`]'s per-face array.
 const TRIPLE: u32 = 1 << 31;
@@ -607,6 +612,9 @@ pub struct BorderCache {
     free: Vec<u32>,
     order: std::collections::BTreeMap<CutStart, u32>,
     closed: std::collections::BTreeSet<u32>,
+    /// The closed cuts by their length as last walked, longest first: the
+    /// check of closed cuts walks again only those that may be the longest.
+    closed_by_length: std::collections::BTreeSet<(u64, u32)>,
     marks: Marks,
     faces: Vec<FaceId>,
     walks: HalfWalks,
@@ -628,6 +636,7 @@ impl BorderCache {
             free: Vec::new(),
             order: Default::default(),
             closed: Default::default(),
+            closed_by_length: Default::default(),
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
             walks: HalfWalks::default(),
@@ -716,6 +725,7 @@ impl BorderCache {
 
     /// The closed cuts in the order `Borders::compute` lists them, each
     /// walked again from where it does (so their lengths are its, to the bit).
+    #[cfg(test)]
     pub fn walk_closed_cuts(
         &mut self,
         conn: &Connectivity,
@@ -723,24 +733,74 @@ impl BorderCache {
         label: &[TileId],
         border_slot: &[u32],
     ) -> Vec<u32> {
-        if self.closed.is_empty() {
-            return Vec::new();
-        }
         let order = self.closed_cuts_in_order(conn, label, border_slot);
-        let mut segs = std::mem::take(&mut self.walks.joined);
-        let ids = order
+        order
             .into_iter()
             .map(|(i, f, id)| {
-                let c = self.cuts[id as usize].as_mut().expect("listed cut");
-                segs.clear();
-                let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut segs);
-                c.segs = Segs::new(&segs);
-                c.length = len;
+                self.walk_closed_again(conn, pos, label, id, f, i);
                 id
             })
+            .collect()
+    }
+
+    /// The longest closed cut, ties to the first `Borders::compute` lists
+    /// (the first of [`Self::walk_closed_cuts`]'s with the greatest length),
+    /// walked again from where that listing walks it: what the checks ask of
+    /// the closed cuts. Only the cuts whose length as last walked is within
+    /// a millionth of the longest are walked again (the same segments summed
+    /// from another start differ in their last bits: a relative 1e-9 for a
+    /// cut of ten million segments), so a check costs the few near the top,
+    /// not every closed cut of the mesh (thousands on a scan with floating
+    /// parts, each closed until its repair).
+    pub fn longest_closed_cut(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        border_slot: &[u32],
+    ) -> Option<u32> {
+        let &(top, _) = self.closed_by_length.first()?;
+        let floor = f64::from_bits(!top) * (1.0 - 1e-6);
+        let near: Vec<u32> = self
+            .closed_by_length
+            .iter()
+            .take_while(|&&(k, _)| f64::from_bits(!k) >= floor)
+            .map(|&(_, id)| id)
             .collect();
+        // Longest, ties to the smallest first face in the border face list.
+        let mut best: Option<(u64, u32, u32)> = None;
+        for id in near {
+            let (slot, i, f) = self.closed_start(conn, label, border_slot, id);
+            let length = self.walk_closed_again(conn, pos, label, id, f, i);
+            let key = (longer_first(length), slot, id);
+            if best.is_none_or(|b| key < b) {
+                best = Some(key);
+            }
+        }
+        best.map(|(_, _, id)| id)
+    }
+
+    /// Walks the closed cut `id` again from slot `i` of face `f` (where the
+    /// listing starts it), keeping its segments and length; its length.
+    fn walk_closed_again(
+        &mut self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        id: u32,
+        f: FaceId,
+        i: usize,
+    ) -> f64 {
+        let mut segs = std::mem::take(&mut self.walks.joined);
+        segs.clear();
+        let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut segs);
+        let c = self.cuts[id as usize].as_mut().expect("a closed cut");
+        self.closed_by_length.remove(&(longer_first(c.length), id));
+        self.closed_by_length.insert((longer_first(len), id));
+        c.segs = Segs::new(&segs);
+        c.length = len;
         self.walks.joined = segs;
-        ids
+        len
     }
 
     fn remove_cut(&mut self, c: u32) {
@@ -777,6 +837,7 @@ impl BorderCache {
             }
             None => {
                 self.closed.remove(&c);
+                self.closed_by_length.remove(&(longer_first(rec.length), c));
             }
         }
         self.free.push(c);
@@ -1035,6 +1096,7 @@ impl BorderCache {
             }
             None => {
                 self.closed.insert(id);
+                self.closed_by_length.insert((longer_first(rec.length), id));
             }
         }
         self.cuts[id as usize] = Some(rec);
@@ -1090,9 +1152,8 @@ impl BorderCache {
     }
 
     /// The closed cuts in the order `Borders::compute` finds them, each as
-    /// where it walks it from: (slot, face, cache id); the face is the cut's
-    /// first in the border face list (`border_slot`), the slot its first
-    /// border slot.
+    /// where it walks it from: (slot, face, cache id).
+    #[cfg(test)]
     fn closed_cuts_in_order(
         &self,
         conn: &Connectivity,
@@ -1103,23 +1164,37 @@ impl BorderCache {
             .closed
             .iter()
             .map(|&id| {
-                let c = self.cuts[id as usize].as_ref().expect("listed cut");
-                let (slot, f) = c
-                    .segs
-                    .as_slice()
-                    .iter()
-                    .map(|&(g, _)| (border_slot[g.idx()], g))
-                    .min()
-                    .expect("a cut has segments");
-                let fe = conn.face_edges(f);
-                let i = (0..3)
-                    .find(|&k| edge_is_border(conn, label, fe[k]))
-                    .expect("a face of a cut has a border slot");
+                let (slot, i, f) = self.closed_start(conn, label, border_slot, id);
                 (slot, id, i, f)
             })
             .collect();
         closed.sort_unstable_by_key(|c| c.0);
         closed.into_iter().map(|(_, id, i, f)| (i, f, id)).collect()
+    }
+
+    /// Where `Borders::compute` walks the closed cut `id` from: its first
+    /// face in the border face list (`border_slot`), that face's first border
+    /// slot; as (place in the list, slot, face).
+    fn closed_start(
+        &self,
+        conn: &Connectivity,
+        label: &[TileId],
+        border_slot: &[u32],
+        id: u32,
+    ) -> (u32, usize, FaceId) {
+        let c = self.cuts[id as usize].as_ref().expect("a closed cut");
+        let (slot, f) = c
+            .segs
+            .as_slice()
+            .iter()
+            .map(|&(g, _)| (border_slot[g.idx()], g))
+            .min()
+            .expect("a cut has segments");
+        let fe = conn.face_edges(f);
+        let i = (0..3)
+            .find(|&k| edge_is_border(conn, label, fe[k]))
+            .expect("a face of a cut has a border slot");
+        (slot, i, f)
     }
 
     /// The triple points, by face, with their cuts' indices in the list

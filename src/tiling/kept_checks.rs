@@ -262,26 +262,18 @@ impl KeptChecks {
 
     /// The worst violation of (4) or of the base mesh being a simplicial
     /// surface, as [`super::checks::worst_violation`] finds it on the listed
-    /// borders. `closed`: the closed cuts as listed
-    /// ([`BorderCache::walk_closed_cuts`]); `seeder` takes kept cuts' ids as
-    /// [`CutId`]s.
+    /// borders. `longest_closed`: the closed cut the listed check would pick
+    /// first ([`BorderCache::longest_closed_cut`]); `seeder` takes kept cuts'
+    /// ids as [`CutId`]s.
     pub fn worst_violation<S: Seeder<Seed = VertexId>>(
         &mut self,
         cache: &BorderCache,
-        closed: &[u32],
+        longest_closed: Option<u32>,
         seeds: &[VertexId],
         is_seed: impl Fn(VertexId) -> bool,
         seeder: &S,
     ) -> Result<Option<(VertexId, Repair)>, Error> {
         let on_cut = |c: u32, why: Repair| seeder.seed_on_cut(CutId(c)).map(|s| Some((s, why)));
-        // Listed in this order: the first of the longest.
-        let longest_closed = closed
-            .iter()
-            .copied()
-            .fold(None, |best: Option<u32>, c| match best {
-                Some(b) if cache.cut(b).length >= cache.cut(c).length => Some(b),
-                _ => Some(c),
-            });
         if let Some(c) = longest_closed {
             return on_cut(c, Repair::Cuts);
         }

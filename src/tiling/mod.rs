@@ -974,12 +974,12 @@ impl Restarts for Tiler<'_> {
         let labels = self.growth.labels();
         let closed =
             self.cache
-                .walk_closed_cuts(self.conn, self.pos, labels, &self.border.get().slot);
+                .longest_closed_cut(self.conn, self.pos, labels, &self.border.get().slot);
         // Out of `self` while it answers where to seed.
         let mut kept = std::mem::take(&mut self.kept);
         let found = kept.worst_violation(
             &self.cache,
-            &closed,
+            closed,
             self.growth.seeds(),
             |v| self.growth.is_seed(v),
             &*self,
