@@ -33,6 +33,10 @@ pub struct BorderFaces {
     /// Changes since the open trial began: a face pushed (`None`), or removed
     /// from a slot.
     log: Option<Vec<(FaceId, Option<u32>)>>,
+    /// Faces that stayed in the list but changed slot (a swap-remove's last
+    /// face, an undone one's displaced face), since [`Self::take_moved`]:
+    /// the slots that order the closed cuts.
+    moved: Vec<FaceId>,
 }
 
 impl BorderFaces {
@@ -44,7 +48,15 @@ impl BorderFaces {
             is_border: Bits::new(face_count),
             changes: Vec::new(),
             log: None,
+            moved: Vec::new(),
         }
+    }
+
+    /// The faces that changed slot since the last call, in any order, with
+    /// repeats (see `moved`); clears them.
+    pub fn take_moved(&mut self, into: &mut Vec<FaceId>) {
+        into.clear();
+        std::mem::swap(into, &mut self.moved);
     }
 
     /// Brings the list in step with `labels` after the tiles of `relabelled`
@@ -102,6 +114,7 @@ impl BorderFaces {
                 self.faces.swap_remove(slot as usize);
                 if last != f {
                     self.slot[last.idx()] = slot;
+                    self.moved.push(last);
                 }
                 self.slot[f.idx()] = u32::MAX;
                 if let Some(log) = &mut self.log {
@@ -145,6 +158,7 @@ impl BorderFaces {
                         self.slot[moved.idx()] = self.faces.len() as u32;
                         self.faces.push(moved);
                         self.faces[slot] = f;
+                        self.moved.push(moved);
                     }
                     self.slot[f.idx()] = slot as u32;
                 }

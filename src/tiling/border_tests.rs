@@ -17,6 +17,17 @@ fn kept_borders_equal_borders_from_scratch() {
     let mut several = shapes::torus(20, 8, 1.0, 0.3);
     several.append(&shapes::disc(3, 12));
     several.append(&shapes::moebius(30, 2));
+    // Closed parts alike: closed cuts of one length, which stay while the
+    // others are repaired, ordered by where their faces are in the border
+    // face list (which the other parts' restarts move).
+    let mut alike = shapes::icosphere(1);
+    for i in 1..12 {
+        let mut part = shapes::icosphere(1);
+        for p in &mut part.positions {
+            p.x += 3.0 * i as f64;
+        }
+        alike.append(&part);
+    }
     let cases = [
         ("icosphere(2)", shapes::icosphere(2)),
         ("torus(40,16)", shapes::torus(40, 16, 1.0, 0.35)),
@@ -27,6 +38,7 @@ fn kept_borders_equal_borders_from_scratch() {
         ("moebius(50,3)", shapes::moebius(50, 3)),
         ("klein(30,16)", shapes::klein_bottle(30, 16)),
         ("several", several),
+        ("12 icospheres(1)", alike),
         (
             "jittered icosphere(3)",
             shapes::jitter(&shapes::icosphere(3), 0.3, 4),

@@ -612,9 +612,16 @@ pub struct BorderCache {
     free: Vec<u32>,
     order: std::collections::BTreeMap<CutStart, u32>,
     closed: std::collections::BTreeSet<u32>,
-    /// The closed cuts by their length as last walked, longest first: the
-    /// check of closed cuts walks again only those that may be the longest.
-    closed_by_length: std::collections::BTreeSet<(u64, u32)>,
+    /// The closed cuts walked from where the listing walks them, in the
+    /// order the check picks them: longest first, then by that face's place
+    /// in the border face list; the others are in `closed_dirty`.
+    closed_index: std::collections::BTreeSet<(u64, u32, u32)>,
+    /// Per cut id: for a closed cut in `closed_index`, the face it was walked
+    /// from and that face's place in the border face list.
+    closed_from: Vec<Option<(FaceId, u32)>>,
+    /// Closed cuts to walk again before the next check (new, or their first
+    /// face in the list may have changed); may hold stale ids.
+    closed_dirty: Vec<u32>,
     marks: Marks,
     faces: Vec<FaceId>,
     walks: HalfWalks,
@@ -636,7 +643,9 @@ impl BorderCache {
             free: Vec::new(),
             order: Default::default(),
             closed: Default::default(),
-            closed_by_length: Default::default(),
+            closed_index: Default::default(),
+            closed_from: Vec::new(),
+            closed_dirty: Vec::new(),
             marks: Marks::new(conn.face_count()),
             faces: Vec::new(),
             walks: HalfWalks::default(),
@@ -736,22 +745,89 @@ impl BorderCache {
         let order = self.closed_cuts_in_order(conn, label, border_slot);
         order
             .into_iter()
-            .map(|(i, f, id)| {
-                self.walk_closed_again(conn, pos, label, id, f, i);
+            .map(|(_, _, id)| {
+                self.walk_closed_again(conn, pos, label, border_slot, id);
                 id
             })
             .collect()
     }
 
+    /// Notes faces that changed place in the border face list (`moved`,
+    /// `border_slot` the places now), after [`Self::update`]: a closed cut
+    /// through one is walked again before the next check if that face may now
+    /// be its first in the list, or was and moved back. Places only move
+    /// down but when a trial is undone; each move costs a look.
+    pub fn faces_moved(&mut self, moved: &[FaceId], border_slot: &[u32]) {
+        for &g in moved {
+            let c = self.face_cut[g.idx()];
+            if c == NONE || c & TRIPLE != 0 {
+                continue;
+            }
+            let Some((from, slot)) = self.closed_from[c as usize] else {
+                continue; // open, or closed and walked again anyway
+            };
+            let now = border_slot[g.idx()];
+            let length = self.cuts[c as usize].as_ref().expect("a closed cut").length;
+            if g == from && now < slot {
+                // Still the first: the same walk, a new place in the order.
+                self.closed_index.remove(&(longer_first(length), slot, c));
+                self.closed_index.insert((longer_first(length), now, c));
+                self.closed_from[c as usize] = Some((from, now));
+            } else if g == from || now < slot {
+                self.closed_index.remove(&(longer_first(length), slot, c));
+                self.closed_from[c as usize] = None;
+                self.closed_dirty.push(c);
+            }
+        }
+    }
+
+    /// For the tiler's self-check: every closed cut filed in `closed_index`
+    /// is filed under its first face in the border face list now, at that
+    /// face's place, and with the length of a walk from there, to the bit;
+    /// the others wait in `closed_dirty`.
+    #[cfg(test)]
+    pub fn check_closed_index(
+        &self,
+        conn: &Connectivity,
+        pos: &[DVec3],
+        label: &[TileId],
+        border_slot: &[u32],
+    ) {
+        let mut filed = 0;
+        for &id in &self.closed {
+            let Some((from, slot)) = self.closed_from[id as usize] else {
+                assert!(
+                    self.closed_dirty.contains(&id),
+                    "closed cut {id} neither filed nor due"
+                );
+                continue;
+            };
+            filed += 1;
+            let (now, i, f) = self.closed_start(conn, label, border_slot, id);
+            assert_eq!((f, now), (from, slot), "closed cut {id}'s first face");
+            let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut Vec::new());
+            let c = self.cuts[id as usize].as_ref().expect("a closed cut");
+            assert_eq!(
+                len.to_bits(),
+                c.length.to_bits(),
+                "closed cut {id}'s length"
+            );
+            assert!(
+                self.closed_index.contains(&(longer_first(len), slot, id)),
+                "closed cut {id} not filed"
+            );
+        }
+        assert_eq!(filed, self.closed_index.len(), "stale closed cuts filed");
+    }
+
     /// The longest closed cut, ties to the first `Borders::compute` lists
     /// (the first of [`Self::walk_closed_cuts`]'s with the greatest length),
-    /// walked again from where that listing walks it: what the checks ask of
-    /// the closed cuts. Only the cuts whose length as last walked is within
-    /// a millionth of the longest are walked again (the same segments summed
-    /// from another start differ in their last bits: a relative 1e-9 for a
-    /// cut of ten million segments), so a check costs the few near the top,
-    /// not every closed cut of the mesh (thousands on a scan with floating
-    /// parts, each closed until its repair).
+    /// walked from where that listing walks it: what the checks ask of the
+    /// closed cuts. Each closed cut is walked again only when new or when its
+    /// first face in the border face list may have changed
+    /// ([`Self::faces_moved`]), so a check costs what changed, not every
+    /// closed cut of the mesh (one per closed part, thousands on a scan with
+    /// floating parts, until each is repaired).
     pub fn longest_closed_cut(
         &mut self,
         conn: &Connectivity,
@@ -759,48 +835,39 @@ impl BorderCache {
         label: &[TileId],
         border_slot: &[u32],
     ) -> Option<u32> {
-        let &(top, _) = self.closed_by_length.first()?;
-        let floor = f64::from_bits(!top) * (1.0 - 1e-6);
-        let near: Vec<u32> = self
-            .closed_by_length
-            .iter()
-            .take_while(|&&(k, _)| f64::from_bits(!k) >= floor)
-            .map(|&(_, id)| id)
-            .collect();
-        // Longest, ties to the smallest first face in the border face list.
-        let mut best: Option<(u64, u32, u32)> = None;
-        for id in near {
-            let (slot, i, f) = self.closed_start(conn, label, border_slot, id);
-            let length = self.walk_closed_again(conn, pos, label, id, f, i);
-            let key = (longer_first(length), slot, id);
-            if best.is_none_or(|b| key < b) {
-                best = Some(key);
+        for id in std::mem::take(&mut self.closed_dirty) {
+            let live = matches!(&self.cuts[id as usize], Some(c) if c.start.is_none());
+            if live && self.closed_from[id as usize].is_none() {
+                self.walk_closed_again(conn, pos, label, border_slot, id);
             }
         }
-        best.map(|(_, _, id)| id)
+        self.closed_index.first().map(|&(_, _, id)| id)
     }
 
-    /// Walks the closed cut `id` again from slot `i` of face `f` (where the
-    /// listing starts it), keeping its segments and length; its length.
+    /// Walks the closed cut `id` again from where the listing walks it (its
+    /// first face in the border face list, `border_slot`), keeping its
+    /// segments and length, and files it in `closed_index`.
     fn walk_closed_again(
         &mut self,
         conn: &Connectivity,
         pos: &[DVec3],
         label: &[TileId],
+        border_slot: &[u32],
         id: u32,
-        f: FaceId,
-        i: usize,
-    ) -> f64 {
+    ) {
+        let (slot, i, f) = self.closed_start(conn, label, border_slot, id);
         let mut segs = std::mem::take(&mut self.walks.joined);
         segs.clear();
         let (_, len) = walk_cut(conn, pos, label, f, i, false, &mut segs);
         let c = self.cuts[id as usize].as_mut().expect("a closed cut");
-        self.closed_by_length.remove(&(longer_first(c.length), id));
-        self.closed_by_length.insert((longer_first(len), id));
+        if let Some((_, old)) = self.closed_from[id as usize] {
+            self.closed_index.remove(&(longer_first(c.length), old, id));
+        }
+        self.closed_index.insert((longer_first(len), slot, id));
+        self.closed_from[id as usize] = Some((f, slot));
         c.segs = Segs::new(&segs);
         c.length = len;
         self.walks.joined = segs;
-        len
     }
 
     fn remove_cut(&mut self, c: u32) {
@@ -837,7 +904,10 @@ impl BorderCache {
             }
             None => {
                 self.closed.remove(&c);
-                self.closed_by_length.remove(&(longer_first(rec.length), c));
+                if let Some((_, slot)) = self.closed_from[c as usize].take() {
+                    self.closed_index
+                        .remove(&(longer_first(rec.length), slot, c));
+                }
             }
         }
         self.free.push(c);
@@ -1078,6 +1148,7 @@ impl BorderCache {
             Some(id) => id,
             None => {
                 self.cuts.push(None);
+                self.closed_from.push(None);
                 (self.cuts.len() - 1) as u32
             }
         };
@@ -1096,7 +1167,7 @@ impl BorderCache {
             }
             None => {
                 self.closed.insert(id);
-                self.closed_by_length.insert((longer_first(rec.length), id));
+                self.closed_dirty.push(id);
             }
         }
         self.cuts[id as usize] = Some(rec);

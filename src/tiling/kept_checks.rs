@@ -44,6 +44,10 @@ struct LinkEdge {
 pub struct KeptChecks {
     /// The tile pairs with several cuts.
     shared: BTreeSet<[TileId; 2]>,
+    /// The longest cut of each pair in `shared`, in the order the check
+    /// picks them (longest, then by start), each pair's once; the pairs
+    /// whose cuts changed since, to look at again before it picks.
+    shared_best: Best<[TileId; 2]>,
     /// Per tile, its cuts, each with the tile on its other side (events are
     /// taken in order while the cache is already past them: what is filed
     /// here must not need the cache).
@@ -55,6 +59,11 @@ pub struct KeptChecks {
     triple_tiles: Vec<(u32, [TileId; 3])>,
     /// The sorted tile triples with several triple points.
     doubled: BTreeSet<[TileId; 3]>,
+    /// The longest cut at the triple points of each triple in `doubled`, as
+    /// `shared_best`; `doubled_faces`: triple point faces whose cuts changed
+    /// (their triples are looked at again).
+    doubled_best: Best<[TileId; 3]>,
+    doubled_faces: Vec<u32>,
     /// Per tile, its base triangles; the tiles with none.
     links: TileLists<LinkEdge>,
     /// Tiles the per-tile state has room for (new ones start in `unused`).
@@ -144,6 +153,7 @@ impl KeptChecks {
     }
 
     fn add_cut(&mut self, id: u32, s: CutSummary) {
+        self.cut_changed(&s);
         let [a, b] = s.tiles;
         self.tile_cuts.push(a.idx(), (id, b));
         self.tile_cuts.push(b.idx(), (id, a));
@@ -158,6 +168,7 @@ impl KeptChecks {
     }
 
     fn remove_cut(&mut self, id: u32, s: CutSummary) {
+        self.cut_changed(&s);
         let [a, b] = s.tiles;
         self.tile_cuts.remove(a.idx(), &(id, b));
         self.tile_cuts.remove(b.idx(), &(id, a));
@@ -169,6 +180,73 @@ impl KeptChecks {
                 .remove(&(longer_first(s.length), start, id));
         }
         self.ratio.cut_changed(&s);
+    }
+
+    /// Notes a cut added or removed for the longest cuts of its pair and of
+    /// the triples at its ends.
+    fn cut_changed(&mut self, s: &CutSummary) {
+        self.shared_best.dirty.push(s.tiles);
+        for end in s.ends.iter().flatten() {
+            if let CutEnd::Triple(f) = *end {
+                self.doubled_faces.push(f.0);
+            }
+        }
+    }
+
+    /// The longest cut between a pair of tiles sharing several, ties by
+    /// start: the first of [`longest_open`] over all their cuts.
+    fn longest_shared(&mut self, cache: &BorderCache) -> Option<u32> {
+        for pair in std::mem::take(&mut self.shared_best.dirty) {
+            let best = if self.shared.contains(&pair) {
+                longest_open_key(cache, self.cuts_between(pair))
+            } else {
+                None
+            };
+            self.shared_best.set(pair, best);
+        }
+        if super::border_self_check() {
+            for &pair in &self.shared {
+                let fresh = longest_open_key(cache, self.cuts_between(pair));
+                assert_eq!(self.shared_best.of.get(&pair).copied(), fresh, "{pair:?}");
+            }
+            assert_eq!(self.shared_best.of.len(), self.shared.len());
+        }
+        self.shared_best.first()
+    }
+
+    /// The longest cut at the triple points of a tile triple with several,
+    /// ties by start: the first of [`longest_open`] over all their cuts.
+    fn longest_doubled(&mut self, cache: &BorderCache) -> Option<u32> {
+        for f in std::mem::take(&mut self.doubled_faces) {
+            if let Some(e) = cache.triple_entry(FaceId(f)) {
+                let key = sorted(self.triple_tiles[e].1);
+                self.doubled_best.dirty.push(key);
+            }
+        }
+        for key in std::mem::take(&mut self.doubled_best.dirty) {
+            let best = if self.doubled.contains(&key) {
+                let cuts = self
+                    .triples_on(key)
+                    .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
+                    .filter(|&c| c != NONE);
+                longest_open_key(cache, cuts)
+            } else {
+                None
+            };
+            self.doubled_best.set(key, best);
+        }
+        if super::border_self_check() {
+            for &key in &self.doubled {
+                let cuts = self
+                    .triples_on(key)
+                    .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
+                    .filter(|&c| c != NONE);
+                let fresh = longest_open_key(cache, cuts);
+                assert_eq!(self.doubled_best.of.get(&key).copied(), fresh, "{key:?}");
+            }
+            assert_eq!(self.doubled_best.of.len(), self.doubled.len());
+        }
+        self.doubled_best.first()
     }
 
     /// The triple points on the (sorted) tiles `key`.
@@ -210,6 +288,7 @@ impl KeptChecks {
         if self.triples_on(key).count() == 2 {
             self.doubled.insert(key);
         }
+        self.doubled_best.dirty.push(key);
         self.ratio.triple_changed(f);
     }
 
@@ -242,6 +321,7 @@ impl KeptChecks {
         if self.triples_on(key).count() == 1 {
             self.doubled.remove(&key);
         }
+        self.doubled_best.dirty.push(key);
         self.ratio.triple_changed(f);
     }
 
@@ -277,8 +357,7 @@ impl KeptChecks {
         if let Some(c) = longest_closed {
             return on_cut(c, Repair::Cuts);
         }
-        let of_shared = self.shared.iter().flat_map(|&p| self.cuts_between(p));
-        if let Some(c) = longest_open(cache, of_shared) {
+        if let Some(c) = self.longest_shared(cache) {
             return on_cut(c, Repair::Cuts);
         }
         if let Some(v) = self.boundary.arc_to_split_off(&is_seed) {
@@ -287,13 +366,7 @@ impl KeptChecks {
         if let Some(&(_, _, c)) = self.between_boundaries.first() {
             return on_cut(c, Repair::Simplicial);
         }
-        let of_doubled = self
-            .doubled
-            .iter()
-            .flat_map(|&k| self.triples_on(k))
-            .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
-            .filter(|&c| c != NONE);
-        if let Some(c) = longest_open(cache, of_doubled) {
+        if let Some(c) = self.longest_doubled(cache) {
             return on_cut(c, Repair::Simplicial);
         }
         self.base_mesh_violation(cache, seeds.len(), seeder)
@@ -377,12 +450,56 @@ impl KeptChecks {
 
 /// The longest of the open cuts `ids`; ties go to the smallest start.
 fn longest_open(cache: &BorderCache, ids: impl Iterator<Item = u32>) -> Option<u32> {
+    longest_open_key(cache, ids).map(|(_, _, c)| c)
+}
+
+/// [`longest_open`], with the order it decides by.
+fn longest_open_key(
+    cache: &BorderCache,
+    ids: impl Iterator<Item = u32>,
+) -> Option<(u64, CutStart, u32)> {
     ids.map(|c| {
         let s = cache.cut(c);
         (longer_first(s.length), s.start.expect("an open cut"), c)
     })
     .min()
-    .map(|(_, _, c)| c)
+}
+
+/// One candidate per group (a tile pair, a tile triple): its longest open
+/// cut, all groups' in [`longest_open`]'s order (a cut may be two groups'),
+/// so the first of them is the first of all their cuts; and the groups
+/// whose cuts changed since.
+struct Best<K> {
+    order: BTreeSet<((u64, CutStart, u32), K)>,
+    of: std::collections::BTreeMap<K, (u64, CutStart, u32)>,
+    dirty: Vec<K>,
+}
+
+impl<K> Default for Best<K> {
+    fn default() -> Self {
+        Best {
+            order: BTreeSet::new(),
+            of: std::collections::BTreeMap::new(),
+            dirty: Vec::new(),
+        }
+    }
+}
+
+impl<K: Ord + Copy> Best<K> {
+    /// Group `k`'s candidate is now `best` (`None`: not a group).
+    fn set(&mut self, k: K, best: Option<(u64, CutStart, u32)>) {
+        if let Some(old) = self.of.remove(&k) {
+            self.order.remove(&(old, k));
+        }
+        if let Some(b) = best {
+            self.order.insert((b, k));
+            self.of.insert(k, b);
+        }
+    }
+
+    fn first(&self) -> Option<u32> {
+        self.order.first().map(|&((_, _, c), _)| c)
+    }
 }
 
 fn sorted(mut t: [TileId; 3]) -> [TileId; 3] {

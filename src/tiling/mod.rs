@@ -477,6 +477,9 @@ struct Tiler<'a> {
     #[cfg(test)]
     visited: Vec<u8>,
     relabelled: Vec<VertexId>,
+    /// Scratch: the faces that moved in the border face list since the
+    /// last update of the cut cache.
+    moved: Vec<FaceId>,
     cache: BorderCache,
     /// The checks' indexes, kept in step with `cache`.
     kept: KeptChecks,
@@ -515,6 +518,7 @@ impl<'a> Tiler<'a> {
             #[cfg(test)]
             visited: Vec::new(),
             relabelled: Vec::new(),
+            moved: Vec::new(),
             cache: BorderCache::new(conn),
             kept: KeptChecks::new(conn),
             pending: Vec::new(),
@@ -661,9 +665,11 @@ impl<'a> Tiler<'a> {
             list: &self.pending,
             position: &self.pending_at,
         };
-        let is_border = &self.border.get().is_border;
+        let border = self.border.get();
         self.cache
-            .update(self.conn, self.pos, labels, &changed, is_border);
+            .update(self.conn, self.pos, labels, &changed, &border.is_border);
+        border.take_moved(&mut self.moved);
+        self.cache.faces_moved(&self.moved, &border.slot);
         self.kept.update(
             self.conn,
             &mut self.cache,
@@ -676,6 +682,9 @@ impl<'a> Tiler<'a> {
         }
         if border_self_check() {
             self.cache.debug_check(self.conn, labels, "update");
+            #[cfg(test)]
+            self.cache
+                .check_closed_index(self.conn, self.pos, labels, &self.border.get().slot);
         }
     }
 
