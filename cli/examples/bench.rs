@@ -256,7 +256,29 @@ const CASES: &[(&str, &str)] = &[
         "soup",
         "shapes::triangle_soup(400000, 1): 400 k separate triangles",
     ),
+    (
+        "parts",
+        "16000 separate shapes::icosphere(1), all alike: 1.28 M triangles, a closed part each",
+    ),
 ];
+
+/// `n` copies of `part`, side by side: separate closed parts, all alike
+/// (their closed cuts, until repaired, of one length).
+fn parts(part: &TriMesh, n: usize) -> TriMesh {
+    let mut m = TriMesh {
+        positions: Vec::new(),
+        triangles: Vec::new(),
+    };
+    for i in 0..n {
+        let mut p = part.clone();
+        for q in &mut p.positions {
+            q.x += 3.0 * (i % 128) as f64;
+            q.y += 3.0 * (i / 128) as f64;
+        }
+        m.append(&p);
+    }
+    m
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -331,5 +353,8 @@ fn main() {
     }
     if want("soup") {
         run("soup", &shapes::triangle_soup(400_000, 1), &default);
+    }
+    if want("parts") {
+        run("parts", &parts(&shapes::icosphere(1), 16_000), &default);
     }
 }
