@@ -980,6 +980,11 @@ impl Restarts for Tiler<'_> {
             return Ok(Some((v, why.into())));
         }
         self.refresh();
+        // (At one check in eight: each looks at every vertex.)
+        #[cfg(test)]
+        if border_self_check() && self.seeds_added % 8 == 0 {
+            self.check_searches();
+        }
         let labels = self.growth.labels();
         let closed =
             self.cache
@@ -1101,6 +1106,71 @@ impl restart::Elements for Tiler<'_> {
     }
     fn seed_component(&self, t: TileId) -> ComponentId {
         self.conn.vertex_component(self.growth.seeds()[t.idx()])
+    }
+    /// A search from the tiles' seeds over ring neighbours in them: growth
+    /// is complete when a check seeds, and every vertex then has its
+    /// parent's tile, a ring neighbour's, so each tile's vertices hang from
+    /// its seed. Costs the tiles, not the mesh.
+    fn of_tiles(&self, tiles: &[TileId]) -> Vec<usize> {
+        let labels = self.growth.labels();
+        let starts = tiles.iter().map(|t| self.growth.seeds()[t.idx()]);
+        self.search_from(starts, |x| tiles.contains(&labels[x.idx()]))
+    }
+    /// A search from the seeds over each component (connected through its
+    /// rings): costs the components, not the mesh.
+    fn of_seed_components(&self, tiles: &[TileId]) -> Vec<usize> {
+        let starts = tiles.iter().map(|t| self.growth.seeds()[t.idx()]);
+        self.search_from(starts, |_| true)
+    }
+}
+
+impl Tiler<'_> {
+    /// The self-check of the searches `seed_in_tiles` makes (growth
+    /// complete): they find what looking at every vertex finds, for the
+    /// first, a middle and the last tile.
+    #[cfg(test)]
+    fn check_searches(&self) {
+        use restart::Elements;
+        let n = self.growth.seeds().len();
+        for tiles in [
+            vec![TileId(0)],
+            vec![TileId::from(n / 2), TileId::from(n - 1)],
+        ] {
+            let mut found = self.of_tiles(&tiles);
+            found.sort_unstable();
+            let every: Vec<usize> = (0..self.count())
+                .filter(|&v| tiles.contains(&self.tile(v)))
+                .collect();
+            assert_eq!(found, every, "the vertices of tiles {tiles:?}");
+            let mut found = self.of_seed_components(&tiles);
+            found.sort_unstable();
+            let comps: Vec<ComponentId> = tiles.iter().map(|&t| self.seed_component(t)).collect();
+            let every: Vec<usize> = (0..self.count())
+                .filter(|&v| comps.contains(&self.component(v)))
+                .collect();
+            assert_eq!(found, every, "the vertices of tiles {tiles:?}' components");
+        }
+    }
+
+    /// The vertices reached from `starts` through ring neighbours for which
+    /// `within` holds (the starts always), each once, in no set order.
+    fn search_from(
+        &self,
+        starts: impl Iterator<Item = VertexId>,
+        within: impl Fn(VertexId) -> bool,
+    ) -> Vec<usize> {
+        let mut seen: std::collections::HashSet<u32> = std::collections::HashSet::new();
+        let mut stack: Vec<VertexId> = starts.filter(|s| seen.insert(s.0)).collect();
+        let mut found: Vec<usize> = stack.iter().map(|s| s.idx()).collect();
+        while let Some(v) = stack.pop() {
+            for &x in self.conn.ring(v) {
+                if within(x) && seen.insert(x.0) {
+                    stack.push(x);
+                    found.push(x.idx());
+                }
+            }
+        }
+        found
     }
 }
 

@@ -137,21 +137,38 @@ pub trait Elements {
     fn component(&self, x: usize) -> ComponentId;
     /// The component of tile `t`'s seed.
     fn seed_component(&self, t: TileId) -> ComponentId;
+    /// The elements of `tiles`, in any order; by default found by looking at
+    /// every element (a method that can find them from their seeds, in time
+    /// proportional to the tiles, says so).
+    fn of_tiles(&self, tiles: &[TileId]) -> Vec<usize> {
+        (0..self.count())
+            .filter(|&x| tiles.contains(&self.tile(x)))
+            .collect()
+    }
+    /// The elements of the components of `tiles`' seeds, in any order; by
+    /// default found by looking at every element.
+    fn of_seed_components(&self, tiles: &[TileId]) -> Vec<usize> {
+        let comps: Vec<ComponentId> = tiles.iter().map(|&t| self.seed_component(t)).collect();
+        (0..self.count())
+            .filter(|&x| comps.contains(&self.component(x)))
+            .collect()
+    }
 }
 
 /// The non-seed element of `tiles` farthest from its seed; failing that, of
 /// their components; `None` when every element there is a seed.
 pub fn seed_in_tiles(e: &impl Elements, tiles: &[TileId]) -> Option<usize> {
-    let n = e.count();
     let dist = |x: usize| e.dist(x);
+    // The order of the candidates does not matter: `farthest` breaks ties.
     farthest(
-        (0..n).filter(|&x| tiles.contains(&e.tile(x)) && !e.is_seed(x)),
+        e.of_tiles(tiles).into_iter().filter(|&x| !e.is_seed(x)),
         dist,
     )
     .or_else(|| {
-        let comps: Vec<ComponentId> = tiles.iter().map(|&t| e.seed_component(t)).collect();
         farthest(
-            (0..n).filter(|&x| comps.contains(&e.component(x)) && !e.is_seed(x)),
+            e.of_seed_components(tiles)
+                .into_iter()
+                .filter(|&x| !e.is_seed(x)),
             dist,
         )
     })
