@@ -306,7 +306,7 @@ fn cut_starts(
 }
 
 /// Positive lengths in decreasing order (their bit patterns increase with them).
-fn longer_first(length: f64) -> u64 {
+pub(super) fn longer_first(length: f64) -> u64 {
     !length.to_bits()
 }
 

@@ -13,7 +13,7 @@
 //! and boundary lengths are summed per tile in the listing's order, so they
 //! are the same to the bit.
 
-use super::borders::{BorderCache, CacheEvent, CutEnd, CutStart, CutSummary};
+use super::borders::{longer_first, BorderCache, CacheEvent, CutEnd, CutStart, CutSummary};
 use super::checks::Seeder;
 use super::marks::Bits;
 use super::tile_lists::TileLists;
@@ -24,11 +24,6 @@ use glam::DVec3;
 use std::collections::{BTreeSet, HashMap};
 
 const NONE: u32 = u32::MAX;
-
-/// Positive lengths in decreasing order (their bit patterns increase with them).
-fn longer_first(length: f64) -> u64 {
-    !length.to_bits()
-}
 
 /// A triangle of the base mesh at a tile: the other two tiles, and the
 /// triple point face it stands for.
@@ -225,11 +220,7 @@ impl KeptChecks {
         }
         for key in std::mem::take(&mut self.doubled_best.dirty) {
             let best = if self.doubled.contains(&key) {
-                let cuts = self
-                    .triples_on(key)
-                    .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
-                    .filter(|&c| c != NONE);
-                longest_open_key(cache, cuts)
+                longest_open_key(cache, self.cuts_at_triples_on(cache, key))
             } else {
                 None
             };
@@ -237,16 +228,23 @@ impl KeptChecks {
         }
         if super::border_self_check() {
             for &key in &self.doubled {
-                let cuts = self
-                    .triples_on(key)
-                    .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
-                    .filter(|&c| c != NONE);
-                let fresh = longest_open_key(cache, cuts);
+                let fresh = longest_open_key(cache, self.cuts_at_triples_on(cache, key));
                 assert_eq!(self.doubled_best.of.get(&key).copied(), fresh, "{key:?}");
             }
             assert_eq!(self.doubled_best.of.len(), self.doubled.len());
         }
         self.doubled_best.first()
+    }
+
+    /// The cuts at the triple points on the (sorted) tiles `key`.
+    fn cuts_at_triples_on<'s>(
+        &'s self,
+        cache: &'s BorderCache,
+        key: [TileId; 3],
+    ) -> impl Iterator<Item = u32> + 's {
+        self.triples_on(key)
+            .flat_map(|f| cache.triple_slots(FaceId(f)).expect("a kept triple point"))
+            .filter(|&c| c != NONE)
     }
 
     /// The triple points on the (sorted) tiles `key`.

@@ -1138,16 +1138,11 @@ impl Tiler<'_> {
         ] {
             let mut found = self.of_tiles(&tiles);
             found.sort_unstable();
-            let every: Vec<usize> = (0..self.count())
-                .filter(|&v| tiles.contains(&self.tile(v)))
-                .collect();
+            let every = restart::every_of_tiles(self, &tiles);
             assert_eq!(found, every, "the vertices of tiles {tiles:?}");
             let mut found = self.of_seed_components(&tiles);
             found.sort_unstable();
-            let comps: Vec<ComponentId> = tiles.iter().map(|&t| self.seed_component(t)).collect();
-            let every: Vec<usize> = (0..self.count())
-                .filter(|&v| comps.contains(&self.component(v)))
-                .collect();
+            let every = restart::every_of_seed_components(self, &tiles);
             assert_eq!(found, every, "the vertices of tiles {tiles:?}' components");
         }
     }

@@ -140,19 +140,36 @@ pub trait Elements {
     /// The elements of `tiles`, in any order; by default found by looking at
     /// every element (a method that can find them from their seeds, in time
     /// proportional to the tiles, says so).
-    fn of_tiles(&self, tiles: &[TileId]) -> Vec<usize> {
-        (0..self.count())
-            .filter(|&x| tiles.contains(&self.tile(x)))
-            .collect()
+    fn of_tiles(&self, tiles: &[TileId]) -> Vec<usize>
+    where
+        Self: Sized,
+    {
+        every_of_tiles(self, tiles)
     }
     /// The elements of the components of `tiles`' seeds, in any order; by
     /// default found by looking at every element.
-    fn of_seed_components(&self, tiles: &[TileId]) -> Vec<usize> {
-        let comps: Vec<ComponentId> = tiles.iter().map(|&t| self.seed_component(t)).collect();
-        (0..self.count())
-            .filter(|&x| comps.contains(&self.component(x)))
-            .collect()
+    fn of_seed_components(&self, tiles: &[TileId]) -> Vec<usize>
+    where
+        Self: Sized,
+    {
+        every_of_seed_components(self, tiles)
     }
+}
+
+/// [`Elements::of_tiles`] by a look at every element, in index order.
+pub fn every_of_tiles(e: &impl Elements, tiles: &[TileId]) -> Vec<usize> {
+    (0..e.count())
+        .filter(|&x| tiles.contains(&e.tile(x)))
+        .collect()
+}
+
+/// [`Elements::of_seed_components`] by a look at every element, in index
+/// order.
+pub fn every_of_seed_components(e: &impl Elements, tiles: &[TileId]) -> Vec<usize> {
+    let comps: Vec<ComponentId> = tiles.iter().map(|&t| e.seed_component(t)).collect();
+    (0..e.count())
+        .filter(|&x| comps.contains(&e.component(x)))
+        .collect()
 }
 
 /// The non-seed element of `tiles` farthest from its seed; failing that, of
