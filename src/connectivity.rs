@@ -7,6 +7,7 @@
 
 use crate::ids::{ComponentId, EdgeId, FaceId, VertexId};
 use crate::mesh::MeshError;
+use std::sync::OnceLock;
 use vtile_prefetch::prefetch;
 
 /// Connectivity of a validated manifold triangle mesh.
@@ -14,20 +15,11 @@ use vtile_prefetch::prefetch;
 pub struct Connectivity {
     vertex_count: usize,
     triangles: Vec<[u32; 3]>,
-    /// Edge `e` joins `edges[e][0] < edges[e][1]`.
-    edges: Vec<[VertexId; 2]>,
-    /// The one or two faces on each edge (the second is `INVALID` on the boundary).
-    edge_faces: Vec<[FaceId; 2]>,
-    /// `face_edges[f][i]` joins corners `i` and `i + 1` of `f`.
-    face_edges: Vec<[EdgeId; 3]>,
-    /// CSR offsets into the ring arrays, one per vertex plus one.
-    ring_offset: Vec<u32>,
-    /// Neighbours of each vertex in cyclic (or fan) order.
-    ring_vertex: Vec<VertexId>,
-    /// `ring_face[k]` lies between `ring_vertex[k]` and `ring_vertex[k + 1]`
-    /// (cyclically); `INVALID` after the last neighbour of an open fan.
-    ring_face: Vec<FaceId>,
-    boundary_vertex: Vec<bool>,
+    /// The numbered edges: built with the rest, or when first asked for
+    /// ([`Self::build_edges_on_demand`]), by whichever thread asks first
+    /// (the others wait for it).
+    edges: OnceLock<Edges>,
+    rings: Rings,
     boundary_loops: BoundaryLoops,
     vertex_component: Vec<ComponentId>,
     component_count: usize,
@@ -591,9 +583,14 @@ impl AroundVertices for Connectivity {
 }
 
 /// The ordered one-rings (CSR), as [`Connectivity`] keeps them.
+#[derive(Clone, Debug)]
 struct Rings {
+    /// CSR offsets into the ring arrays, one per vertex plus one.
     offset: Vec<u32>,
+    /// Neighbours of each vertex in cyclic (or fan) order.
     vertex: Vec<VertexId>,
+    /// `face[k]` lies between `vertex[k]` and `vertex[k + 1]` (cyclically);
+    /// `INVALID` after the last neighbour of an open fan.
     face: Vec<FaceId>,
     boundary_vertex: Vec<bool>,
 }
@@ -684,6 +681,7 @@ impl Rings {
         self.boundary_vertex.len()
     }
 
+    #[inline]
     fn range(&self, v: usize) -> std::ops::Range<usize> {
         self.offset[v] as usize..self.offset[v + 1] as usize
     }
@@ -736,9 +734,13 @@ fn prefetch_faces(face_edges: &[[EdgeId; 3]], triangles: &[[u32; 3]], rings: &Ri
 }
 
 /// The undirected edges, as [`Connectivity`] keeps them.
+#[derive(Clone, Debug)]
 struct Edges {
+    /// Edge `e` joins `edges[e][0] < edges[e][1]`.
     edges: Vec<[VertexId; 2]>,
+    /// The one or two faces on each edge (the second is `INVALID` on the boundary).
     edge_faces: Vec<[FaceId; 2]>,
+    /// `face_edges[f][i]` joins corners `i` and `i + 1` of `f`.
     face_edges: Vec<[EdgeId; 3]>,
 }
 
@@ -748,11 +750,15 @@ impl Edges {
     /// ([`Connectivity::ring_edges`]), in constant time whatever the
     /// valences.
     fn build(triangles: &[[u32; 3]], rings: &Rings) -> Self {
-        let mut edges = Edges {
-            edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
-            edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
-            face_edges: vec![[EdgeId::INVALID; 3]; triangles.len()],
-        };
+        Self::build_in(EdgeRoom::for_mesh(triangles, rings), triangles, rings)
+    }
+
+    /// [`Self::build`] in the arrays of `room`.
+    fn build_in(room: EdgeRoom, triangles: &[[u32; 3]], rings: &Rings) -> Self {
+        let mut edges = room.0;
+        edges
+            .face_edges
+            .resize(triangles.len(), [EdgeId::INVALID; 3]);
         edges.number_from_smaller_ends(triangles, rings);
         edges
     }
@@ -776,6 +782,23 @@ impl Edges {
                 }
             }
         }
+    }
+}
+
+/// Room for a mesh's edges: the arrays, allocated and not yet written.
+/// Allocated on the thread that will free them (an allocator keeps a
+/// thread's freed memory for that thread: arrays made on a helper thread
+/// and freed on the main one are not reused by the main one's next arrays,
+/// whose pages are then new, each a page fault, again).
+pub struct EdgeRoom(Edges);
+
+impl EdgeRoom {
+    fn for_mesh(triangles: &[[u32; 3]], rings: &Rings) -> Self {
+        EdgeRoom(Edges {
+            edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
+            face_edges: Vec::with_capacity(triangles.len()),
+        })
     }
 }
 
@@ -914,6 +937,83 @@ impl Connectivity {
         triangles: &[[u32; 3]],
         beside: impl FnOnce(&FaceRings) -> R + Send,
     ) -> Result<(Self, R), MeshError> {
+        let rings = Self::checked_rings(vertex_count, triangles)?;
+        // The edges, and beside them the loops, the components (which need
+        // only the rings) and the connectivity's copy of the triangles, on
+        // two threads where that pays.
+        let face_rings = FaceRings {
+            offset: &rings.offset,
+            face: &rings.face,
+            boundary_vertex: &rings.boundary_vertex,
+        };
+        let (edges, ((boundary_loops, components, triangles), beside)) = crate::parallel::join(
+            crate::parallel::parts(3 * triangles.len()) > 1,
+            || Edges::build(triangles, &rings),
+            || (Self::rest(triangles, &rings), beside(&face_rings)),
+        );
+        let conn = Connectivity {
+            vertex_count,
+            triangles,
+            edges: OnceLock::from(edges),
+            rings,
+            boundary_loops,
+            vertex_component: components.vertex,
+            component_count: components.count,
+        };
+        Ok((conn, beside))
+    }
+
+    /// [`Self::build`], but the edges numbered only when first asked for,
+    /// by the thread that asks first ([`Self::number_edges`]): work that
+    /// needs only the rings, the loops and the components (a growth) can
+    /// start while another thread numbers them.
+    pub fn build_edges_on_demand(
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+    ) -> Result<Self, MeshError> {
+        let rings = Self::checked_rings(vertex_count, triangles)?;
+        let (boundary_loops, components, triangles) = Self::rest(triangles, &rings);
+        Ok(Connectivity {
+            vertex_count,
+            triangles,
+            edges: OnceLock::new(),
+            rings,
+            boundary_loops,
+            vertex_component: components.vertex,
+            component_count: components.count,
+        })
+    }
+
+    /// Room for the edges, to hand to [`Self::number_edges_in`] on another
+    /// thread (allocated on this one, which will free them).
+    pub fn edge_room(&self) -> EdgeRoom {
+        EdgeRoom::for_mesh(&self.triangles, &self.rings)
+    }
+
+    /// Numbers the edges in `room` if no thread has yet (waits if one is at
+    /// it; `room` is then let go).
+    pub fn number_edges_in(&self, room: EdgeRoom) {
+        self.edges
+            .get_or_init(|| Edges::build_in(room, &self.triangles, &self.rings));
+    }
+
+    #[inline]
+    fn edge_arrays(&self) -> &Edges {
+        self.edges
+            .get_or_init(|| Edges::build(&self.triangles, &self.rings))
+    }
+
+    /// The loops, the components and a copy of the triangles.
+    fn rest(triangles: &[[u32; 3]], rings: &Rings) -> (BoundaryLoops, Components, Vec<[u32; 3]>) {
+        (
+            boundary_loops(rings),
+            components(triangles, rings),
+            triangles.to_vec(),
+        )
+    }
+
+    /// The mesh's rings, once it has passed every check.
+    fn checked_rings(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Rings, MeshError> {
         check_indices(vertex_count, triangles)?;
         check_repeated_corners(triangles)?;
         let vertex_faces = VertexFaces::build(vertex_count, triangles);
@@ -926,41 +1026,7 @@ impl Connectivity {
         }
         let rings = rings?;
         drop(vertex_faces);
-        // The edges, and beside them the loops, the components (which need
-        // only the rings) and the connectivity's copy of the triangles, on
-        // two threads where that pays.
-        let face_rings = FaceRings {
-            offset: &rings.offset,
-            face: &rings.face,
-            boundary_vertex: &rings.boundary_vertex,
-        };
-        let (edges, (boundary_loops, components, triangles, beside)) = crate::parallel::join(
-            crate::parallel::parts(3 * triangles.len()) > 1,
-            || Edges::build(triangles, &rings),
-            || {
-                (
-                    boundary_loops(&rings),
-                    components(triangles, &rings),
-                    triangles.to_vec(),
-                    beside(&face_rings),
-                )
-            },
-        );
-        let conn = Connectivity {
-            vertex_count,
-            triangles,
-            edges: edges.edges,
-            edge_faces: edges.edge_faces,
-            face_edges: edges.face_edges,
-            ring_offset: rings.offset,
-            ring_vertex: rings.vertex,
-            ring_face: rings.face,
-            boundary_vertex: rings.boundary_vertex,
-            boundary_loops,
-            vertex_component: components.vertex,
-            component_count: components.count,
-        };
-        Ok((conn, beside))
+        Ok(rings)
     }
 
     /// Number of vertices (referenced or not).
@@ -973,7 +1039,7 @@ impl Connectivity {
     }
     /// Number of undirected edges.
     pub fn edge_count(&self) -> usize {
-        self.edges.len()
+        self.edge_arrays().edges.len()
     }
     /// Every face's corners, in face order.
     pub fn triangles(&self) -> &[[u32; 3]] {
@@ -988,18 +1054,18 @@ impl Connectivity {
     /// Endpoints of edge `e`, smaller first.
     #[inline]
     pub fn edge(&self, e: EdgeId) -> [VertexId; 2] {
-        self.edges[e.idx()]
+        self.edge_arrays().edges[e.idx()]
     }
     /// Faces on edge `e`; the second is `INVALID` on a boundary edge.
     #[inline]
     pub fn edge_faces(&self, e: EdgeId) -> [FaceId; 2] {
-        self.edge_faces[e.idx()]
+        self.edge_arrays().edge_faces[e.idx()]
     }
     /// The face across edge `e` from face `f` (`e` an edge of `f`); `None`
     /// on a boundary edge.
     #[inline]
     pub fn face_across(&self, f: FaceId, e: EdgeId) -> Option<FaceId> {
-        let [a, b] = self.edge_faces[e.idx()];
+        let [a, b] = self.edge_arrays().edge_faces[e.idx()];
         debug_assert!(a == f || b == f, "edge {e} is not an edge of face {f}");
         let other = if a == f { b } else { a };
         other.is_valid().then_some(other)
@@ -1012,29 +1078,31 @@ impl Connectivity {
     /// Which edge of face `f` edge `e` is: `face_edges(f)[slot] == e`.
     #[inline]
     pub fn edge_slot(&self, f: FaceId, e: EdgeId) -> Option<usize> {
-        self.face_edges[f.idx()].iter().position(|&x| x == e)
+        self.edge_arrays().face_edges[f.idx()]
+            .iter()
+            .position(|&x| x == e)
     }
     /// Whether `e` lies in one face only.
     #[inline]
     pub fn is_boundary_edge(&self, e: EdgeId) -> bool {
-        !self.edge_faces[e.idx()][1].is_valid()
+        !self.edge_arrays().edge_faces[e.idx()][1].is_valid()
     }
     /// Edges of face `f`: edge `i` joins corners `i` and `i + 1`.
     #[inline]
     pub fn face_edges(&self, f: FaceId) -> [EdgeId; 3] {
-        self.face_edges[f.idx()]
+        self.edge_arrays().face_edges[f.idx()]
     }
     /// Neighbours of `v` in cyclic order (fan order from one boundary
     /// neighbour to the other at a boundary vertex).
     #[inline]
     pub fn ring(&self, v: VertexId) -> &[VertexId] {
-        &self.ring_vertex[self.ring_range(v)]
+        &self.rings.vertex[self.ring_range(v)]
     }
     /// Faces around `v`: entry `k` lies between ring neighbours `k` and `k + 1`;
     /// the last entry is `INVALID` at a boundary vertex.
     #[inline]
     pub fn ring_faces(&self, v: VertexId) -> &[FaceId] {
-        &self.ring_face[self.ring_range(v)]
+        &self.rings.face[self.ring_range(v)]
     }
     /// Edges from `v` to its ring neighbours, in ring order.
     #[inline]
@@ -1047,36 +1115,36 @@ impl Connectivity {
     /// read through a face on it.
     #[inline]
     fn ring_edge_at(&self, v: VertexId, ring: std::ops::Range<usize>, k: usize) -> EdgeId {
-        let [f, _] = faces_on_ring_edge(&self.ring_face, ring, k);
+        let [f, _] = faces_on_ring_edge(&self.rings.face, ring, k);
         let t = &self.triangles[f.idx()];
-        self.face_edges[f.idx()][edge_slot_of(t, v.0, self.ring_vertex[k].0)]
+        self.edge_arrays().face_edges[f.idx()][edge_slot_of(t, v.0, self.rings.vertex[k].0)]
     }
     /// Position of `v`'s ring in the flat ring arrays.
     #[inline]
     pub fn ring_range(&self, v: VertexId) -> std::ops::Range<usize> {
-        self.ring_offset[v.idx()] as usize..self.ring_offset[v.idx() + 1] as usize
+        self.rings.range(v.idx())
     }
     /// Flat CSR offsets of the rings (`vertex_count + 1` entries).
     pub fn ring_offsets(&self) -> &[u32] {
-        &self.ring_offset
+        &self.rings.offset
     }
     /// All ring faces, flat (see [`Self::ring_offsets`]).
     pub fn ring_faces_flat(&self) -> &[FaceId] {
-        &self.ring_face
+        &self.rings.face
     }
     /// All ring neighbours, flat (see [`Self::ring_offsets`]).
     pub fn ring_vertices_flat(&self) -> &[VertexId] {
-        &self.ring_vertex
+        &self.rings.vertex
     }
     /// Whether `v` lies on the mesh boundary.
     #[inline]
     pub fn is_boundary_vertex(&self, v: VertexId) -> bool {
-        self.boundary_vertex[v.idx()]
+        self.rings.boundary_vertex[v.idx()]
     }
     /// Whether `v` is in no triangle.
     #[inline]
     pub fn is_unreferenced(&self, v: VertexId) -> bool {
-        self.ring_offset[v.idx()] == self.ring_offset[v.idx() + 1]
+        self.rings.range(v.idx()).is_empty()
     }
     /// Boundary loops as cyclic vertex sequences.
     pub fn boundary_loops(&self) -> &BoundaryLoops {
@@ -1100,7 +1168,7 @@ impl Connectivity {
     /// The edge joining `a` and `b`, if any.
     pub fn find_edge(&self, a: VertexId, b: VertexId) -> Option<EdgeId> {
         let r = self.ring_range(a);
-        self.ring_vertex[r.clone()]
+        self.rings.vertex[r.clone()]
             .iter()
             .position(|&x| x == b)
             .map(|k| self.ring_edge_at(a, r.clone(), r.start + k))
@@ -1176,6 +1244,22 @@ mod tests {
                     "mesh {i} in {parts} parts"
                 );
             }
+
+            // The edges numbered on demand: the same error, or the same
+            // connectivity once numbered, whether by the first question
+            // or on another thread in room made here.
+            let on_demand = || Connectivity::build_edges_on_demand(m.vertex_count(), &m.triangles);
+            let asked = on_demand().inspect(|c| {
+                c.edge_count();
+            });
+            assert_eq!(format!("{asked:?}"), format!("{one:?}"), "mesh {i} asked");
+            let beside = on_demand().inspect(|c| {
+                let room = c.edge_room();
+                std::thread::scope(|s| {
+                    s.spawn(|| c.number_edges_in(room));
+                });
+            });
+            assert_eq!(format!("{beside:?}"), format!("{one:?}"), "mesh {i} beside");
         }
     }
 

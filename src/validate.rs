@@ -20,8 +20,22 @@ pub fn validate_beside<R: Send>(
     mesh: &TriMesh,
     beside: impl FnOnce(&FaceRings) -> R + Send,
 ) -> Result<(Connectivity, R), MeshError> {
-    let nv = mesh.positions.len();
-    check_indices(nv, &mesh.triangles)?;
+    check_positions(mesh)?;
+    Connectivity::build_beside(mesh.positions.len(), &mesh.triangles, beside)
+}
+
+/// [`validate`], the edges numbered only when first asked for
+/// ([`Connectivity::build_edges_on_demand`]): for a run that starts on the
+/// rings while another thread numbers them. The same checks and errors.
+pub fn validate_edges_on_demand(mesh: &TriMesh) -> Result<Connectivity, MeshError> {
+    check_positions(mesh)?;
+    Connectivity::build_edges_on_demand(mesh.positions.len(), &mesh.triangles)
+}
+
+/// Indices in range (reported first), then every coordinate finite and
+/// within range.
+fn check_positions(mesh: &TriMesh) -> Result<(), MeshError> {
+    check_indices(mesh.positions.len(), &mesh.triangles)?;
     let mut nonfinite = mesh
         .positions
         .iter()
@@ -33,5 +47,5 @@ pub fn validate_beside<R: Send>(
             count: 1 + nonfinite.count(),
         });
     }
-    Connectivity::build_beside(nv, &mesh.triangles, beside)
+    Ok(())
 }

@@ -133,10 +133,16 @@ pub fn tile_verified(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<(Tiling, Report), crate::Error> {
     let (conn_in, stats) = crate::tiling::validated(mesh, options, progress)?;
+    let room = conn_in.edge_room();
     let (tiling, topo_in) = crate::parallel::join(
         crate::parallel::parts(mesh.triangles.len()) > 1,
         || crate::tiling::tile_validated(mesh, &conn_in, options, stats, progress),
-        || topology::components(&conn_in),
+        // The edges numbered here first, beside the growth, which needs
+        // only the rings.
+        || {
+            conn_in.number_edges_in(room);
+            topology::components(&conn_in)
+        },
     );
     let tiling = tiling?;
     progress(0.97, "verifying");

@@ -167,13 +167,22 @@ pub fn tile_with_progress(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
     let (conn, stats) = validated(mesh, options, progress)?;
-    let tiling = tile_validated(mesh, &conn, options, stats, progress)?;
+    let room = conn.edge_room();
+    let (tiling, ()) = crate::parallel::join(
+        crate::parallel::parts(mesh.triangles.len()) > 1,
+        || tile_validated(mesh, &conn, options, stats, progress),
+        || conn.number_edges_in(room),
+    );
+    let tiling = tiling?;
     progress(1.0, "done");
     Ok(tiling)
 }
 
 /// The first step of a run: the options and the memory checked, the input
-/// validated; its connectivity and the run's statistics so far.
+/// validated; its connectivity and the run's statistics so far. The edges
+/// are numbered when first asked for: the caller has a thread number them
+/// ([`Connectivity::number_edges_in`]) while growth, which needs only the
+/// rings, starts on its own.
 pub(crate) fn validated(
     mesh: &TriMesh,
     options: &Options,
@@ -183,7 +192,7 @@ pub(crate) fn validated(
     check_memory(mesh)?;
     progress(0.0, "validating");
     let t0 = Instant::now();
-    let conn = crate::validate::validate(mesh)?;
+    let conn = crate::validate::validate_edges_on_demand(mesh)?;
     let stats = input_stats(&conn, t0);
     Ok((conn, stats))
 }

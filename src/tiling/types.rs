@@ -139,7 +139,8 @@ pub struct RunStats {
     pub seeds_cut_ratio: u32,
     /// Pairs (tile, triple point) still failing condition (5) at the end.
     pub cut_ratio_violations: u32,
-    /// Milliseconds spent validating and building connectivity.
+    /// Milliseconds spent validating and building connectivity (the edges
+    /// are numbered beside the growth, on another thread: not counted).
     pub ms_connectivity: f64,
     /// Milliseconds spent growing tiles and repairing (all restarts).
     pub ms_tiling: f64,
