@@ -734,7 +734,7 @@ fn prefetch_faces(face_edges: &[[EdgeId; 3]], triangles: &[[u32; 3]], rings: &Ri
 }
 
 /// The undirected edges, as [`Connectivity`] keeps them.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 struct Edges {
     /// Edge `e` joins `edges[e][0] < edges[e][1]`.
     edges: Vec<[VertexId; 2]>,
@@ -742,6 +742,20 @@ struct Edges {
     edge_faces: Vec<[FaceId; 2]>,
     /// `face_edges[f][i]` joins corners `i` and `i + 1` of `f`.
     face_edges: Vec<[EdgeId; 3]>,
+    /// How long numbering them took, in milliseconds.
+    ms: f64,
+}
+
+/// The edges, not how long they took (so that two connectivities of one
+/// mesh print alike).
+impl std::fmt::Debug for Edges {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Edges")
+            .field("edges", &self.edges)
+            .field("edge_faces", &self.edge_faces)
+            .field("face_edges", &self.face_edges)
+            .finish()
+    }
 }
 
 impl Edges {
@@ -755,11 +769,13 @@ impl Edges {
 
     /// [`Self::build`] in the arrays of `room`.
     fn build_in(room: EdgeRoom, triangles: &[[u32; 3]], rings: &Rings) -> Self {
+        let t = std::time::Instant::now();
         let mut edges = room.0;
         edges
             .face_edges
             .resize(triangles.len(), [EdgeId::INVALID; 3]);
         edges.number_from_smaller_ends(triangles, rings);
+        edges.ms = t.elapsed().as_secs_f64() * 1e3;
         edges
     }
 
@@ -798,6 +814,7 @@ impl EdgeRoom {
             edges: Vec::with_capacity(rings.vertex.len() / 2 + 1),
             edge_faces: Vec::with_capacity(rings.vertex.len() / 2 + 1),
             face_edges: Vec::with_capacity(triangles.len()),
+            ms: 0.0,
         })
     }
 }
@@ -988,6 +1005,11 @@ impl Connectivity {
     /// thread (allocated on this one, which will free them).
     pub fn edge_room(&self) -> EdgeRoom {
         EdgeRoom::for_mesh(&self.triangles, &self.rings)
+    }
+
+    /// How long numbering the edges took (milliseconds), once they are.
+    pub fn edge_numbering_ms(&self) -> Option<f64> {
+        self.edges.get().map(|e| e.ms)
     }
 
     /// Numbers the edges in `room` if no thread has yet (waits if one is at

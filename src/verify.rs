@@ -133,18 +133,23 @@ pub fn tile_verified(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<(Tiling, Report), crate::Error> {
     let (conn_in, stats) = crate::tiling::validated(mesh, options, progress)?;
-    let room = conn_in.edge_room();
+    // On one thread the tiling numbers them when it first asks.
+    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
+    let room = split.then(|| conn_in.edge_room());
     let (tiling, topo_in) = crate::parallel::join(
-        crate::parallel::parts(mesh.triangles.len()) > 1,
+        split,
         || crate::tiling::tile_validated(mesh, &conn_in, options, stats, progress),
         // The edges numbered here first, beside the growth, which needs
         // only the rings.
         || {
-            conn_in.number_edges_in(room);
+            if let Some(room) = room {
+                conn_in.number_edges_in(room);
+            }
             topology::components(&conn_in)
         },
     );
-    let tiling = tiling?;
+    let mut tiling = tiling?;
+    tiling.stats.ms_edges = conn_in.edge_numbering_ms().unwrap_or(0.0);
     progress(0.97, "verifying");
     let report = checked_report(&tiling, |r| {
         check_all(

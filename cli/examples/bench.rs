@@ -108,6 +108,7 @@ struct Row {
     bare_ms: f64,
     csr_ms: f64,
     conn_ms: f64,
+    edges_ms: f64,
     tiling_ms: f64,
     first_check_ms: f64,
     later_restarts: u32,
@@ -144,6 +145,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
     let verify_s = best(&|r| r.2.ms) / 1e3;
     let mut s = runs[0].1.clone();
     s.ms_connectivity = best(&|r| r.1.ms_connectivity);
+    s.ms_edges = best(&|r| r.1.ms_edges);
     s.ms_tiling = best(&|r| r.1.ms_tiling);
     s.ms_first_check = best(&|r| r.1.ms_first_check);
     let rest_ms = best(&|r| r.1.ms_base_mesh + r.1.ms_retriangulate);
@@ -175,6 +177,7 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
         bare_ms: bare * 1e3,
         csr_ms: csr_best * 1e3,
         conn_ms: s.ms_connectivity,
+        edges_ms: s.ms_edges,
         tiling_ms: s.ms_tiling,
         first_check_ms: s.ms_first_check,
         later_restarts: s.restarts - s.restarts_first_check,
@@ -190,10 +193,10 @@ fn bench(name: &str, m: &TriMesh, opts: &Options) -> Row {
 
 fn print_header() {
     println!(
-        "| case | triangles | tiles | restarts | bare pass ms | CSR ms | connectivity ms (×) | connectivity / CSR | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
+        "| case | triangles | tiles | restarts | bare pass ms | CSR ms | connectivity ms (×) | edges beside ms | connectivity / CSR | tiling ms (×) | base+retri ms (×) | verify ms (×) | total ms (×) | first check ms | µs per later restart | bare B/tri | tiler B/tri | B/tri (×) | verified |"
     );
     println!(
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
 }
 
@@ -201,7 +204,7 @@ fn print_row(r: &Row) {
     let x = |ms: f64| format!("{:.0} ({:.1}×)", ms, ms / r.bare_ms);
     let per_tri = |b: usize| b as f64 / r.triangles as f64;
     println!(
-        "| {} | {} | {} | {} | {:.0} | {:.0} | {} | {:.1} | {} | {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
+        "| {} | {} | {} | {} | {:.0} | {:.0} | {} | {:.0} | {:.1} | {} | {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} ({:.1}×) | {} |",
         r.name,
         r.triangles,
         r.tiles,
@@ -209,7 +212,8 @@ fn print_row(r: &Row) {
         r.bare_ms,
         r.csr_ms,
         x(r.conn_ms),
-        r.conn_ms / r.csr_ms,
+        r.edges_ms,
+        (r.conn_ms + r.edges_ms) / r.csr_ms,
         x(r.tiling_ms),
         x(r.rest_ms),
         x(r.verify_ms),

@@ -167,13 +167,16 @@ pub fn tile_with_progress(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
     let (conn, stats) = validated(mesh, options, progress)?;
-    let room = conn.edge_room();
+    // On one thread the tiling numbers them when it first asks.
+    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
+    let room = split.then(|| conn.edge_room());
     let (tiling, ()) = crate::parallel::join(
-        crate::parallel::parts(mesh.triangles.len()) > 1,
+        split,
         || tile_validated(mesh, &conn, options, stats, progress),
-        || conn.number_edges_in(room),
+        || room.map_or((), |room| conn.number_edges_in(room)),
     );
-    let tiling = tiling?;
+    let mut tiling = tiling?;
+    tiling.stats.ms_edges = conn.edge_numbering_ms().unwrap_or(0.0);
     progress(1.0, "done");
     Ok(tiling)
 }

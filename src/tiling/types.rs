@@ -142,6 +142,11 @@ pub struct RunStats {
     /// Milliseconds spent validating and building connectivity (the edges
     /// are numbered beside the growth, on another thread: not counted).
     pub ms_connectivity: f64,
+    /// Milliseconds the input's edges took to number, on whichever thread
+    /// did it (beside the growth on a large mesh, within `ms_tiling` or
+    /// `ms_connectivity`'s caller otherwise): with `ms_connectivity`, the
+    /// whole connectivity's work.
+    pub ms_edges: f64,
     /// Milliseconds spent growing tiles and repairing (all restarts).
     pub ms_tiling: f64,
     /// Vertex-based method: of `ms_tiling`, the milliseconds until growth
