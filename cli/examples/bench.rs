@@ -213,7 +213,7 @@ fn print_row(r: &Row) {
         r.csr_ms,
         x(r.conn_ms),
         r.edges_ms,
-        (r.conn_ms + r.edges_ms) / r.csr_ms,
+        r.conn_ms / r.csr_ms,
         x(r.tiling_ms),
         x(r.rest_ms),
         x(r.verify_ms),
