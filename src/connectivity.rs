@@ -1078,6 +1078,15 @@ impl Connectivity {
     pub fn edge(&self, e: EdgeId) -> [VertexId; 2] {
         self.edge_arrays().edges[e.idx()]
     }
+    /// Every edge's endpoints, by edge id (for passes over all edges: one
+    /// look at whether the edges are numbered, not one per edge).
+    pub fn edge_list(&self) -> &[[VertexId; 2]] {
+        &self.edge_arrays().edges
+    }
+    /// Every edge's faces, by edge id (see [`Self::edge_faces`]).
+    pub fn edge_face_list(&self) -> &[[FaceId; 2]] {
+        &self.edge_arrays().edge_faces
+    }
     /// Faces on edge `e`; the second is `INVALID` on a boundary edge.
     #[inline]
     pub fn edge_faces(&self, e: EdgeId) -> [FaceId; 2] {

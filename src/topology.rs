@@ -3,7 +3,7 @@
 //! components they classify a compact surface up to homeomorphism.
 
 use crate::connectivity::Connectivity;
-use crate::ids::{EdgeId, FaceId, VertexId};
+use crate::ids::{FaceId, VertexId};
 use vtile_prefetch::prefetch;
 
 /// Invariants of one connected component.
@@ -27,8 +27,7 @@ pub fn components(conn: &Connectivity) -> Vec<ComponentTopology> {
             euler[c.idx()] += 1;
         }
     }
-    for e in 0..conn.edge_count() {
-        let [a, _] = conn.edge(e.into());
+    for &[a, _] in conn.edge_list() {
         euler[conn.vertex_component(a).idx()] -= 1;
     }
     for f in 0..conn.face_count() {
@@ -86,24 +85,24 @@ fn orientability(conn: &Connectivity) -> Vec<bool> {
         let t = conn.face(f);
         (t[0] == a && t[1] == b) || (t[1] == a && t[2] == b) || (t[2] == a && t[0] == b)
     };
-    let n = conn.edge_count();
+    let (ends, faces) = (conn.edge_list(), conn.edge_face_list());
+    let n = ends.len();
     for e in 0..n {
         // The faces of the edges a few places on, asked for ahead (an
         // edge's faces are anywhere in the list).
         if e + 8 < n {
-            for h in conn.edge_faces(EdgeId::from(e + 8)) {
+            for &h in &faces[e + 8] {
                 if h.is_valid() {
                     prefetch(&parent, h.idx());
                     prefetch(conn.triangles(), h.idx());
                 }
             }
         }
-        let e = EdgeId::from(e);
-        let [f, g] = conn.edge_faces(e);
+        let [f, g] = faces[e];
         if !f.is_valid() || !g.is_valid() {
             continue;
         }
-        let [a, b] = conn.edge(e);
+        let [a, b] = ends[e];
         // Running the same way, exactly one of the two must flip.
         let want = u8::from(runs(f, a, b) == runs(g, a, b));
         let (rf, pf) = find(&mut parent, &mut parity, f.0);

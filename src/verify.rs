@@ -654,18 +654,19 @@ fn trace_borders(r: &mut Report, tm: &TiledMesh, around: &TilesAround) -> Border
         // One boundary edge per boundary loop vertex: no room to grow.
         boundary_edges: Vec::with_capacity(conn.boundary_loops().vertex_count()),
     };
-    let n = conn.edge_count();
+    let (ends, faces) = (conn.edge_list(), conn.edge_face_list());
+    let n = ends.len();
     for e in 0..n {
         // An edge's faces are anywhere in the list: their tiles are asked
         // for a few edges ahead.
         if e + 8 < n {
-            for f in conn.edge_faces(EdgeId::from(e + 8)) {
+            for f in faces[e + 8] {
                 prefetch(ftile, f.idx());
             }
         }
+        let [a, b] = ends[e];
+        let [f1, f2] = faces[e];
         let e = EdgeId::from(e);
-        let [a, b] = conn.edge(e);
-        let [f1, f2] = conn.edge_faces(e);
         // Only a border edge's length counts (most edges are inside a tile).
         let len = || edge_len(tm.mesh, a, b);
         if !f2.is_valid() {
