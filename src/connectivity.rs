@@ -1083,6 +1083,10 @@ impl Connectivity {
     pub fn edge_list(&self) -> &[[VertexId; 2]] {
         &self.edge_arrays().edges
     }
+    /// Every face's edges, by face id (see [`Self::face_edges`]).
+    pub fn face_edge_list(&self) -> &[[EdgeId; 3]] {
+        &self.edge_arrays().face_edges
+    }
     /// Every edge's faces, by edge id (see [`Self::edge_faces`]).
     pub fn edge_face_list(&self) -> &[[FaceId; 2]] {
         &self.edge_arrays().edge_faces

@@ -39,8 +39,10 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
     let parts = crate::parallel::parts(conn.face_count());
     let edge_ranges = crate::parallel::balanced_ranges(conn.edge_count(), parts, |e| e as u64);
     let face_ranges = crate::parallel::balanced_ranges(conn.face_count(), parts, |f| f as u64);
+    // The edge arrays read once (not asked for at each edge).
+    let ends = conn.edge_list();
     let split = |e: EdgeId| {
-        let [a, b] = conn.edge(e);
+        let [a, b] = ends[e.idx()];
         labels[a.idx()] != labels[b.idx()]
     };
     let counts = crate::parallel::map(parts, |i| {
@@ -72,7 +74,7 @@ pub fn build(conn: &Connectivity, pos: &[DVec3], labels: &[TileId]) -> Retriangu
     crate::parallel::map_parts(parts_e, |i, (mut verts, edge_mid)| {
         for (e, mid) in edge_ranges[i].clone().zip(edge_mid.iter_mut()) {
             if split(e.into()) {
-                let [a, b] = conn.edge(e.into());
+                let [a, b] = ends[e];
                 let p = midpoint(pos[a.idx()], pos[b.idx()]);
                 *mid = verts.push(p, NewVertex::EdgeMidpoint(a, b));
             }
@@ -144,13 +146,10 @@ impl Size {
         split: &impl Fn(EdgeId) -> bool,
     ) -> Self {
         let (mut split_faces, mut triangles) = (0, 0);
+        let face_edges = conn.face_edge_list();
         for f in faces {
             // A split face: three fan triangles and one more per split side.
-            let split_sides = conn
-                .face_edges(FaceId::from(f))
-                .into_iter()
-                .filter(|&e| split(e))
-                .count();
+            let split_sides = face_edges[f].into_iter().filter(|&e| split(e)).count();
             if split_sides == 0 {
                 triangles += 1;
             } else {
