@@ -133,23 +133,11 @@ pub fn tile_verified(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<(Tiling, Report), crate::Error> {
     let (conn_in, stats) = crate::tiling::validated(mesh, options, progress)?;
-    // On one thread the tiling numbers them when it first asks.
-    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
-    let room = split.then(|| conn_in.edge_room());
-    let (tiling, topo_in) = crate::parallel::join(
-        split,
-        || crate::tiling::tile_validated(mesh, &conn_in, options, stats, progress),
-        // The edges numbered here first, beside the growth, which needs
-        // only the rings.
-        || {
-            if let Some(room) = room {
-                conn_in.number_edges_in(room);
-            }
+    let (tiling, topo_in) =
+        crate::tiling::tile_beside(mesh, &conn_in, options, stats, progress, || {
             topology::components(&conn_in)
-        },
-    );
-    let mut tiling = tiling?;
-    tiling.stats.ms_edges = conn_in.edge_numbering_ms().unwrap_or(0.0);
+        });
+    let tiling = tiling?;
     progress(0.97, "verifying");
     let report = checked_report(&tiling, |r| {
         check_all(

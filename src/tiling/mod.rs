@@ -167,25 +167,47 @@ pub fn tile_with_progress(
     progress: &mut dyn FnMut(f32, &str),
 ) -> Result<Tiling, Error> {
     let (conn, stats) = validated(mesh, options, progress)?;
-    // On one thread the tiling numbers them when it first asks.
-    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
-    let room = split.then(|| conn.edge_room());
-    let (tiling, ()) = crate::parallel::join(
-        split,
-        || tile_validated(mesh, &conn, options, stats, progress),
-        || room.map_or((), |room| conn.number_edges_in(room)),
-    );
-    let mut tiling = tiling?;
-    tiling.stats.ms_edges = conn.edge_numbering_ms().unwrap_or(0.0);
+    let (tiling, ()) = tile_beside(mesh, &conn, options, stats, progress, || ());
     progress(1.0, "done");
-    Ok(tiling)
+    tiling
+}
+
+/// [`tile_validated`] on the calling thread and, on a second one where that
+/// pays, the input's edges numbered, then `beside`: the growth needs only
+/// the rings until its first check. On one thread the tiling numbers the
+/// edges when it first asks, and `beside` runs after it.
+pub(crate) fn tile_beside<R: Send>(
+    mesh: &TriMesh,
+    conn: &Connectivity,
+    options: &Options,
+    stats: RunStats,
+    progress: &mut dyn FnMut(f32, &str),
+    beside: impl FnOnce() -> R + Send,
+) -> (Result<Tiling, Error>, R) {
+    let split = crate::parallel::parts(mesh.triangles.len()) > 1;
+    // Made here, which frees them (see `EdgeRoom`), only for a second thread.
+    let room = split.then(|| conn.edge_room());
+    let (tiling, r) = crate::parallel::join(
+        split,
+        || tile_validated(mesh, conn, options, stats, progress),
+        || {
+            if let Some(room) = room {
+                conn.number_edges_in(room);
+            }
+            beside()
+        },
+    );
+    let tiling = tiling.map(|mut t| {
+        t.stats.ms_edges = conn.edge_numbering_ms().unwrap_or(0.0);
+        t
+    });
+    (tiling, r)
 }
 
 /// The first step of a run: the options and the memory checked, the input
 /// validated; its connectivity and the run's statistics so far. The edges
-/// are numbered when first asked for: the caller has a thread number them
-/// ([`Connectivity::number_edges_in`]) while growth, which needs only the
-/// rings, starts on its own.
+/// are numbered when first asked for: [`tile_beside`] has a thread number
+/// them while growth, which needs only the rings, starts on its own.
 pub(crate) fn validated(
     mesh: &TriMesh,
     options: &Options,
@@ -201,7 +223,7 @@ pub(crate) fn validated(
 }
 
 /// The rest of a run, on the input's connectivity `conn` ([`validated`]).
-pub(crate) fn tile_validated(
+fn tile_validated(
     mesh: &TriMesh,
     conn: &Connectivity,
     options: &Options,
