@@ -28,7 +28,7 @@ const PALETTE: [[u8; 3]; 12] = [
 
 /// One colour per tile, by tile id: greedy colouring of the tile adjacency
 /// graph (tiles meeting at a vertex of the retriangulated mesh are adjacent)
-/// over [`PALETTE`]; beyond it, further colours are derived from the index.
+/// over a fixed palette; beyond it, further colours are derived from the index.
 pub fn tile_colors(tiling: &Tiling) -> Vec<[u8; 3]> {
     let adjacent = tile_adjacency(tiling);
     greedy_colors(tiling.tile_count(), &adjacent)

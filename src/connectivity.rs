@@ -981,7 +981,7 @@ impl Connectivity {
     }
 
     /// [`Self::build`], but the edges numbered only when first asked for,
-    /// by the thread that asks first ([`Self::number_edges`]): work that
+    /// by the thread that asks first ([`Self::number_edges_in`]): work that
     /// needs only the rings, the loops and the components (a growth) can
     /// start while another thread numbers them.
     pub fn build_edges_on_demand(

@@ -562,7 +562,7 @@ fn border_cycle(a: TileId, l: &Local) -> Result<Vec<u32>, RemeshError> {
     Ok(lp)
 }
 
-/// The label of every border edge (lp[i], lp[i + 1]): the mesh boundary or
+/// The label of every border edge (`lp[i]`, `lp[i + 1]`): the mesh boundary or
 /// the tile across it.
 fn edge_labels(g: &Global, a: TileId, l: &Local, lp: &[u32]) -> Result<Vec<Lab>, RemeshError> {
     let n = lp.len();

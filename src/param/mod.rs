@@ -4,7 +4,7 @@
 //! [`remesh`] gives every input vertex a base triangle and barycentric
 //! coordinates in it (a [`BasePoint`]), continuous across base edges and base
 //! vertices and bijective, and resamples the input on the base mesh
-//! subdivided 1-to-4 `level` times. [`check`] verifies a result from its
+//! subdivided 1-to-4 `level` times. [`check()`] verifies a result from its
 //! outputs alone.
 //!
 //! # The construction
@@ -95,7 +95,7 @@
 //!    the input's.
 //!
 //! Every refined triangle's parameter triangle is checked for orientation
-//! ([`Measures::flipped`], always 0 so far) and [`check`] checks it again
+//! ([`Measures::flipped`], always 0 so far) and [`check()`] checks it again
 //! without any orientation: no flat triangle, neighbours on opposite sides
 //! of their common edge, and areas adding up to each base triangle's.
 //!

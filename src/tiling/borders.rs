@@ -821,7 +821,7 @@ impl BorderCache {
     }
 
     /// The longest closed cut, ties to the first `Borders::compute` lists
-    /// (the first of [`Self::walk_closed_cuts`]'s with the greatest length),
+    /// (the first of `walk_closed_cuts`'s with the greatest length),
     /// walked from where that listing walks it: what the checks ask of the
     /// closed cuts. Each closed cut is walked again only when new or when its
     /// first face in the border face list may have changed

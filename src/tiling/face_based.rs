@@ -13,7 +13,7 @@
 //!
 //! It can fail, which is the paper's point: when (3) fails at a vertex whose
 //! faces are all seeds already, no new seed can help. Then it stops with
-//! [`Error::MethodFailed`](super::Error::MethodFailed) instead of looping.
+//! [`Error::MethodFailed`] instead of looping.
 
 use super::checks::{self, ArcView, BorderView, CutView, Seeder, TriplePoint};
 use super::growth::relax;
